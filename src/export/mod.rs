@@ -1,0 +1,6 @@
+//! Everything written from a project: the text report `generate` prints, and the export
+//! formats.
+
+mod report;
+
+pub use report::report;

@@ -1,0 +1,62 @@
+//! The report `knit3d generate` prints: a table per patch, the timings, the warnings.
+
+use std::fmt::Write;
+
+use crate::pipeline::PatchRow;
+use crate::project::Project;
+use crate::segment::Topology;
+
+pub fn report(project: &Project, rows: &[PatchRow]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{:<16} {:>6} {:>9} {:>5}  {:<20} {:>6} {:>8} {:>7} {:>5} {:>5}",
+        "patch",
+        "faces",
+        "area cm²",
+        "bdry",
+        "topology",
+        "rounds",
+        "stitches",
+        "largest",
+        "inc",
+        "dec"
+    );
+    for row in rows {
+        let topology = match row.topology {
+            Topology::Disk => "disk".to_string(),
+            Topology::DiskWithHoles { holes } => format!("disk, {holes} holes filled"),
+            Topology::Sphere => "closed: add a seam".to_string(),
+            Topology::Other { boundaries, euler } => {
+                format!("χ={euler}, {boundaries} bdry: add seams")
+            }
+        };
+        let _ = write!(
+            out,
+            "{:<16} {:>6} {:>9.1} {:>5}  {:<20}",
+            row.name, row.faces, row.area_cm2, row.boundaries, topology
+        );
+        match &row.knitted {
+            Some(k) => {
+                let _ = writeln!(
+                    out,
+                    " {:>6} {:>8} {:>7} {:>5} {:>5}",
+                    k.rounds, k.stitches, k.largest_round, k.incs, k.decs
+                );
+            }
+            None => out.push_str("      (not knitted)\n"),
+        }
+    }
+    out.push('\n');
+    let _ = writeln!(out, "{:<14} {:>10}", "stage", "seconds");
+    for (stage, seconds) in &project.timings {
+        let _ = writeln!(out, "{stage:<14} {seconds:>10.4}");
+    }
+    if !project.warnings.is_empty() {
+        out.push_str("\nwarnings:\n");
+        for w in &project.warnings {
+            let _ = writeln!(out, "  - {w}");
+        }
+    }
+    out
+}

@@ -1,0 +1,138 @@
+//! The `knit3d` command: argument parsing only; the work is in the library.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use knit3d::pipeline::{self, Stage};
+use knit3d::settings::{Scale, Settings};
+use knit3d::{Error, Result};
+
+#[derive(Parser)]
+#[command(
+    name = "knit3d",
+    version,
+    about = "Turn a 3D model into a crochet pattern and follow it stitch by stitch"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Make a pattern project from an OBJ model and its seams.
+    Generate(GenerateArgs),
+}
+
+#[derive(Args)]
+struct GenerateArgs {
+    /// The model (Wavefront OBJ).
+    model: PathBuf,
+    /// The seam file (RON) that cuts the model into patches.
+    #[arg(long)]
+    seams: Option<PathBuf>,
+    /// Where to write the project (default: the model's name with .knit.ron).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Millimetres per model unit (instead of --size-mm).
+    #[arg(long, conflicts_with = "size_mm")]
+    unit_mm: Option<f64>,
+    /// Longest side of the finished toy, in millimetres.
+    #[arg(long, default_value_t = 150.0)]
+    size_mm: f64,
+    /// Width of one stitch, in millimetres.
+    #[arg(long, default_value_t = 5.0)]
+    stitch_width_mm: f64,
+    /// Height of one round, in millimetres.
+    #[arg(long, default_value_t = 5.0)]
+    row_height_mm: f64,
+    /// Choose each patch's start point at random with this seed (default: deterministic).
+    #[arg(long)]
+    seed: Option<u64>,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("knit3d: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Some(Command::Generate(args)) => generate(args),
+        None => Err(Error::Usage(
+            "give a command: knit3d generate MODEL.obj --seams SEAMS.ron (see knit3d --help)"
+                .into(),
+        )),
+    }
+}
+
+fn generate(args: GenerateArgs) -> Result<()> {
+    let settings = Settings {
+        scale: match args.unit_mm {
+            Some(mm) => Scale::UnitMm(mm),
+            None => Scale::SizeMm(args.size_mm),
+        },
+        stitch_width_mm: args.stitch_width_mm,
+        row_height_mm: args.row_height_mm,
+        seed: args.seed,
+        ..Settings::default()
+    };
+    let output = args
+        .output
+        .clone()
+        .unwrap_or_else(|| default_output(&args.model));
+    let input = pipeline::Input {
+        model: &args.model,
+        seams: args.seams.as_deref(),
+        settings,
+    };
+    let bar = progress_bar();
+    let (mut project, rows) = pipeline::generate(&input, &mut |stage| {
+        if let Some(bar) = &bar {
+            bar.set_message(match stage {
+                Stage::Load => "loading the model".to_string(),
+                Stage::Segmentation => "cutting along the seams".to_string(),
+                Stage::Patch { index, count } => format!("wrapping patch {}/{count}", index + 1),
+                Stage::Colour => "choosing yarn colours".to_string(),
+            });
+            bar.tick();
+        }
+    })?;
+    let clock = std::time::Instant::now();
+    project.save(&output)?;
+    project
+        .timings
+        .push(("saving".to_string(), clock.elapsed().as_secs_f64()));
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    print!("{}", knit3d::export::report(&project, &rows));
+    println!("wrote {}", output.display());
+    Ok(())
+}
+
+fn default_output(model: &Path) -> PathBuf {
+    let stem = model
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "pattern".into());
+    model.with_file_name(format!("{stem}.knit.ron"))
+}
+
+/// A spinner on stderr when it is a terminal; nothing when it is not (a log, a pipe, CI).
+fn progress_bar() -> Option<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.enable_steady_tick(std::time::Duration::from_millis(100));
+    Some(bar)
+}

@@ -1,0 +1,201 @@
+//! `knit3d generate`: the stages in order, each timed, from an OBJ to a [`Project`].
+
+use std::path::Path;
+use std::time::Instant;
+
+use crate::pattern::{PatchPattern, StitchKind};
+use crate::project::{self, ModelInfo, Project};
+use crate::segment::{Patches, Topology};
+use crate::settings::{Scale, Settings};
+use crate::{Error, Result, Warning, mesh, pattern, seams, segment, stitch, wrap};
+
+/// What to generate from.
+#[derive(Clone, Debug)]
+pub struct Input<'a> {
+    pub model: &'a Path,
+    pub seams: Option<&'a Path>,
+    pub settings: Settings,
+}
+
+/// The pipeline's stages, reported to a progress callback as they begin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    Load,
+    Segmentation,
+    /// Wrapping and meshing patch `index` of `count`.
+    Patch {
+        index: usize,
+        count: usize,
+    },
+    Colour,
+}
+
+/// One line of the table `generate` prints per patch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PatchRow {
+    pub name: String,
+    pub faces: usize,
+    pub area_cm2: f64,
+    pub boundaries: usize,
+    pub topology: Topology,
+    /// `None` when the patch was not knitted (a closed patch, say).
+    pub knitted: Option<PatchCounts>,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PatchCounts {
+    pub rounds: usize,
+    pub stitches: usize,
+    pub largest_round: u32,
+    pub incs: usize,
+    pub decs: usize,
+}
+
+impl PatchCounts {
+    pub fn of(pattern: &PatchPattern) -> PatchCounts {
+        let count = |k| {
+            pattern
+                .rounds
+                .iter()
+                .flat_map(|r| &r.stitches)
+                .filter(|s| s.kind == k)
+                .count()
+        };
+        PatchCounts {
+            rounds: pattern.rounds.len(),
+            stitches: pattern.stitch_count(),
+            largest_round: pattern.rounds.iter().map(|r| r.count()).max().unwrap_or(0),
+            incs: count(StitchKind::Inc),
+            decs: count(StitchKind::Dec),
+        }
+    }
+}
+
+/// Runs every stage. `progress` hears each stage as it begins.
+pub fn generate(
+    input: &Input,
+    progress: &mut dyn FnMut(Stage),
+) -> Result<(Project, Vec<PatchRow>)> {
+    input.settings.validate()?;
+    let mut timings = Vec::new();
+    let mut warnings: Vec<Warning> = Vec::new();
+
+    progress(Stage::Load);
+    let clock = Instant::now();
+    let bytes = std::fs::read(input.model).map_err(|e| Error::io(input.model, e))?;
+    let (mut mesh, load_warnings) = mesh::load_obj(input.model)?;
+    warnings.extend(load_warnings);
+    let seam_file = match input.seams {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| match e.kind() {
+                std::io::ErrorKind::InvalidData => {
+                    Error::input(path, "not a seam file (not UTF-8 text)")
+                }
+                _ => Error::io(path, e),
+            })?;
+            Some(seams::parse(&text, path)?)
+        }
+        None => None,
+    };
+    let (lo, hi) = mesh.bounds();
+    let model_unit_mm = match input.settings.scale {
+        Scale::UnitMm(mm) => mm,
+        Scale::SizeMm(size) => {
+            let longest = (hi - lo).max_element();
+            if longest.is_nan() || longest <= 0.0 {
+                return Err(Error::input(
+                    input.model,
+                    "the model has no extent (all vertices coincide)",
+                ));
+            }
+            size / longest
+        }
+    };
+    mesh.scale(model_unit_mm);
+    let seam_file = seam_file.map(|s| s.scaled(model_unit_mm));
+    timings.push(("load".to_string(), clock.elapsed().as_secs_f64()));
+
+    progress(Stage::Segmentation);
+    let clock = Instant::now();
+    let Patches {
+        patches,
+        seams: joins,
+        warnings: seg_warnings,
+    } = segment::segment(&mesh, seam_file.as_ref())?;
+    warnings.extend(seg_warnings);
+    timings.push(("segmentation".to_string(), clock.elapsed().as_secs_f64()));
+
+    let mut wrapping = 0.0;
+    let mut meshing = 0.0;
+    let mut rows = Vec::new();
+    let mut patterns = Vec::new();
+    for (index, patch) in patches.iter().enumerate() {
+        progress(Stage::Patch {
+            index,
+            count: patches.len(),
+        });
+        let mut row = PatchRow {
+            name: patch.name.clone(),
+            faces: patch.faces,
+            area_cm2: patch.area / 100.0,
+            boundaries: patch.boundaries.len(),
+            topology: patch.topology,
+            knitted: None,
+        };
+        if patch.topology.is_workable() {
+            let clock = Instant::now();
+            let contours = wrap::wrap(patch, &input.settings);
+            wrapping += clock.elapsed().as_secs_f64();
+            warnings.extend(contours.warnings.iter().cloned());
+            let clock = Instant::now();
+            let stitch_mesh = stitch::stitch(&contours, &input.settings);
+            let pattern = pattern::build(&stitch_mesh, &patch.name);
+            meshing += clock.elapsed().as_secs_f64();
+            row.knitted = Some(PatchCounts::of(&pattern));
+            patterns.push(pattern);
+        }
+        rows.push(row);
+    }
+    timings.push(("wrapping".to_string(), wrapping));
+    timings.push(("meshing".to_string(), meshing));
+
+    let seams = joins
+        .iter()
+        .map(|j| project::Seam {
+            patches: j.patches.map(|i| patches[i].name.clone()),
+            curve: j.curve.iter().map(|p| p.as_vec3().to_array()).collect(),
+        })
+        .collect();
+
+    let project = Project {
+        format: project::FORMAT.to_string(),
+        version: project::VERSION,
+        settings: input.settings.clone(),
+        model: ModelInfo {
+            path: input.model.display().to_string(),
+            sha256: sha256_hex(&bytes),
+            vertices: mesh.positions.len(),
+            faces: mesh.triangles.len(),
+            seams: input.seams.map(|p| p.display().to_string()),
+        },
+        model_unit_mm,
+        patches: patterns,
+        seams,
+        palette: vec![crate::project::Yarn {
+            name: "cream".into(),
+            rgb: [245, 235, 215],
+        }],
+        warnings,
+        timings,
+        stuffed: None,
+    };
+    Ok((project, rows))
+}
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
