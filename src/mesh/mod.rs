@@ -4,6 +4,7 @@
 //! * [`clean`] welds coincident vertices, drops degenerate faces and unused vertices, splits
 //!   non-manifold edges and orients every connected component consistently.
 
+pub mod closest;
 mod load;
 
 pub use load::load_obj;

@@ -1,0 +1,332 @@
+//! Nearest point on a triangle surface: a uniform grid over the triangles' bounding boxes.
+//!
+//! Used wherever something must be laid back on the surface: snapping seam points, sampling the
+//! model's paint under a stitch, measuring how far a stuffed shape is from the model.
+//! Hand-written rather than a BVH crate because the queries are simple (point → nearest
+//! triangle with barycentrics) and a flat grid in CSR form is small, fast to build and has no
+//! dependencies.
+
+use glam::DVec3;
+
+/// The nearest surface point to a query.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// The triangle the point lies on.
+    pub triangle: u32,
+    /// Barycentric coordinates of `point` in that triangle (sum to 1).
+    pub bary: [f64; 3],
+    pub point: DVec3,
+    pub distance: f64,
+}
+
+/// A spatial index over a triangle mesh for nearest-point queries.
+#[derive(Clone, Debug)]
+pub struct SurfaceIndex {
+    corners: Vec<[DVec3; 3]>,
+    origin: DVec3,
+    cell: f64,
+    dims: [usize; 3],
+    /// CSR layout: triangles of cell `c` are `items[starts[c]..starts[c + 1]]`.
+    starts: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl SurfaceIndex {
+    /// Builds the index. Triangles referring to missing vertices are skipped.
+    pub fn new(positions: &[DVec3], triangles: &[[u32; 3]]) -> SurfaceIndex {
+        let corners: Vec<[DVec3; 3]> = triangles
+            .iter()
+            .filter_map(|t| {
+                Some([
+                    *positions.get(t[0] as usize)?,
+                    *positions.get(t[1] as usize)?,
+                    *positions.get(t[2] as usize)?,
+                ])
+            })
+            .collect();
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        let mut extent_sum = 0.0;
+        for c in &corners {
+            let (tlo, thi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+            lo = lo.min(tlo);
+            hi = hi.max(thi);
+            extent_sum += (thi - tlo).max_element();
+        }
+        if corners.is_empty() {
+            lo = DVec3::ZERO;
+            hi = DVec3::ZERO;
+        }
+        let size = (hi - lo).max(DVec3::splat(1e-12));
+        // Cells about twice the mean triangle size keep a few triangles per cell; never more
+        // than ~4 cells per triangle in all, so memory stays linear.
+        let mean = extent_sum / corners.len().max(1) as f64;
+        let mut cell = (2.0 * mean).max(size.max_element() / 512.0).max(1e-12);
+        let budget = 4.0 * corners.len().max(1) as f64 + 64.0;
+        while (size.x / cell + 1.0) * (size.y / cell + 1.0) * (size.z / cell + 1.0) > budget {
+            cell *= 1.25;
+        }
+        let dims = [
+            (size.x / cell) as usize + 1,
+            (size.y / cell) as usize + 1,
+            (size.z / cell) as usize + 1,
+        ];
+        let mut index = SurfaceIndex {
+            corners,
+            origin: lo,
+            cell,
+            dims,
+            starts: Vec::new(),
+            items: Vec::new(),
+        };
+        index.fill();
+        index
+    }
+
+    fn fill(&mut self) {
+        let ncells = self.dims[0] * self.dims[1] * self.dims[2];
+        let mut counts = vec![0u32; ncells + 1];
+        let ranges: Vec<([usize; 3], [usize; 3])> = self
+            .corners
+            .iter()
+            .map(|c| {
+                let lo = self.cell_of(c[0].min(c[1]).min(c[2]));
+                let hi = self.cell_of(c[0].max(c[1]).max(c[2]));
+                (lo, hi)
+            })
+            .collect();
+        let for_cells = |(lo, hi): ([usize; 3], [usize; 3]), f: &mut dyn FnMut(usize)| {
+            for z in lo[2]..=hi[2] {
+                for y in lo[1]..=hi[1] {
+                    for x in lo[0]..=hi[0] {
+                        f(x + self.dims[0] * (y + self.dims[1] * z));
+                    }
+                }
+            }
+        };
+        for r in &ranges {
+            for_cells(*r, &mut |c| counts[c + 1] += 1);
+        }
+        for i in 0..ncells {
+            counts[i + 1] += counts[i];
+        }
+        let mut next = counts.clone();
+        let mut items = vec![0u32; counts[ncells] as usize];
+        for (t, r) in ranges.iter().enumerate() {
+            for_cells(*r, &mut |c| {
+                items[next[c] as usize] = t as u32;
+                next[c] += 1;
+            });
+        }
+        self.starts = counts;
+        self.items = items;
+    }
+
+    fn cell_of(&self, p: DVec3) -> [usize; 3] {
+        let q = (p - self.origin) / self.cell;
+        let clamp = |v: f64, n: usize| (v.max(0.0) as usize).min(n - 1);
+        [
+            clamp(q.x, self.dims[0]),
+            clamp(q.y, self.dims[1]),
+            clamp(q.z, self.dims[2]),
+        ]
+    }
+
+    /// Number of triangles indexed.
+    pub fn len(&self) -> usize {
+        self.corners.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.corners.is_empty()
+    }
+
+    /// The nearest surface point to `p`, or `None` for an empty mesh or a non-finite `p`.
+    pub fn closest(&self, p: DVec3) -> Option<Hit> {
+        if self.corners.is_empty() || !p.is_finite() {
+            return None;
+        }
+        let centre = self.cell_of(p);
+        let mut best: Option<Hit> = None;
+        let max_ring = self.dims.iter().copied().max().unwrap_or(1);
+        for ring in 0..=max_ring {
+            let lo = centre.map(|c| c.saturating_sub(ring));
+            let hi = [0, 1, 2].map(|a| (centre[a] + ring).min(self.dims[a] - 1));
+            for z in lo[2]..=hi[2] {
+                for y in lo[1]..=hi[1] {
+                    for x in lo[0]..=hi[0] {
+                        let on_shell = [x, y, z]
+                            .iter()
+                            .zip(centre)
+                            .any(|(&v, c)| v.abs_diff(c) == ring);
+                        if !on_shell {
+                            continue;
+                        }
+                        let c = x + self.dims[0] * (y + self.dims[1] * z);
+                        for &t in &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
+                        {
+                            let (point, bary) = closest_on_triangle(p, &self.corners[t as usize]);
+                            let distance = point.distance(p);
+                            if best.is_none_or(|b| distance < b.distance) {
+                                best = Some(Hit {
+                                    triangle: t,
+                                    bary,
+                                    point,
+                                    distance,
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+            // Everything not yet searched lies outside the searched block of cells.
+            if let Some(b) = best {
+                let block_lo =
+                    self.origin + DVec3::new(lo[0] as f64, lo[1] as f64, lo[2] as f64) * self.cell;
+                let block_hi = self.origin
+                    + DVec3::new(hi[0] as f64 + 1.0, hi[1] as f64 + 1.0, hi[2] as f64 + 1.0)
+                        * self.cell;
+                let mut margin = f64::INFINITY;
+                for a in 0..3 {
+                    if lo[a] > 0 {
+                        margin = margin.min(p[a] - block_lo[a]);
+                    }
+                    if hi[a] < self.dims[a] - 1 {
+                        margin = margin.min(block_hi[a] - p[a]);
+                    }
+                }
+                if b.distance <= margin {
+                    break;
+                }
+            }
+        }
+        best
+    }
+}
+
+/// The point of triangle `t` nearest to `p`, with its barycentric coordinates
+/// (Ericson, *Real-Time Collision Detection*, §5.1.5).
+pub fn closest_on_triangle(p: DVec3, t: &[DVec3; 3]) -> (DVec3, [f64; 3]) {
+    let [a, b, c] = *t;
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return (a, [1.0, 0.0, 0.0]);
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return (b, [0.0, 1.0, 0.0]);
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let v = d1 / (d1 - d3);
+        return (a + ab * v, [1.0 - v, v, 0.0]);
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return (c, [0.0, 0.0, 1.0]);
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let w = d2 / (d2 - d6);
+        return (a + ac * w, [1.0 - w, 0.0, w]);
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return (b + (c - b) * w, [0.0, 1.0 - w, w]);
+    }
+    let denom = va + vb + vc;
+    if denom.abs() < f64::MIN_POSITIVE {
+        // A degenerate (zero-area) triangle: fall back to its first corner.
+        return (a, [1.0, 0.0, 0.0]);
+    }
+    let (v, w) = (vb / denom, vc / denom);
+    (a + ab * v + ac * w, [1.0 - v - w, v, w])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A unit icosahedron-ish test surface: a subdivided octahedron projected to a sphere.
+    fn sphere(levels: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+        let mut pos = vec![
+            DVec3::X,
+            -DVec3::X,
+            DVec3::Y,
+            -DVec3::Y,
+            DVec3::Z,
+            -DVec3::Z,
+        ];
+        let mut tris: Vec<[u32; 3]> = vec![
+            [0, 2, 4],
+            [2, 1, 4],
+            [1, 3, 4],
+            [3, 0, 4],
+            [2, 0, 5],
+            [1, 2, 5],
+            [3, 1, 5],
+            [0, 3, 5],
+        ];
+        for _ in 0..levels {
+            let mut next = Vec::new();
+            let mut mid = std::collections::HashMap::new();
+            let mut midpoint = |a: u32, b: u32, pos: &mut Vec<DVec3>| {
+                *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                    pos.push(((pos[a as usize] + pos[b as usize]) * 0.5).normalize());
+                    pos.len() as u32 - 1
+                })
+            };
+            for [a, b, c] in tris {
+                let (ab, bc, ca) = (
+                    midpoint(a, b, &mut pos),
+                    midpoint(b, c, &mut pos),
+                    midpoint(c, a, &mut pos),
+                );
+                next.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+            }
+            tris = next;
+        }
+        (pos, tris)
+    }
+
+    fn brute(p: DVec3, pos: &[DVec3], tris: &[[u32; 3]]) -> f64 {
+        tris.iter()
+            .map(|t| {
+                let c = [pos[t[0] as usize], pos[t[1] as usize], pos[t[2] as usize]];
+                closest_on_triangle(p, &c).0.distance(p)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn agrees_with_brute_force_inside_and_far_outside() {
+        let (pos, tris) = sphere(3);
+        let index = SurfaceIndex::new(&pos, &tris);
+        for i in 0..200 {
+            let t = i as f64 * 0.731;
+            let dir = DVec3::new(t.sin() * (2.0 * t).cos(), t.cos(), (3.0 * t).sin()).normalize();
+            let r = [0.0, 0.3, 0.97, 1.0, 1.4, 5.0, 40.0][i % 7];
+            let p = dir * r;
+            let hit = index.closest(p).unwrap();
+            assert!(
+                (hit.distance - brute(p, &pos, &tris)).abs() < 1e-12,
+                "query {p}"
+            );
+            let [a, b, c] = tris[hit.triangle as usize].map(|v| pos[v as usize]);
+            let from_bary = a * hit.bary[0] + b * hit.bary[1] + c * hit.bary[2];
+            assert!(from_bary.distance(hit.point) < 1e-12);
+        }
+    }
+
+    #[test]
+    fn empty_mesh_and_nan_give_none() {
+        let index = SurfaceIndex::new(&[], &[]);
+        assert!(index.closest(DVec3::ZERO).is_none());
+        let (pos, tris) = sphere(1);
+        let index = SurfaceIndex::new(&pos, &tris);
+        assert!(index.closest(DVec3::NAN).is_none());
+    }
+}
