@@ -6,8 +6,10 @@
 //! made, and round 1 consumes exactly what the start provides. [`check_workable`] checks it.
 
 mod build;
+pub mod written;
 
 pub use build::build;
+pub use written::{Terms, round_instructions};
 
 use serde::{Deserialize, Serialize};
 

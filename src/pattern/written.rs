@@ -1,0 +1,644 @@
+//! The written form of a round, as published amigurumi patterns print it, and its parser.
+//!
+//! * [`round_instructions`]: one round → `[sc 3, inc] x6 (30)`; repeats folded to their
+//!   shortest true form, starting where the round starts (folding never reorders stitches).
+//! * [`round_instructions_coloured`]: the same with `change to NAME` where the yarn changes.
+//! * [`parse_round`]: the text back to the stitch kinds, in order, with colour changes and the
+//!   count, so tests can check that the written pattern is exactly the project's stitches.
+//!
+//! US terms by default; UK terms write the same stitches with UK names (US sc = UK dc,
+//! sc2tog = dc2tog).
+
+use super::{Round, StitchKind};
+
+/// Which crochet terms to write.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Terms {
+    #[default]
+    Us,
+    Uk,
+}
+
+impl Terms {
+    /// The abbreviation of a stitch in these terms.
+    pub fn name(self, kind: StitchKind) -> &'static str {
+        match (self, kind) {
+            (Terms::Us, StitchKind::Sc) => "sc",
+            (Terms::Uk, StitchKind::Sc) => "dc",
+            (_, StitchKind::Inc) => "inc",
+            (Terms::Us, StitchKind::Dec) => "sc2tog",
+            (Terms::Uk, StitchKind::Dec) => "dc2tog",
+        }
+    }
+
+    /// What the abbreviation means, for a pattern's abbreviation list.
+    pub fn meaning(self, kind: StitchKind) -> &'static str {
+        match (self, kind) {
+            (Terms::Us, StitchKind::Sc) => "single crochet",
+            (Terms::Uk, StitchKind::Sc) => "double crochet (US single crochet)",
+            (Terms::Us, StitchKind::Inc) => "increase: 2 sc in the same stitch",
+            (Terms::Uk, StitchKind::Inc) => "increase: 2 dc in the same stitch",
+            (Terms::Us, StitchKind::Dec) => {
+                "decrease: sc 2 stitches together (the invisible decrease works well)"
+            }
+            (Terms::Uk, StitchKind::Dec) => {
+                "decrease: dc 2 stitches together (the invisible decrease works well)"
+            }
+        }
+    }
+
+    /// "US" or "UK".
+    pub fn label(self) -> &'static str {
+        match self {
+            Terms::Us => "US",
+            Terms::Uk => "UK",
+        }
+    }
+}
+
+/// One item of a written round: a run of one stitch (`sc 3`, `inc x2`) or a bracketed repeat
+/// of runs (`[sc 2, inc] x6`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Item {
+    Run(StitchKind, u32),
+    Repeat(Vec<(StitchKind, u32)>, u32),
+}
+
+impl Item {
+    /// The stitch kinds this item stands for, in order.
+    pub fn expand(&self, out: &mut Vec<StitchKind>) {
+        match self {
+            Item::Run(k, n) => out.extend(std::iter::repeat_n(*k, *n as usize)),
+            Item::Repeat(unit, times) => {
+                for _ in 0..*times {
+                    for (k, n) in unit {
+                        out.extend(std::iter::repeat_n(*k, *n as usize));
+                    }
+                }
+            }
+        }
+    }
+
+    pub fn write(&self, terms: Terms) -> String {
+        match self {
+            Item::Run(k, n) => run_text(*k, *n, terms),
+            Item::Repeat(unit, times) => {
+                let inner: Vec<String> =
+                    unit.iter().map(|(k, n)| run_text(*k, *n, terms)).collect();
+                format!("[{}] x{times}", inner.join(", "))
+            }
+        }
+    }
+}
+
+fn run_text(kind: StitchKind, n: u32, terms: Terms) -> String {
+    let name = terms.name(kind);
+    match (kind, n) {
+        (_, 1) => name.to_string(),
+        (StitchKind::Sc, n) => format!("{name} {n}"),
+        (_, n) => format!("{name} x{n}"),
+    }
+}
+
+/// Run-length encoding of a sequence of kinds.
+fn runs(kinds: &[StitchKind]) -> Vec<(StitchKind, u32)> {
+    let mut out: Vec<(StitchKind, u32)> = Vec::new();
+    for &k in kinds {
+        match out.last_mut() {
+            Some((last, n)) if *last == k => *n += 1,
+            _ => out.push((k, 1)),
+        }
+    }
+    out
+}
+
+/// Folds a sequence of stitches into the shortest written form: runs and bracketed repeats,
+/// in the order given (the written form starts where the round starts).
+///
+/// Input: the kinds in working order. Output: items whose expansion is exactly the input.
+/// "Shortest" is the length of the written text (US terms, with a small penalty for units that
+/// read awkwardly), ties broken by fewer items.
+/// A dynamic programme over prefixes: each step appends either a run of one kind or a repeat
+/// `[unit] xk` (k ≥ 2, a unit of at least two runs) of a periodic stretch.
+pub fn fold(kinds: &[StitchKind]) -> Vec<Item> {
+    let n = kinds.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    // same[p][j]: how many consecutive k ≥ j have kinds[k] == kinds[k + p]: the stretch
+    // kinds[j..j+p+same] has period p. Rounds are at most a few hundred stitches, so the
+    // n²/2 table is small.
+    let max_p = n / 2;
+    let mut same: Vec<Vec<u32>> = vec![Vec::new(); max_p + 1];
+    for (p, row) in same.iter_mut().enumerate().skip(1) {
+        let mut v = vec![0u32; n - p + 1];
+        for j in (0..n - p).rev() {
+            v[j] = if kinds[j] == kinds[j + p] {
+                v[j + 1] + 1
+            } else {
+                0
+            };
+        }
+        *row = v;
+    }
+    // same_kind[j]: length of the run of equal kinds starting at j.
+    let mut same_kind = vec![1u32; n];
+    for j in (0..n - 1).rev() {
+        if kinds[j] == kinds[j + 1] {
+            same_kind[j] = same_kind[j + 1] + 1;
+        }
+    }
+
+    const SEP: usize = 2; // ", "
+    // Crocheters read `[sc 2, inc]` more easily than its rotations: a unit that begins and
+    // ends with the same stitch splits a run across repeats (`[sc, inc, sc] x5`), and one that
+    // begins with the shaping stitch is less usual, so both cost a little more than their text.
+    let item_cost = |item: &Item| {
+        let text = item.write(Terms::Us).len() + SEP;
+        match item {
+            Item::Repeat(unit, _) => {
+                let first = unit[0].0;
+                let last = unit[unit.len() - 1].0;
+                text + if first == last { 8 } else { 0 }
+                    + if first != StitchKind::Sc { 1 } else { 0 }
+            }
+            Item::Run(..) => text,
+        }
+    };
+    // best[i]: (cost, items, back-pointer start, item) for the prefix kinds[..i].
+    let mut best: Vec<Option<(usize, usize, usize, Item)>> = vec![None; n + 1];
+    let mut cost_at = vec![(0usize, 0usize); n + 1];
+    for i in 1..=n {
+        let mut choice: Option<(usize, usize, usize, Item)> = None;
+        let consider = |j: usize, item: Item, choice: &mut Option<(usize, usize, usize, Item)>| {
+            let (c0, k0) = cost_at[j];
+            let c = c0 + item_cost(&item);
+            let k = k0 + 1;
+            let better = match choice {
+                None => true,
+                Some((bc, bk, _, _)) => (c, k) < (*bc, *bk),
+            };
+            if better {
+                *choice = Some((c, k, j, item));
+            }
+        };
+        for j in (0..i).rev() {
+            let len = i - j;
+            // A run of one kind.
+            if same_kind[j] as usize >= len {
+                consider(j, Item::Run(kinds[j], len as u32), &mut choice);
+            }
+            // A repeat of period p, at least twice.
+            for p in 2..=len / 2 {
+                if len % p != 0 || same[p][j] as usize + p < len {
+                    continue;
+                }
+                let unit = runs(&kinds[j..j + p]);
+                if unit.len() < 2 {
+                    continue;
+                }
+                consider(j, Item::Repeat(unit, (len / p) as u32), &mut choice);
+            }
+        }
+        let (c, k, _, _) = choice
+            .as_ref()
+            .expect("a run of length 1 is always possible");
+        cost_at[i] = (*c, *k);
+        best[i] = choice;
+    }
+    let mut items = Vec::new();
+    let mut i = n;
+    while i > 0 {
+        let (_, _, j, item) = best[i].take().expect("every prefix has a best form");
+        items.push(item);
+        i = j;
+    }
+    items.reverse();
+    items
+}
+
+fn items_text(items: &[Item], terms: Terms) -> String {
+    items
+        .iter()
+        .map(|it| it.write(terms))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// True when the round is worked into a magic ring (every stitch has `into` 0).
+fn in_magic_ring(round: &Round) -> bool {
+    !round.stitches.is_empty() && round.stitches.iter().all(|s| s.into == 0)
+}
+
+/// The stitches of a round (or part of one) written out, without the count.
+fn body_text(kinds: &[StitchKind], magic_ring: bool, whole_round: bool, terms: Terms) -> String {
+    if magic_ring {
+        if kinds.iter().all(|&k| k == StitchKind::Sc) {
+            return format!(
+                "{} {} in magic ring",
+                kinds.len(),
+                terms.name(StitchKind::Sc)
+            );
+        }
+        return format!("in magic ring: {}", items_text(&fold(kinds), terms));
+    }
+    if whole_round && !kinds.is_empty() && kinds.iter().all(|&k| k == StitchKind::Sc) {
+        return format!("{} in each st around", terms.name(StitchKind::Sc));
+    }
+    items_text(&fold(kinds), terms)
+}
+
+/// One round written out: `[sc 3, inc] x6 (30)`, `6 sc in magic ring (6)`,
+/// `sc in each st around (36)`; the round's total in parentheses. Colours are not mentioned
+/// (see [`round_instructions_coloured`]). A round worked into a magic ring is recognised by
+/// its stitches' `into` of 0.
+pub fn round_instructions(round: &Round, terms: Terms) -> String {
+    let kinds: Vec<StitchKind> = round.stitches.iter().map(|s| s.kind).collect();
+    format!(
+        "{} ({})",
+        body_text(&kinds, in_magic_ring(round), true, terms),
+        round.count()
+    )
+}
+
+/// One round written out with its colour changes: `change to NAME` wherever the yarn changes,
+/// including at the start of the round when it differs from `current` (the colour the previous
+/// round ended in; `None` for the first round, whose colour the pattern names before it).
+/// `names[i]` is the name of palette colour `i`. Repeats are folded within each stretch of one
+/// colour, so a change always falls between items.
+pub fn round_instructions_coloured(
+    round: &Round,
+    terms: Terms,
+    names: &[String],
+    current: Option<u16>,
+) -> String {
+    let magic = in_magic_ring(round);
+    let mut parts: Vec<String> = Vec::new();
+    let mut current = current;
+    let mut i = 0;
+    let stitches = &round.stitches;
+    let whole_single = stitches
+        .first()
+        .is_some_and(|f| stitches.iter().all(|s| s.colour == f.colour));
+    while i < stitches.len() {
+        let colour = stitches[i].colour;
+        let mut j = i;
+        while j < stitches.len() && stitches[j].colour == colour {
+            j += 1;
+        }
+        if current.is_some_and(|c| c != colour) {
+            parts.push(format!("change to {}", colour_name(names, colour)));
+        }
+        current = Some(colour);
+        let kinds: Vec<StitchKind> = stitches[i..j].iter().map(|s| s.kind).collect();
+        parts.push(body_text(
+            &kinds,
+            magic && i == 0 && whole_single,
+            whole_single,
+            terms,
+        ));
+        if magic && !whole_single && i == 0 {
+            // Several colours inside a magic ring: say it once, before the first stitches.
+            let first = parts.pop().unwrap_or_default();
+            parts.push(format!("in magic ring: {first}"));
+        }
+        i = j;
+    }
+    format!("{} ({})", parts.join(", "), round.count())
+}
+
+/// The name a pattern uses for palette colour `i` (`colour 3` when the palette lacks it).
+pub fn colour_name(names: &[String], i: u16) -> String {
+    names
+        .get(i as usize)
+        .cloned()
+        .unwrap_or_else(|| format!("colour {i}"))
+}
+
+/// A round read back from its written form.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ParsedRound {
+    /// The stitch kinds, in working order.
+    pub stitches: Vec<StitchKind>,
+    /// `(index of the first stitch in the new colour, colour name)` for every `change to`.
+    pub colour_changes: Vec<(usize, String)>,
+    /// Worked into a magic ring.
+    pub magic_ring: bool,
+    /// The total in parentheses at the end.
+    pub count: Option<u32>,
+}
+
+/// Why a written round could not be read.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("cannot read {text:?}: {reason}")]
+pub struct ParseError {
+    pub text: String,
+    pub reason: String,
+}
+
+fn parse_error(text: &str, reason: impl Into<String>) -> ParseError {
+    ParseError {
+        text: text.to_string(),
+        reason: reason.into(),
+    }
+}
+
+/// Reads a written round back (the inverse of [`round_instructions`] and
+/// [`round_instructions_coloured`]): the text after `Rnd N:`, in the given terms. Accepts
+/// `sc`, `sc 3`, `3 sc`, `inc x2`, `[sc 2, inc] x6`, `N sc in magic ring`, `in magic ring: ...`,
+/// `sc in each st around` (which needs the count), `change to NAME`, and a final `(N)`.
+pub fn parse_round(text: &str, terms: Terms) -> Result<ParsedRound, ParseError> {
+    let mut out = ParsedRound::default();
+    let mut body = text.trim();
+    // The count: a trailing "(N)".
+    if let Some(open) = body.rfind('(')
+        && body.ends_with(')')
+        && let Ok(n) = body[open + 1..body.len() - 1].trim().parse::<u32>()
+    {
+        out.count = Some(n);
+        body = body[..open].trim_end();
+    }
+    for token in split_top(body).map_err(|r| parse_error(text, r))? {
+        let token = token.trim();
+        if token.is_empty() {
+            return Err(parse_error(text, "an empty item"));
+        }
+        if let Some(name) = token.strip_prefix("change to ") {
+            out.colour_changes
+                .push((out.stitches.len(), name.trim().to_string()));
+            continue;
+        }
+        let mut token = token;
+        if let Some(rest) = token.strip_prefix("in magic ring:") {
+            out.magic_ring = true;
+            token = rest.trim();
+        }
+        if let Some(rest) = token.strip_suffix(" in magic ring") {
+            out.magic_ring = true;
+            token = rest.trim();
+        }
+        if let Some(rest) = token.strip_suffix(" in each st around") {
+            let kind = parse_kind(rest.trim(), terms).map_err(|r| parse_error(text, r))?;
+            let n = out
+                .count
+                .ok_or_else(|| parse_error(text, "\"in each st around\" without a count"))?;
+            if kind != StitchKind::Sc {
+                return Err(parse_error(text, "only sc is worked in each st around"));
+            }
+            out.stitches.extend(std::iter::repeat_n(kind, n as usize));
+            continue;
+        }
+        parse_item(token, terms)
+            .map_err(|r| parse_error(text, r))?
+            .expand(&mut out.stitches);
+    }
+    Ok(out)
+}
+
+/// Splits at commas outside brackets.
+fn split_top(s: &str) -> Result<Vec<&str>, String> {
+    let mut out = Vec::new();
+    let mut depth = 0i32;
+    let mut start = 0;
+    for (i, c) in s.char_indices() {
+        match c {
+            '[' => depth += 1,
+            ']' => {
+                depth -= 1;
+                if depth < 0 {
+                    return Err("an unopened ]".into());
+                }
+            }
+            ',' if depth == 0 => {
+                out.push(&s[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    if depth != 0 {
+        return Err("an unclosed [".into());
+    }
+    out.push(&s[start..]);
+    Ok(out)
+}
+
+fn parse_item(token: &str, terms: Terms) -> Result<Item, String> {
+    if let Some(rest) = token.strip_prefix('[') {
+        let close = rest.rfind(']').ok_or("an unclosed [")?;
+        let times = parse_times(rest[close + 1..].trim())?;
+        let mut unit = Vec::new();
+        for part in split_top(&rest[..close])? {
+            match parse_item(part.trim(), terms)? {
+                Item::Run(k, n) => unit.push((k, n)),
+                Item::Repeat(..) => return Err("a repeat inside a repeat".into()),
+            }
+        }
+        return Ok(Item::Repeat(unit, times));
+    }
+    let words: Vec<&str> = token.split_whitespace().collect();
+    match words.as_slice() {
+        [k] => Ok(Item::Run(parse_kind(k, terms)?, 1)),
+        [a, b] => {
+            if let Ok(n) = a.parse::<u32>() {
+                Ok(Item::Run(parse_kind(b, terms)?, n))
+            } else {
+                Ok(Item::Run(parse_kind(a, terms)?, parse_times(b)?))
+            }
+        }
+        _ => Err(format!("not a stitch: {token:?}")),
+    }
+}
+
+/// `x6` or `6`.
+fn parse_times(s: &str) -> Result<u32, String> {
+    let digits = s.strip_prefix('x').unwrap_or(s).trim();
+    match digits.parse::<u32>() {
+        Ok(n) if n > 0 => Ok(n),
+        _ => Err(format!("not a count: {s:?}")),
+    }
+}
+
+fn parse_kind(word: &str, terms: Terms) -> Result<StitchKind, String> {
+    for kind in [StitchKind::Sc, StitchKind::Inc, StitchKind::Dec] {
+        if word == terms.name(kind) {
+            return Ok(kind);
+        }
+    }
+    if word == "dec" {
+        return Ok(StitchKind::Dec);
+    }
+    Err(format!("not a {} stitch: {word:?}", terms.label()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pattern::Stitch;
+    use StitchKind::{Dec, Inc, Sc};
+
+    fn round(kinds: &[StitchKind], magic: bool) -> Round {
+        Round {
+            stitches: kinds
+                .iter()
+                .map(|&kind| Stitch {
+                    kind,
+                    into: if magic { 0 } else { kind.into() },
+                    makes: kind.makes(),
+                    colour: 0,
+                    pos: [0.0; 3],
+                })
+                .collect(),
+        }
+    }
+
+    fn seq(parts: &[(StitchKind, usize)]) -> Vec<StitchKind> {
+        parts
+            .iter()
+            .flat_map(|&(k, n)| std::iter::repeat_n(k, n))
+            .collect()
+    }
+
+    fn rep(unit: &[(StitchKind, usize)], times: usize) -> Vec<StitchKind> {
+        (0..times).flat_map(|_| seq(unit)).collect()
+    }
+
+    #[test]
+    fn the_classic_rounds() {
+        assert_eq!(
+            round_instructions(&round(&[Sc; 6], true), Terms::Us),
+            "6 sc in magic ring (6)"
+        );
+        assert_eq!(
+            round_instructions(&round(&[Inc; 6], false), Terms::Us),
+            "inc x6 (12)"
+        );
+        assert_eq!(
+            round_instructions(&round(&rep(&[(Sc, 1), (Inc, 1)], 6), false), Terms::Us),
+            "[sc, inc] x6 (18)"
+        );
+        assert_eq!(
+            round_instructions(&round(&rep(&[(Sc, 3), (Inc, 1)], 6), false), Terms::Us),
+            "[sc 3, inc] x6 (30)"
+        );
+        assert_eq!(
+            round_instructions(&round(&[Sc; 36], false), Terms::Us),
+            "sc in each st around (36)"
+        );
+        assert_eq!(
+            round_instructions(&round(&rep(&[(Sc, 1), (Dec, 1)], 6), false), Terms::Uk),
+            "[dc, dc2tog] x6 (12)"
+        );
+    }
+
+    #[test]
+    fn a_partial_repeat_at_either_end_is_written_honestly() {
+        // 18 → 24 with the increases staggered.
+        let mut kinds = vec![Sc];
+        kinds.extend(rep(&[(Sc, 2), (Inc, 1)], 5));
+        kinds.extend([Sc, Inc]);
+        let r = round(&kinds, false);
+        assert_eq!((r.consumes(), r.count()), (18, 24));
+        assert_eq!(
+            round_instructions(&r, Terms::Us),
+            "sc, [sc 2, inc] x5, sc, inc (24)"
+        );
+        let mut kinds = vec![Sc];
+        kinds.extend(rep(&[(Sc, 2), (Inc, 1)], 5));
+        kinds.extend([Sc, Sc]);
+        assert_eq!(
+            round_instructions(&round(&kinds, false), Terms::Us),
+            "sc 3, [inc, sc 2] x5 (23)"
+        );
+    }
+
+    #[test]
+    fn folding_never_reorders_and_round_trips() {
+        let cases: Vec<Vec<StitchKind>> = vec![
+            seq(&[(Inc, 1), (Sc, 5)]),
+            seq(&[
+                (Sc, 2),
+                (Dec, 1),
+                (Sc, 2),
+                (Dec, 1),
+                (Sc, 7),
+                (Inc, 2),
+                (Sc, 1),
+            ]),
+            rep(&[(Sc, 4), (Inc, 1), (Sc, 3), (Inc, 1)], 4),
+            seq(&[(Dec, 3)]),
+            seq(&[(Sc, 1)]),
+        ];
+        for kinds in cases {
+            for terms in [Terms::Us, Terms::Uk] {
+                let r = round(&kinds, false);
+                let text = round_instructions(&r, terms);
+                let parsed = parse_round(&text, terms).unwrap();
+                assert_eq!(parsed.stitches, kinds, "{text}");
+                assert_eq!(parsed.count, Some(r.count()));
+                let mut expanded = Vec::new();
+                for item in fold(&kinds) {
+                    item.expand(&mut expanded);
+                }
+                assert_eq!(expanded, kinds);
+            }
+        }
+    }
+
+    #[test]
+    fn colour_changes_are_written_where_they_happen() {
+        let mut r = round(&rep(&[(Sc, 2), (Inc, 1)], 4), false);
+        for s in &mut r.stitches[6..] {
+            s.colour = 1;
+        }
+        let names = vec!["cream".to_string(), "brown".to_string()];
+        let text = round_instructions_coloured(&r, Terms::Us, &names, Some(0));
+        assert_eq!(text, "[sc 2, inc] x2, change to brown, [sc 2, inc] x2 (16)");
+        let parsed = parse_round(&text, Terms::Us).unwrap();
+        assert_eq!(parsed.colour_changes, vec![(6, "brown".to_string())]);
+        assert_eq!(parsed.stitches.len(), 12);
+        // The previous round ended in brown: the round opens with the change back.
+        let text = round_instructions_coloured(&round(&[Sc; 8], false), Terms::Us, &names, Some(1));
+        assert_eq!(text, "change to cream, sc in each st around (8)");
+        assert_eq!(parse_round(&text, Terms::Us).unwrap().stitches.len(), 8);
+    }
+
+    #[test]
+    fn us_words_are_not_uk_words() {
+        assert!(parse_round("sc 3 (3)", Terms::Uk).is_err());
+        assert!(parse_round("[sc, inc x6 (18)", Terms::Us).is_err());
+        assert!(parse_round("hdc 3 (3)", Terms::Us).is_err());
+        assert_eq!(
+            parse_round("6 dc in magic ring (6)", Terms::Uk).unwrap(),
+            ParsedRound {
+                stitches: vec![Sc; 6],
+                colour_changes: vec![],
+                magic_ring: true,
+                count: Some(6)
+            }
+        );
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn any_round_reads_back_to_its_stitches(
+            codes in proptest::collection::vec(0u8..3, 1..150),
+            uk in proptest::bool::ANY,
+        ) {
+            let kinds: Vec<StitchKind> = codes.iter().map(|c| [Sc, Inc, Dec][*c as usize]).collect();
+            let terms = if uk { Terms::Uk } else { Terms::Us };
+            let r = round(&kinds, false);
+            let text = round_instructions(&r, terms);
+            let parsed = parse_round(&text, terms).unwrap();
+            proptest::prop_assert_eq!(parsed.stitches, kinds);
+            proptest::prop_assert_eq!(parsed.count, Some(r.count()));
+        }
+    }
+
+    #[test]
+    fn a_long_round_folds() {
+        let kinds = rep(&[(Sc, 9), (Inc, 1), (Sc, 10), (Dec, 1)], 20);
+        let text = round_instructions(&round(&kinds, false), Terms::Us);
+        assert_eq!(text, "[sc 9, inc, sc 10, sc2tog] x20 (440)");
+    }
+}
