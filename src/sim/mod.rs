@@ -1,11 +1,206 @@
 //! The stuffed preview: a Plushie-style static simulation of the knitted skin under stuffing
-//! pressure. Entry point: `simulate` (not yet written).
+//! pressure (Mori & Igarashi 2007, as the paper uses it).
+//!
+//! * [`skin`] builds the knitted toy as a mesh from the project: a vertex per stitch, links
+//!   along each round (rest length: the stitch width) and to the stitches below (the row
+//!   height), patches joined where they are sewn together.
+//! * [`simulate`] pushes every vertex out along its normal (the stuffing's pressure) and lets
+//!   links resist stretching past their rest length (position-based constraints, which cannot
+//!   explode however large the step), until the shape stops moving.
+//! * [`fidelity`] measures how far the stuffed shape is from the input model.
+//!
+//! Entry point for a project: [`stuff`].
 
+mod skin;
+
+use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-/// The simulated stuffed shape: one vertex per stitch (patch by patch, round by round, in the
-/// project's order), in millimetres, and how far it is from the input model.
+pub use skin::{Skin, skin};
+
+use crate::mesh::closest::SurfaceIndex;
+use crate::project::Project;
+
+/// The simulated stuffed shape and how faithful it is to the model.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Stuffed {
+    /// One position per stitch, patch by patch, round by round, in the project's order, in mm.
     pub positions: Vec<[f32; 3]>,
+    /// Simulation steps taken.
+    pub steps: usize,
+    /// Distance from the input model, if it was available to measure against.
+    pub fidelity: Option<Fidelity>,
+}
+
+/// Distance between the stuffed shape and the input model.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Fidelity {
+    pub overall: Deviation,
+    pub patches: Vec<(String, Deviation)>,
+}
+
+/// Mean and 95th-percentile distance, in mm and as a percentage of the toy's size (the longest
+/// side of its bounding box).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Deviation {
+    pub mean_mm: f64,
+    pub p95_mm: f64,
+    pub mean_percent: f64,
+    pub p95_percent: f64,
+}
+
+/// How hard to push and when to stop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimSettings {
+    /// Outward move per step along the normal, as a fraction of the row height.
+    pub pressure: f64,
+    /// Constraint passes per step.
+    pub iterations: usize,
+    pub max_steps: usize,
+    /// Stop when no vertex moved more than this fraction of the row height in a step.
+    pub tolerance: f64,
+}
+
+impl Default for SimSettings {
+    fn default() -> Self {
+        SimSettings {
+            pressure: 0.05,
+            iterations: 8,
+            max_steps: 300,
+            tolerance: 0.002,
+        }
+    }
+}
+
+/// Simulates a project's stuffed shape. `reference` is the input model (scaled to mm, as the
+/// project's stitches are) to measure fidelity against, when it is available.
+pub fn stuff(project: &Project, reference: Option<&SurfaceIndex>) -> Stuffed {
+    let skin = skin(project);
+    let h = project.settings.row_height_mm;
+    let (positions, steps) = simulate(&skin, h, &SimSettings::default());
+    let stitch_positions = &positions[..skin.stitches];
+    let fidelity = reference.map(|r| {
+        let names: Vec<String> = project.patches.iter().map(|p| p.name.clone()).collect();
+        fidelity(stitch_positions, &skin.vertex_patch, &names, r)
+    });
+    Stuffed {
+        positions: stitch_positions
+            .iter()
+            .map(|p| p.as_vec3().to_array())
+            .collect(),
+        steps,
+        fidelity,
+    }
+}
+
+/// Runs the simulation from the skin's rest positions; returns the final positions of every
+/// skin vertex and the number of steps taken.
+pub fn simulate(skin: &Skin, row_height: f64, settings: &SimSettings) -> (Vec<DVec3>, usize) {
+    let mut x = skin.positions.clone();
+    let n = x.len();
+    if n == 0 {
+        return (x, 0);
+    }
+    let push = settings.pressure * row_height;
+    let mut normals = vec![DVec3::ZERO; n];
+    let mut before = x.clone();
+    let mut steps = 0;
+    for step in 0..settings.max_steps {
+        steps = step + 1;
+        before.copy_from_slice(&x);
+        vertex_normals(&x, &skin.triangles, &mut normals);
+        for (p, nrm) in x.iter_mut().zip(&normals) {
+            *p += *nrm * push;
+        }
+        for _ in 0..settings.iterations {
+            for link in &skin.links {
+                let (a, b) = (link.a as usize, link.b as usize);
+                let d = x[b] - x[a];
+                let len = d.length();
+                // Yarn resists stretching, not compression: only pull ends together.
+                if len > link.rest && len > 0.0 {
+                    let fix = d * ((len - link.rest) / len * 0.5);
+                    x[a] += fix;
+                    x[b] -= fix;
+                }
+            }
+        }
+        let moved = x
+            .iter()
+            .zip(&before)
+            .map(|(a, b)| a.distance_squared(*b))
+            .fold(0.0, f64::max)
+            .sqrt();
+        // Pressure keeps pushing a taut skin by `push` per step, which the links then pull back;
+        // the residual motion is what tells that the shape has settled.
+        if step > 10 && moved < settings.tolerance * row_height + push * 0.05 {
+            break;
+        }
+    }
+    (x, steps)
+}
+
+/// Area-weighted vertex normals (unit length; zero for isolated vertices).
+fn vertex_normals(x: &[DVec3], triangles: &[[u32; 3]], out: &mut [DVec3]) {
+    out.iter_mut().for_each(|n| *n = DVec3::ZERO);
+    for t in triangles {
+        let [a, b, c] = t.map(|i| x[i as usize]);
+        let n = (b - a).cross(c - a);
+        for &i in t {
+            out[i as usize] += n;
+        }
+    }
+    for n in out.iter_mut() {
+        *n = n.normalize_or_zero();
+    }
+}
+
+/// Distance of every stuffed stitch from the reference surface, summarised per patch and
+/// overall.
+pub fn fidelity(
+    positions: &[DVec3],
+    vertex_patch: &[u32],
+    patch_names: &[String],
+    reference: &SurfaceIndex,
+) -> Fidelity {
+    let distances: Vec<f64> = positions
+        .iter()
+        .map(|p| reference.closest(*p).map_or(0.0, |h| h.distance))
+        .collect();
+    let (lo, hi) = positions.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let size = (hi - lo).max_element().max(1e-9);
+    let summarise = |mut d: Vec<f64>| -> Deviation {
+        if d.is_empty() {
+            return Deviation::default();
+        }
+        d.sort_by(f64::total_cmp);
+        let mean = d.iter().sum::<f64>() / d.len() as f64;
+        let p95 = d[((d.len() - 1) as f64 * 0.95).round() as usize];
+        Deviation {
+            mean_mm: mean,
+            p95_mm: p95,
+            mean_percent: 100.0 * mean / size,
+            p95_percent: 100.0 * p95 / size,
+        }
+    };
+    let patches = patch_names
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let d = distances
+                .iter()
+                .zip(vertex_patch)
+                .filter(|(_, p)| **p as usize == i)
+                .map(|(d, _)| *d)
+                .collect();
+            (name.clone(), summarise(d))
+        })
+        .collect();
+    Fidelity {
+        overall: summarise(distances),
+        patches,
+    }
 }

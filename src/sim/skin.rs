@@ -1,0 +1,337 @@
+//! The knitted toy as a mesh: a vertex per stitch, links with the pattern's rest lengths, and
+//! triangles between neighbouring rounds (for normals).
+
+use std::collections::HashSet;
+
+use glam::DVec3;
+
+use crate::pattern::{PatchPattern, Start};
+use crate::project::Project;
+
+/// A link that resists stretching past `rest`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Link {
+    pub a: u32,
+    pub b: u32,
+    pub rest: f64,
+}
+
+/// The skin of the stuffed toy. Vertices `0..stitches` are the project's stitches in order
+/// (patch, round, stitch); after them come helper vertices (magic ring centres, chain stitches).
+#[derive(Clone, Debug, Default)]
+pub struct Skin {
+    pub positions: Vec<DVec3>,
+    /// The patch (index into `project.patches`) of every vertex.
+    pub vertex_patch: Vec<u32>,
+    pub stitches: usize,
+    pub links: Vec<Link>,
+    /// Outward-facing triangles between rounds, used for normals.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// One side of a strip between two rounds: vertices in order around the round, each with the
+/// centre of the span of loops it occupies, as a fraction of the round (0..1).
+struct Side {
+    vertex: Vec<u32>,
+    param: Vec<f64>,
+    /// Loops in the round (to turn a fraction back into stitch widths).
+    loops: f64,
+}
+
+/// Builds the skin of `project`: every patch's stitch mesh, joined along the seams.
+pub fn skin(project: &Project) -> Skin {
+    let w = project.settings.stitch_width_mm;
+    let h = project.settings.row_height_mm;
+    let mut skin = Skin::default();
+    let mut firsts = Vec::new();
+    for (p, patch) in project.patches.iter().enumerate() {
+        firsts.push(skin.positions.len());
+        for st in patch.rounds.iter().flat_map(|r| &r.stitches) {
+            skin.positions.push(DVec3::from(st.pos.map(f64::from)));
+            skin.vertex_patch.push(p as u32);
+        }
+    }
+    skin.stitches = skin.positions.len();
+    let mut seen = HashSet::new();
+    for (p, patch) in project.patches.iter().enumerate() {
+        let tri_start = skin.triangles.len();
+        patch_strips(&mut skin, &mut seen, patch, p, firsts[p], w, h);
+        orient_patch(&mut skin, tri_start);
+    }
+    sew(&mut skin, &mut seen, project, &firsts, h);
+    skin
+}
+
+fn add_link(skin: &mut Skin, seen: &mut HashSet<(u32, u32)>, a: u32, b: u32, rest: f64) {
+    if a != b && seen.insert((a.min(b), a.max(b))) {
+        skin.links.push(Link { a, b, rest });
+    }
+}
+
+fn patch_strips(
+    skin: &mut Skin,
+    seen: &mut HashSet<(u32, u32)>,
+    patch: &PatchPattern,
+    p: usize,
+    first: usize,
+    w: f64,
+    h: f64,
+) {
+    let Some(round1) = patch.rounds.first() else {
+        return;
+    };
+    // The start: a magic ring pulled tight to a point, or the chain's stitches.
+    let mut lower = match &patch.start {
+        Start::MagicRing => {
+            let n = round1.stitches.len().max(1) as f64;
+            let centre = round1
+                .stitches
+                .iter()
+                .map(|s| DVec3::from(s.pos.map(f64::from)))
+                .sum::<DVec3>()
+                / n;
+            let v = push_helper(skin, centre, p);
+            Side {
+                vertex: vec![v],
+                param: vec![0.0],
+                loops: 1.0,
+            }
+        }
+        Start::Chain { base, path } => {
+            let base = (*base).max(1) as usize;
+            let chain_len = base.div_ceil(2);
+            let pts: Vec<DVec3> = path.iter().map(|q| DVec3::from(q.map(f64::from))).collect();
+            let verts: Vec<u32> = (0..chain_len)
+                .map(|i| {
+                    let pos = sample_polyline(&pts, i as f64 / (chain_len.max(2) - 1) as f64);
+                    push_helper(skin, pos, p)
+                })
+                .collect();
+            for pair in verts.windows(2) {
+                add_link(skin, seen, pair[0], pair[1], w);
+            }
+            // Loop l of the chain: along one side and back along the other.
+            let vertex = (0..base)
+                .map(|l| {
+                    verts[if l < chain_len {
+                        l
+                    } else {
+                        (2 * chain_len - 1 - l).min(chain_len - 1)
+                    }]
+                })
+                .collect();
+            let param = (0..base).map(|l| (l as f64 + 0.5) / base as f64).collect();
+            Side {
+                vertex,
+                param,
+                loops: base as f64,
+            }
+        }
+    };
+    let mut next = first as u32;
+    for round in &patch.rounds {
+        let n = round.stitches.len();
+        let vertex: Vec<u32> = (0..n as u32).map(|i| next + i).collect();
+        next += n as u32;
+        // Along the round: neighbours one stitch width per loop apart.
+        if n >= 2 {
+            for i in 0..n {
+                let j = (i + 1) % n;
+                if n == 2 && j == 0 {
+                    break;
+                }
+                let rest = w * f64::from(round.stitches[i].makes + round.stitches[j].makes) * 0.5;
+                add_link(skin, seen, vertex[i], vertex[j], rest);
+            }
+        }
+        // Where each stitch sits among the loops of the round below it is worked into.
+        let consumed: u32 = round.stitches.iter().map(|s| s.into).sum();
+        let upper_param: Vec<f64> = if consumed == 0 {
+            (0..n).map(|i| (i as f64 + 0.5) / n.max(1) as f64).collect()
+        } else {
+            let mut at = 0.0;
+            round
+                .stitches
+                .iter()
+                .map(|s| {
+                    let c = (at + f64::from(s.into) * 0.5) / f64::from(consumed);
+                    at += f64::from(s.into);
+                    c
+                })
+                .collect()
+        };
+        let upper = Side {
+            vertex,
+            param: upper_param,
+            loops: f64::from(consumed.max(1)),
+        };
+        zip(skin, seen, &lower, &upper, w, h);
+        let made: u32 = round.stitches.iter().map(|s| s.makes).sum();
+        let mut at = 0.0;
+        let param = round
+            .stitches
+            .iter()
+            .map(|s| {
+                let c = (at + f64::from(s.makes) * 0.5) / f64::from(made.max(1));
+                at += f64::from(s.makes);
+                c
+            })
+            .collect();
+        lower = Side {
+            vertex: upper.vertex,
+            param,
+            loops: f64::from(made.max(1)),
+        };
+    }
+}
+
+fn push_helper(skin: &mut Skin, pos: DVec3, patch: usize) -> u32 {
+    skin.positions.push(pos);
+    skin.vertex_patch.push(patch as u32);
+    skin.positions.len() as u32 - 1
+}
+
+/// The point a fraction `t` (0..1) of the way along a polyline's vertices.
+fn sample_polyline(pts: &[DVec3], t: f64) -> DVec3 {
+    match pts.len() {
+        0 => DVec3::ZERO,
+        1 => pts[0],
+        n => {
+            let x = t.clamp(0.0, 1.0) * (n - 1) as f64;
+            let i = (x.floor() as usize).min(n - 2);
+            pts[i].lerp(pts[i + 1], x - i as f64)
+        }
+    }
+}
+
+/// Triangulates the strip between two rounds by walking both in order of their loop fractions,
+/// and links each upper stitch to the lower stitches beside it.
+fn zip(
+    skin: &mut Skin,
+    seen: &mut HashSet<(u32, u32)>,
+    lower: &Side,
+    upper: &Side,
+    w: f64,
+    h: f64,
+) {
+    let (m, n) = (lower.vertex.len(), upper.vertex.len());
+    if m == 0 || n == 0 {
+        return;
+    }
+    let loops = lower.loops.max(upper.loops);
+    let rest = |a: f64, b: f64| {
+        let d = (a - b).abs();
+        let d = d.min(1.0 - d) * loops * w;
+        (h * h + d * d).sqrt()
+    };
+    let (mut i, mut j) = (0usize, 0usize);
+    while i < m || j < n {
+        let (li, uj) = (lower.vertex[i % m], upper.vertex[j % n]);
+        let (lp, up) = (lower.param[i % m], upper.param[j % n]);
+        add_link(skin, seen, li, uj, rest(lp, up));
+        let next_lower = lower.param[(i + 1) % m] + if i + 1 >= m { 1.0 } else { 0.0 };
+        let next_upper = upper.param[(j + 1) % n] + if j + 1 >= n { 1.0 } else { 0.0 };
+        if j >= n || (i < m && next_lower < next_upper) {
+            let ln = lower.vertex[(i + 1) % m];
+            if ln != li {
+                skin.triangles.push([li, ln, uj]);
+            }
+            i += 1;
+        } else {
+            let un = upper.vertex[(j + 1) % n];
+            if un != uj {
+                skin.triangles.push([li, un, uj]);
+            }
+            j += 1;
+        }
+    }
+}
+
+/// Flips the patch's triangles (from `tri_start` on) if most of them face inward, judged from
+/// the patch's own centre of mass: a crocheted patch is worked with its right side out.
+fn orient_patch(skin: &mut Skin, tri_start: usize) {
+    let tris = &skin.triangles[tri_start..];
+    if tris.is_empty() {
+        return;
+    }
+    let verts: HashSet<u32> = tris.iter().flatten().copied().collect();
+    let centre = verts
+        .iter()
+        .map(|&v| skin.positions[v as usize])
+        .sum::<DVec3>()
+        / verts.len() as f64;
+    let outward: f64 = tris
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| skin.positions[i as usize]);
+            ((a + b + c) / 3.0 - centre).dot((b - a).cross(c - a))
+        })
+        .sum();
+    if outward < 0.0 {
+        for t in &mut skin.triangles[tri_start..] {
+            t.swap(1, 2);
+        }
+    }
+}
+
+/// Sews each patch's last round onto the patch it is joined to: every stitch of the last round
+/// is tied to the nearest stitch of the other patch.
+fn sew(
+    skin: &mut Skin,
+    seen: &mut HashSet<(u32, u32)>,
+    project: &Project,
+    firsts: &[usize],
+    h: f64,
+) {
+    let index_of = |name: &str| project.patches.iter().position(|p| p.name == name);
+    for seam in &project.seams {
+        let (Some(a), Some(b)) = (index_of(&seam.patches[0]), index_of(&seam.patches[1])) else {
+            continue;
+        };
+        let curve: Vec<DVec3> = seam
+            .curve
+            .iter()
+            .map(|q| DVec3::from(q.map(f64::from)))
+            .collect();
+        for (x, y) in [(a, b), (b, a)] {
+            let patch = &project.patches[x];
+            let Some(last) = patch.rounds.last() else {
+                continue;
+            };
+            let last_first = firsts[x] + patch.stitch_count() - last.stitches.len();
+            let last_verts: Vec<usize> = (last_first..last_first + last.stitches.len()).collect();
+            // Only a last round that runs along this seam is sewn here.
+            let mean = last_verts
+                .iter()
+                .map(|&v| distance_to_polyline(skin.positions[v], &curve))
+                .sum::<f64>()
+                / last_verts.len().max(1) as f64;
+            if curve.is_empty() || mean > 1.5 * h {
+                continue;
+            }
+            let other = firsts[y]..firsts[y] + project.patches[y].stitch_count();
+            for v in last_verts {
+                let p = skin.positions[v];
+                if let Some(nearest) = other.clone().min_by(|&i, &j| {
+                    p.distance_squared(skin.positions[i])
+                        .total_cmp(&p.distance_squared(skin.positions[j]))
+                }) {
+                    add_link(skin, seen, v as u32, nearest as u32, 0.25 * h);
+                }
+            }
+        }
+    }
+}
+
+fn distance_to_polyline(p: DVec3, pts: &[DVec3]) -> f64 {
+    if pts.len() == 1 {
+        return p.distance(pts[0]);
+    }
+    pts.windows(2)
+        .map(|s| {
+            let d = s[1] - s[0];
+            let t = ((p - s[0]).dot(d) / d.length_squared().max(1e-18)).clamp(0.0, 1.0);
+            p.distance(s[0] + d * t)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
