@@ -24,6 +24,11 @@ struct Cli {
 enum Command {
     /// Make a pattern project from an OBJ model and its seams.
     Generate(GenerateArgs),
+    /// Simulate the stuffed toy and store its shape in the project.
+    Simulate {
+        /// The project (.knit.ron).
+        project: PathBuf,
+    },
 }
 
 #[derive(Args)]
@@ -67,6 +72,7 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Some(Command::Generate(args)) => generate(args),
+        Some(Command::Simulate { project }) => simulate(&project),
         None => Err(Error::Usage(
             "give a command: knit3d generate MODEL.obj --seams SEAMS.ron (see knit3d --help)"
                 .into(),
@@ -116,6 +122,20 @@ fn generate(args: GenerateArgs) -> Result<()> {
     }
     print!("{}", knit3d::export::report(&project, &rows));
     println!("wrote {}", output.display());
+    Ok(())
+}
+
+fn simulate(path: &Path) -> Result<()> {
+    let mut project = knit3d::project::Project::load(path)?;
+    let clock = std::time::Instant::now();
+    let warning = pipeline::simulate(&mut project, path);
+    let seconds = clock.elapsed().as_secs_f64();
+    project.save(path)?;
+    print!("{}", knit3d::export::fidelity_report(&project, seconds));
+    if let Some(w) = warning {
+        println!("warning: {w}");
+    }
+    println!("wrote the stuffed shape into {}", path.display());
     Ok(())
 }
 

@@ -199,3 +199,38 @@ fn sha256_hex(bytes: &[u8]) -> String {
         .map(|b| format!("{b:02x}"))
         .collect()
 }
+
+/// `knit3d simulate`: stuffs the project's pattern and stores the shape in the project.
+///
+/// The fidelity is measured against the input model when it can still be read (its path as
+/// saved, or relative to the project file); otherwise the shape is stored without it and the
+/// returned warning says why.
+pub fn simulate(project: &mut Project, project_path: &Path) -> Option<Warning> {
+    let saved = Path::new(&project.model.path);
+    let beside = project_path
+        .parent()
+        .map(|d| d.join(saved.file_name().unwrap_or_default()));
+    let candidates = std::iter::once(saved.to_path_buf()).chain(beside);
+    let mut warning = None;
+    let mut reference = None;
+    for path in candidates {
+        match mesh::load_obj(&path) {
+            Ok((mut mesh, _)) => {
+                mesh.scale(project.model_unit_mm);
+                reference = Some(crate::mesh::closest::SurfaceIndex::new(
+                    &mesh.positions,
+                    &mesh.triangles,
+                ));
+                warning = None;
+                break;
+            }
+            Err(e) => {
+                warning = Some(Warning::new(format!(
+                    "fidelity not measured: cannot read the model ({e})"
+                )))
+            }
+        }
+    }
+    project.stuffed = Some(crate::sim::stuff(project, reference.as_ref()));
+    warning
+}

@@ -3,4 +3,4 @@
 
 mod report;
 
-pub use report::report;
+pub use report::{fidelity_report, report};

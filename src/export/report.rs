@@ -60,3 +60,38 @@ pub fn report(project: &Project, rows: &[PatchRow]) -> String {
     }
     out
 }
+
+/// What `knit3d simulate` prints: steps, time and the fidelity table.
+pub fn fidelity_report(project: &Project, seconds: f64) -> String {
+    let mut out = String::new();
+    let Some(stuffed) = &project.stuffed else {
+        return "not simulated\n".into();
+    };
+    let _ = writeln!(
+        out,
+        "stuffed in {} steps, {:.0} ms",
+        stuffed.steps,
+        seconds * 1000.0
+    );
+    let Some(f) = &stuffed.fidelity else {
+        return out;
+    };
+    let _ = writeln!(
+        out,
+        "{:<16} {:>9} {:>9} {:>8} {:>8}",
+        "distance to model", "mean mm", "95% mm", "mean %", "95% %"
+    );
+    let rows = f
+        .patches
+        .iter()
+        .map(|(n, d)| (n.as_str(), d))
+        .chain(std::iter::once(("overall", &f.overall)));
+    for (name, d) in rows {
+        let _ = writeln!(
+            out,
+            "{name:<16} {:>9.2} {:>9.2} {:>8.2} {:>8.2}",
+            d.mean_mm, d.p95_mm, d.mean_percent, d.p95_percent
+        );
+    }
+    out
+}
