@@ -22,6 +22,7 @@ pub mod export;
 pub mod mesh;
 pub mod pattern;
 pub mod pipeline;
+pub mod preview;
 pub mod project;
 pub mod seams;
 pub mod segment;
