@@ -6,8 +6,10 @@
 
 pub mod closest;
 mod load;
+mod write;
 
 pub use load::load_obj;
+pub use write::obj_string;
 
 use glam::DVec3;
 
