@@ -27,8 +27,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let teddy = examples::teddy();
     let ball = examples::ball();
     for (name, mesh, seams, about) in [
-        ("teddy", &teddy, examples::teddy_seams(), examples::TEDDY_COMMENT),
-        ("ball", &ball, examples::ball_seams(), examples::BALL_COMMENT),
+        (
+            "teddy",
+            &teddy,
+            examples::teddy_seams(),
+            examples::TEDDY_COMMENT,
+        ),
+        (
+            "ball",
+            &ball,
+            examples::ball_seams(),
+            examples::BALL_COMMENT,
+        ),
     ] {
         std::fs::write(out.join(format!("{name}.obj")), obj_string(mesh, about))?;
         std::fs::write(out.join(format!("{name}.seams.ron")), seams)?;
@@ -91,17 +101,29 @@ fn render(mesh: &Mesh) -> image::RgbImage {
                 })
                 .unwrap_or([0.8, 0.8, 0.85]);
             let s = w.map(to_screen);
-            let (x0, x1) = (s.iter().map(|p| p.x).fold(f64::INFINITY, f64::min), s.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max));
-            let (y0, y1) = (s.iter().map(|p| p.y).fold(f64::INFINITY, f64::min), s.iter().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max));
-            let area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+            let (x0, x1) = (
+                s.iter().map(|p| p.x).fold(f64::INFINITY, f64::min),
+                s.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max),
+            );
+            let (y0, y1) = (
+                s.iter().map(|p| p.y).fold(f64::INFINITY, f64::min),
+                s.iter().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max),
+            );
+            let area =
+                (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
             if area.abs() < 1e-12 {
                 continue;
             }
             for py in (y0.floor().max(0.0) as u32)..=(y1.ceil().min(size as f64 - 1.0) as u32) {
                 for px in (x0.floor().max(0.0) as u32)..=(x1.ceil().min(size as f64 - 1.0) as u32) {
                     let (fx, fy) = (px as f64 + 0.5, py as f64 + 0.5);
-                    let e = |a: DVec3, b: DVec3| (b.x - a.x) * (fy - a.y) - (fx - a.x) * (b.y - a.y);
-                    let (b0, b1, b2) = (e(s[1], s[2]) / area, e(s[2], s[0]) / area, e(s[0], s[1]) / area);
+                    let e =
+                        |a: DVec3, b: DVec3| (b.x - a.x) * (fy - a.y) - (fx - a.x) * (b.y - a.y);
+                    let (b0, b1, b2) = (
+                        e(s[1], s[2]) / area,
+                        e(s[2], s[0]) / area,
+                        e(s[0], s[1]) / area,
+                    );
                     if b0 < 0.0 || b1 < 0.0 || b2 < 0.0 {
                         continue;
                     }

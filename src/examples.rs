@@ -56,7 +56,11 @@ impl Ellipsoid {
 
     fn local(&self, p: DVec3) -> DVec3 {
         let d = p - self.centre;
-        DVec3::new(d.dot(self.axes[0]), d.dot(self.axes[1]), d.dot(self.axes[2]))
+        DVec3::new(
+            d.dot(self.axes[0]),
+            d.dot(self.axes[1]),
+            d.dot(self.axes[2]),
+        )
     }
 
     /// Approximate signed distance (exact zero set; Quílez's `k0 (k0 − 1) / k1` bound).
@@ -73,7 +77,11 @@ impl Ellipsoid {
     /// The surface point at the end of the local axis direction `dir` (e.g. the tip of a limb).
     fn surface_towards(&self, dir: DVec3) -> DVec3 {
         let d = dir.normalize();
-        let q = DVec3::new(d.dot(self.axes[0]), d.dot(self.axes[1]), d.dot(self.axes[2]));
+        let q = DVec3::new(
+            d.dot(self.axes[0]),
+            d.dot(self.axes[1]),
+            d.dot(self.axes[2]),
+        );
         let t = 1.0 / (q / self.radii).length();
         self.centre + d * t
     }
@@ -191,17 +199,38 @@ impl TeddyShape {
             // Ears: round, flat discs facing forward, tilted outward.
             parts.insert(
                 ear,
-                Ellipsoid::along(v(s * 0.2, 1.66, 0.0), v(s * 0.55, 0.83, -0.05), DVec3::X, 0.13, 0.14, 0.065),
+                Ellipsoid::along(
+                    v(s * 0.2, 1.66, 0.0),
+                    v(s * 0.55, 0.83, -0.05),
+                    DVec3::X,
+                    0.13,
+                    0.14,
+                    0.065,
+                ),
             );
             // Arms: sausages reaching forward and down from the shoulders.
             parts.insert(
                 arm,
-                Ellipsoid::along(v(s * 0.44, 0.72, 0.12), v(s * 0.55, -0.62, 0.5), DVec3::Y, 0.29, 0.125, 0.125),
+                Ellipsoid::along(
+                    v(s * 0.44, 0.72, 0.12),
+                    v(s * 0.55, -0.62, 0.5),
+                    DVec3::Y,
+                    0.29,
+                    0.125,
+                    0.125,
+                ),
             );
             // Legs: sitting, pointing forward and a little outward.
             parts.insert(
                 leg,
-                Ellipsoid::along(v(s * 0.23, 0.18, 0.33), v(s * 0.25, 0.08, 1.0), DVec3::Y, 0.3, 0.16, 0.165),
+                Ellipsoid::along(
+                    v(s * 0.23, 0.18, 0.33),
+                    v(s * 0.25, 0.08, 1.0),
+                    DVec3::Y,
+                    0.3,
+                    0.16,
+                    0.165,
+                ),
             );
         }
         TeddyShape { parts }
@@ -272,11 +301,7 @@ impl TeddyShape {
 /// facing +z. Deterministic.
 pub fn teddy() -> Mesh {
     let shape = TeddyShape::new();
-    let (positions, triangles) = mesh_implicit(
-        &|p| shape.distance(p),
-        shape.bounds(),
-        TEDDY_CELL,
-    );
+    let (positions, triangles) = mesh_implicit(&|p| shape.distance(p), shape.bounds(), TEDDY_CELL);
     let mut mesh = Mesh {
         positions,
         triangles,
@@ -379,11 +404,7 @@ pub fn teddy_cuts(mesh: &Mesh) -> (Vec<PlaneCut>, Vec<(&'static str, DVec3)>) {
                 }
                 let (la, lb) = (labels[a], labels[b]);
                 let side = |l: Part| {
-                    if part == Part::Head {
-                        group(l)
-                    } else {
-                        l
-                    }
+                    if part == Part::Head { group(l) } else { l }
                 };
                 let (sa, sb) = (side(la), side(lb));
                 if (sa == part && sb == parent) || (sa == parent && sb == part) {
@@ -552,8 +573,20 @@ fn icosahedron() -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let c36 = (s5 + 1.0) / 4.0;
     let s72 = (10.0 + 2.0 * s5).sqrt() / 4.0;
     let s36 = (10.0 - 2.0 * s5).sqrt() / 4.0;
-    let upper = [(1.0, 0.0), (c72, s72), (-c36, s36), (-c36, -s36), (c72, -s72)];
-    let lower = [(c36, s36), (-c72, s72), (-1.0, 0.0), (-c72, -s72), (c36, -s36)];
+    let upper = [
+        (1.0, 0.0),
+        (c72, s72),
+        (-c36, s36),
+        (-c36, -s36),
+        (c72, -s72),
+    ];
+    let lower = [
+        (c36, s36),
+        (-c72, s72),
+        (-1.0, 0.0),
+        (-c72, -s72),
+        (c36, -s36),
+    ];
     let mut v = vec![DVec3::Y];
     v.extend(upper.iter().map(|&(c, s)| DVec3::new(r * c, y, r * s)));
     v.extend(lower.iter().map(|&(c, s)| DVec3::new(r * c, -y, r * s)));

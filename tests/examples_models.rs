@@ -9,7 +9,9 @@ use knit3d::examples;
 use knit3d::mesh::{Mesh, obj_string};
 
 fn committed(name: &str) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("patterns").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("patterns")
+        .join(name);
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
@@ -28,8 +30,10 @@ fn assert_same_obj(made: &str, file: &str, name: &str) {
         if x == y {
             continue;
         }
-        let (wx, wy): (Vec<&str>, Vec<&str>) =
-            (x.split_whitespace().collect(), y.split_whitespace().collect());
+        let (wx, wy): (Vec<&str>, Vec<&str>) = (
+            x.split_whitespace().collect(),
+            y.split_whitespace().collect(),
+        );
         let close = wx.len() == wy.len()
             && wx[0] == "v"
             && wy[0] == "v"

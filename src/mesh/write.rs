@@ -14,13 +14,7 @@ pub fn obj_string(mesh: &Mesh, comment: &str) -> String {
     }
     let clean = |x: f64| if x == 0.0 { 0.0 } else { x }; // never "-0.000000"
     for (i, p) in mesh.positions.iter().enumerate() {
-        let _ = write!(
-            s,
-            "v {:.6} {:.6} {:.6}",
-            clean(p.x),
-            clean(p.y),
-            clean(p.z)
-        );
+        let _ = write!(s, "v {:.6} {:.6} {:.6}", clean(p.x), clean(p.y), clean(p.z));
         if let Some(c) = mesh.vertex_colour.as_ref().and_then(|c| c.get(i)) {
             let _ = write!(s, " {:.3} {:.3} {:.3}", c[0], c[1], c[2]);
         }
