@@ -421,15 +421,19 @@ pub fn teddy_cuts(mesh: &Mesh) -> (Vec<PlaneCut>, Vec<(&'static str, DVec3)>) {
         if normal.dot(shape.part(part).centre - centre) < 0.0 {
             normal = -normal;
         }
-        let reach = crease
-            .iter()
-            .map(|p| (*p - centre).length())
-            .fold(0.0, f64::max);
+        let (point, normal) = (round3(centre), round3(normal));
+        // The radius takes in the joint's curve with room to spare, and stops well short of
+        // any other curve where the plane meets the surface.
+        let mut curves = plane_curves(mesh, point, normal);
+        curves.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let joint = curves.first().map_or(0.0, |c| c.1);
+        let next = curves.get(1).map_or(f64::INFINITY, |c| c.0);
+        let radius = (joint * 1.3).min(0.5 * (joint + next));
         cuts.push(PlaneCut {
             name: part.name(),
-            point: round3(centre),
-            normal: round3(normal),
-            radius: round3(DVec3::splat(reach * 1.2 + 0.02)).x,
+            point,
+            normal,
+            radius: (radius * 1000.0).round() / 1000.0,
         });
     }
     let inside = PARTS
@@ -446,6 +450,53 @@ pub fn teddy_cuts(mesh: &Mesh) -> (Vec<PlaneCut>, Vec<(&'static str, DVec3)>) {
         })
         .collect();
     (cuts, inside)
+}
+
+/// The closed curves where the plane through `point` with `normal` meets `mesh`, each as the
+/// (nearest, farthest) distance of its points from `point`.
+fn plane_curves(mesh: &Mesh, point: DVec3, normal: DVec3) -> Vec<(f64, f64)> {
+    let height = |v: u32| (mesh.positions[v as usize] - point).dot(normal);
+    let mut edge_id: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut reach: Vec<(f64, f64)> = Vec::new();
+    let mut parent: Vec<usize> = Vec::new();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for t in &mesh.triangles {
+        let mut crossed = Vec::new();
+        for i in 0..3 {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            let (ha, hb) = (height(a), height(b));
+            if (ha < 0.0) == (hb < 0.0) {
+                continue;
+            }
+            let id = *edge_id.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
+                let d = (pa + (pb - pa) * (ha / (ha - hb)) - point).length();
+                reach.push((d, d));
+                parent.push(parent.len());
+                parent.len() - 1
+            });
+            crossed.push(id);
+        }
+        if let [a, b] = crossed[..] {
+            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+            parent[ra] = rb;
+        }
+    }
+    let mut curves: HashMap<usize, (f64, f64)> = HashMap::new();
+    for i in 0..parent.len() {
+        let r = root(&mut parent, i);
+        let e = curves.entry(r).or_insert(reach[i]);
+        *e = (e.0.min(reach[i].0), e.1.max(reach[i].1));
+    }
+    let mut out: Vec<(f64, f64)> = curves.into_values().collect();
+    out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    out
 }
 
 /// The normal of the plane that best fits `points` (the smallest principal axis), by inverse

@@ -180,28 +180,84 @@ fn ball_matches_the_committed_file_and_is_a_round_closed_surface() {
     );
 }
 
-/// Independently of `segment`: sever the teddy's edges where its seam planes cross them (within
-/// each cut's radius) and flood-fill, which must give nine pieces, one per named patch.
+/// Independently of `segment`: each seam plane meets the surface in closed curves; those lying
+/// wholly within the cut's radius (as the seam file defines) sever the mesh edges they cross.
+/// Flood-filling what is left must give nine pieces, one per named patch.
 #[test]
 fn teddy_seam_planes_separate_nine_pieces() {
     let mesh = examples::teddy();
     let (cuts, inside) = examples::teddy_cuts(&mesh);
     assert_eq!(cuts.len(), 8, "one cut per joint");
     let n = mesh.positions.len();
+    let key = |a: u32, b: u32| (a.min(b), a.max(b));
+    let mut severed = std::collections::HashSet::new();
+    for c in &cuts {
+        let side = |v: u32| (mesh.positions[v as usize] - c.point).dot(c.normal) < 0.0;
+        let crossing = |a: u32, b: u32| {
+            let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
+            let (da, db) = ((pa - c.point).dot(c.normal), (pb - c.point).dot(c.normal));
+            pa + (pb - pa) * (da / (da - db))
+        };
+        // Crossed edges, joined into curves through the triangles they share.
+        let mut ids: HashMap<(u32, u32), usize> = HashMap::new();
+        let mut parent: Vec<usize> = Vec::new();
+        fn root(parent: &mut [usize], mut i: usize) -> usize {
+            while parent[i] != i {
+                parent[i] = parent[parent[i]];
+                i = parent[i];
+            }
+            i
+        }
+        for t in &mesh.triangles {
+            let crossed: Vec<usize> = (0..3)
+                .filter(|&i| side(t[i]) != side(t[(i + 1) % 3]))
+                .map(|i| {
+                    let k = key(t[i], t[(i + 1) % 3]);
+                    *ids.entry(k).or_insert_with(|| {
+                        parent.push(parent.len());
+                        parent.len() - 1
+                    })
+                })
+                .collect();
+            if let [a, b] = crossed[..] {
+                let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+                parent[ra] = rb;
+            }
+        }
+        let mut far: HashMap<usize, bool> = HashMap::new();
+        let edges: Vec<((u32, u32), usize)> = ids.iter().map(|(k, &i)| (*k, i)).collect();
+        for &((a, b), i) in &edges {
+            let r = root(&mut parent, i);
+            let out = (crossing(a, b) - c.point).length() >= c.radius;
+            *far.entry(r).or_default() |= out;
+        }
+        // Every other curve stays wholly outside the radius, so the cut does not depend on
+        // how partial curves are treated.
+        let mut near: HashMap<usize, bool> = HashMap::new();
+        for &((a, b), i) in &edges {
+            let r = root(&mut parent, i);
+            let inside = (crossing(a, b) - c.point).length() < c.radius;
+            *near.entry(r).or_default() |= inside;
+        }
+        let touching = near.values().filter(|&&t| t).count();
+        assert_eq!(
+            touching, 1,
+            "{}: {touching} curves come within the radius",
+            c.name
+        );
+        let curves_cut = far.values().filter(|&&f| !f).count();
+        assert_eq!(curves_cut, 1, "{}: cuts {curves_cut} curves", c.name);
+        for &(k, i) in &edges {
+            if !far[&root(&mut parent, i)] {
+                severed.insert(k);
+            }
+        }
+    }
     let mut adjacent: Vec<Vec<u32>> = vec![Vec::new(); n];
     for t in &mesh.triangles {
         for i in 0..3 {
             let (a, b) = (t[i], t[(i + 1) % 3]);
-            let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
-            let severed = cuts.iter().any(|c| {
-                let (da, db) = ((pa - c.point).dot(c.normal), (pb - c.point).dot(c.normal));
-                if (da < 0.0) == (db < 0.0) {
-                    return false;
-                }
-                let x = pa + (pb - pa) * (da / (da - db));
-                (x - c.point).length() < c.radius
-            });
-            if !severed {
+            if !severed.contains(&key(a, b)) {
                 adjacent[a as usize].push(b);
             }
         }
@@ -241,5 +297,31 @@ fn teddy_seam_planes_separate_nine_pieces() {
             "{name} shares its piece with another patch"
         );
         found.push(piece[nearest]);
+    }
+}
+
+#[test]
+fn seam_files_parse_and_name_every_patch() {
+    use knit3d::seams::{self, Seam};
+    for (name, patches, cuts) in [("teddy.seams.ron", 9, 8), ("ball.seams.ron", 2, 1)] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("patterns")
+            .join(name);
+        let file = seams::parse(&committed(name), &path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(file.patches.len(), patches, "{name}");
+        assert_eq!(file.seams.len(), cuts, "{name}");
+        for seam in &file.seams {
+            let Seam::Plane {
+                name: Some(_),
+                radius,
+                normal,
+                ..
+            } = seam
+            else {
+                panic!("{name}: every seam is a named plane cut, got {seam:?}");
+            };
+            let n = DVec3::from_array(*normal).length();
+            assert!(*radius > 0.0 && (n - 1.0).abs() < 0.01, "{name}: {seam:?}");
+        }
     }
 }
