@@ -489,10 +489,10 @@ fn plane_curves(mesh: &Mesh, point: DVec3, normal: DVec3) -> Vec<(f64, f64)> {
         }
     }
     let mut curves: HashMap<usize, (f64, f64)> = HashMap::new();
-    for i in 0..parent.len() {
+    for (i, &(near, far)) in reach.iter().enumerate() {
         let r = root(&mut parent, i);
-        let e = curves.entry(r).or_insert(reach[i]);
-        *e = (e.0.min(reach[i].0), e.1.max(reach[i].1));
+        let e = curves.entry(r).or_insert((near, far));
+        *e = (e.0.min(near), e.1.max(far));
     }
     let mut out: Vec<(f64, f64)> = curves.into_values().collect();
     out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
