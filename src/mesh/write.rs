@@ -5,12 +5,16 @@ use std::fmt::Write;
 use super::Mesh;
 
 /// The OBJ text of `mesh`: `comment` as `#` lines, one `v x y z [r g b]` per vertex (positions
-/// with 6 decimals, colours with 3), `g NAME` wherever the face group changes (only when there
-/// are several groups, else one `o NAME`), and one 1-based `f a b c` per triangle.
+/// with 6 decimals, colours with 3), `g NAME` wherever the face group changes (when there are
+/// several groups; else one `o NAME` before the vertices), and one 1-based `f a b c` per triangle.
 pub fn obj_string(mesh: &Mesh, comment: &str) -> String {
     let mut s = String::new();
     for line in comment.lines() {
         let _ = writeln!(s, "# {line}");
+    }
+    let several = mesh.groups.len() > 1;
+    if !several && let Some(name) = mesh.groups.first() {
+        let _ = writeln!(s, "o {name}");
     }
     let clean = |x: f64| if x == 0.0 { 0.0 } else { x }; // never "-0.000000"
     for (i, p) in mesh.positions.iter().enumerate() {
@@ -19,10 +23,6 @@ pub fn obj_string(mesh: &Mesh, comment: &str) -> String {
             let _ = write!(s, " {:.3} {:.3} {:.3}", c[0], c[1], c[2]);
         }
         s.push('\n');
-    }
-    let several = mesh.groups.len() > 1;
-    if !several && let Some(name) = mesh.groups.first() {
-        let _ = writeln!(s, "o {name}");
     }
     let mut current = None;
     for (t, tri) in mesh.triangles.iter().enumerate() {
