@@ -1,0 +1,56 @@
+//! Resampling, linking and pattern building on synthetic contours of a 150 mm sphere (5 mm
+//! stitches): a hemisphere open at its equator (24 rounds, 94 stitches at the equator) and
+//! the sphere open in a small cap (increases then decreases, 45 rounds).
+
+use std::f64::consts::{PI, TAU};
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use glam::DVec3;
+use knit3d::settings::Settings;
+use knit3d::wrap::{Centre, Contours};
+use knit3d::{pattern, stitch};
+
+/// Latitude circles of a sphere of radius `r`, from polar angle `from` down to the pole at
+/// −Y, every `h` of arc, with as many vertices as marching triangles would give on a mesh of
+/// about 3000 vertices.
+fn sphere(r: f64, h: f64, from: f64) -> Contours {
+    let mut loops = Vec::new();
+    let mut polar = from;
+    while (PI - polar) * r >= 0.5 * h {
+        let rho = r * polar.sin();
+        let n = ((TAU * rho / 4.0).ceil() as usize).max(8);
+        loops.push(
+            (0..n)
+                .map(|i| {
+                    let a = TAU * i as f64 / n as f64 + polar;
+                    DVec3::new(rho * a.cos(), r * polar.cos(), rho * a.sin())
+                })
+                .collect(),
+        );
+        polar += h / r;
+    }
+    Contours {
+        loops,
+        centre: Centre::Point(DVec3::new(0.0, -r, 0.0)),
+        warnings: Vec::new(),
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let settings = Settings::default();
+    let hemisphere = sphere(75.0, 5.0, PI / 2.0);
+    let open_sphere = sphere(75.0, 5.0, 0.1);
+    c.bench_function("stitch hemisphere 150 mm", |b| {
+        b.iter(|| stitch::stitch(std::hint::black_box(&hemisphere), &settings))
+    });
+    c.bench_function("stitch sphere 150 mm", |b| {
+        b.iter(|| stitch::stitch(std::hint::black_box(&open_sphere), &settings))
+    });
+    let mesh = stitch::stitch(&open_sphere, &settings);
+    c.bench_function("pattern::build sphere 150 mm", |b| {
+        b.iter(|| pattern::build(std::hint::black_box(&mesh), "sphere"))
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,310 @@
+//! Linking a round to the round below with only the three workable cells: sc (1 below → 1),
+//! inc (1 below → 2) and dec (2 below → 1), in order around the round.
+//!
+//! The paper links every point to its nearest point on the next contour and takes the union;
+//! that can cross and can make cells no stitch expresses. Here the nearest-point links only
+//! give a *density*: a monotone correspondence between the two rounds says how many stitches
+//! of one round lie over each stitch of the other. The exact number of increases (or
+//! decreases), `|m − n|`, is then spread along the round following that density, smoothed and
+//! with a floor so they come out evenly spaced, by error diffusion whose phase changes from
+//! round to round so they are staggered rather than stacked.
+
+use glam::DVec3;
+
+use crate::pattern::StitchKind;
+
+/// A monotone map from the `m` points of a round to fractional indices of the `n` points of
+/// the round below: `t[0] = 0`, `t[m] = n`, non-decreasing. `raw[j]` is the fractional index
+/// (in `0..n`, cyclic) on the round below nearest to point `j` (`raw[0]` is not used: the
+/// rounds' starts are aligned).
+pub(crate) fn correspondence(raw: &[f64], n: usize) -> Vec<f64> {
+    let m = raw.len();
+    let nf = n as f64;
+    let mut t = Vec::with_capacity(m + 1);
+    t.push(0.0);
+    for &r in raw.iter().skip(1) {
+        let prev = *t.last().unwrap_or(&0.0);
+        let r = if r.is_finite() { r } else { prev };
+        // Unwrap the cyclic index next to the previous one.
+        let k = ((prev - r) / nf).round();
+        t.push(r + k * nf);
+    }
+    t.push(nf);
+    if m > 1 {
+        isotonic(&mut t[1..m]);
+    }
+    for x in &mut t[1..m.max(1)] {
+        *x = x.clamp(0.0, nf);
+    }
+    t
+}
+
+/// Fractional index on a resampled round (points and the midpoints after them) nearest to
+/// `p`: the nearest half-sample, refined on its two neighbouring half-segments.
+pub(crate) fn nearest_index(points: &[DVec3], mids: &[DVec3], p: DVec3) -> f64 {
+    let n = points.len();
+    let half = |k: usize| -> DVec3 {
+        let k = k % (2 * n);
+        if k.is_multiple_of(2) {
+            points[k / 2]
+        } else {
+            mids[k / 2]
+        }
+    };
+    let mut best = (f64::INFINITY, 0usize);
+    for k in 0..2 * n {
+        let d = half(k).distance_squared(p);
+        if d < best.0 {
+            best = (d, k);
+        }
+    }
+    let k = best.1;
+    let mut result = (f64::INFINITY, k as f64 / 2.0);
+    for (a, b) in [(k + 2 * n - 1, k), (k, k + 1)] {
+        let (pa, pb) = (half(a), half(b));
+        let ab = pb - pa;
+        let l2 = ab.length_squared();
+        let s = if l2 > 0.0 {
+            ((p - pa).dot(ab) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let d = p.distance_squared(pa + ab * s);
+        if d < result.0 {
+            result = (d, ((a as f64 + s) / 2.0).rem_euclid(n as f64));
+        }
+    }
+    result.1
+}
+
+/// The inverse of a monotone map `t` (`t[0] = 0`, `t[m] = n`): for every `i` in `0..=n`, the
+/// fractional `j` with `t(j) = i`.
+pub(crate) fn invert(t: &[f64], n: usize) -> Vec<f64> {
+    let m = t.len() - 1;
+    let mut x = Vec::with_capacity(n + 1);
+    let mut j = 0;
+    for i in 0..=n {
+        let target = i as f64;
+        while j < m && t[j + 1] <= target {
+            j += 1;
+        }
+        let v = if j >= m {
+            m as f64
+        } else {
+            let span = t[j + 1] - t[j];
+            if span > 0.0 {
+                j as f64 + ((target - t[j]) / span).clamp(0.0, 1.0)
+            } else {
+                j as f64
+            }
+        };
+        x.push(v);
+    }
+    x[0] = 0.0;
+    x[n] = m as f64;
+    x
+}
+
+/// Pool-adjacent-violators: the non-decreasing sequence nearest (least squares) to `v`.
+/// Hand-written: a dozen lines, not worth a dependency.
+pub(crate) fn isotonic(v: &mut [f64]) {
+    let mut blocks: Vec<(f64, usize)> = Vec::with_capacity(v.len());
+    for &x in v.iter() {
+        blocks.push((x, 1));
+        while blocks.len() >= 2 {
+            let (s1, c1) = blocks[blocks.len() - 1];
+            let (s0, c0) = blocks[blocks.len() - 2];
+            if s0 / c0 as f64 > s1 / c1 as f64 {
+                blocks.pop();
+                let last = blocks.len() - 1;
+                blocks[last] = (s0 + s1, c0 + c1);
+            } else {
+                break;
+            }
+        }
+    }
+    let mut i = 0;
+    for (s, c) in blocks {
+        let mean = s / c as f64;
+        for x in &mut v[i..i + c] {
+            *x = mean;
+        }
+        i += c;
+    }
+}
+
+/// Chooses exactly `d` of `excess.len()` slots (d ≤ len) for shaping stitches: more where
+/// `excess` is larger, evenly spaced where it is flat. `phase` in `[0, 1)` shifts them along
+/// the round.
+pub(crate) fn spread(excess: &[f64], d: usize, phase: f64) -> Vec<bool> {
+    let len = excess.len();
+    let mut chosen = vec![false; len];
+    if d == 0 || len == 0 {
+        return chosen;
+    }
+    if d >= len {
+        return vec![true; len];
+    }
+    // Smooth over about half the spacing between shaping stitches so noise in the contours
+    // does not move them about, keeping the large-scale variation (an oval's ends).
+    let half_width = (len / (2 * d)).clamp(1, 6).min(len / 2);
+    let e: Vec<f64> = excess.iter().map(|x| x.max(0.0)).collect();
+    let mean_e = e.iter().sum::<f64>() / len as f64;
+    let floor = if mean_e > 0.0 { 0.5 * mean_e } else { 1.0 };
+    let mut w = vec![0.0; len];
+    for (i, wi) in w.iter_mut().enumerate() {
+        let mut s = 0.0;
+        for k in 0..=2 * half_width {
+            s += e[(i + len + k - half_width) % len];
+        }
+        *wi = s / (2 * half_width + 1) as f64 + floor;
+    }
+    // Scale so that the amounts, each at most one stitch, add up to d.
+    let min_w = w.iter().copied().fold(f64::INFINITY, f64::min);
+    let total = |c: f64| w.iter().map(|x| (c * x).min(1.0)).sum::<f64>();
+    let (mut lo, mut hi) = (0.0, d as f64 / min_w);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if total(mid) < d as f64 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let a: Vec<f64> = w.iter().map(|x| (hi * x).min(1.0)).collect();
+    let sum: f64 = a.iter().sum();
+    // Error diffusion.
+    let mut acc = phase.rem_euclid(1.0);
+    let mut prev_floor = acc.floor();
+    let mut carry = 0.0f64;
+    let mut placed = 0;
+    for i in 0..len {
+        acc += a[i] * d as f64 / sum;
+        let f = acc.floor();
+        carry += f - prev_floor;
+        prev_floor = f;
+        if carry >= 1.0 && placed < d {
+            chosen[i] = true;
+            carry -= 1.0;
+            placed += 1;
+        }
+    }
+    // Rounding can leave one out: put it where the amount is largest.
+    while placed < d {
+        let Some(i) = (0..len)
+            .filter(|&i| !chosen[i])
+            .max_by(|&x, &y| a[x].total_cmp(&a[y]))
+        else {
+            break;
+        };
+        chosen[i] = true;
+        placed += 1;
+    }
+    chosen
+}
+
+/// One cell between a round and the round below: a stitch worked into `below` (and the next,
+/// for a dec) that makes `top` (and the next, for an inc).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Cell {
+    pub kind: StitchKind,
+    pub below: usize,
+    pub top: usize,
+}
+
+/// Links a round of `m` points to the round below of `n` points (n/2 ≤ m ≤ 2n), given the
+/// correspondence `t` from [`correspondence`]. Every point of both rounds belongs to exactly
+/// one cell, in order.
+pub(crate) fn link(t: &[f64], n: usize, phase: f64) -> Vec<Cell> {
+    let m = t.len() - 1;
+    let mut cells = Vec::with_capacity(m.max(n));
+    if m >= n {
+        // Increases: over below-stitch i lie x[i + 1] − x[i] stitches of this round.
+        let x = invert(t, n);
+        let excess: Vec<f64> = (0..n).map(|i| x[i + 1] - x[i] - 1.0).collect();
+        let inc = spread(&excess, m - n, phase);
+        let mut top = 0;
+        for (below, &is_inc) in inc.iter().enumerate() {
+            let kind = if is_inc {
+                StitchKind::Inc
+            } else {
+                StitchKind::Sc
+            };
+            cells.push(Cell { kind, below, top });
+            top += kind.makes() as usize;
+        }
+    } else {
+        // Decreases: under stitch j lie t[j + 1] − t[j] stitches of the round below.
+        let excess: Vec<f64> = (0..m).map(|j| t[j + 1] - t[j] - 1.0).collect();
+        let dec = spread(&excess, n - m, phase);
+        let mut below = 0;
+        for (top, &is_dec) in dec.iter().enumerate() {
+            let kind = if is_dec {
+                StitchKind::Dec
+            } else {
+                StitchKind::Sc
+            };
+            cells.push(Cell { kind, below, top });
+            below += kind.into() as usize;
+        }
+    }
+    cells
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn isotonic_pools_violators() {
+        let mut v = [1.0, 3.0, 2.0, 4.0, 0.0];
+        isotonic(&mut v);
+        assert_eq!(v, [1.0, 2.25, 2.25, 2.25, 2.25]);
+    }
+
+    #[test]
+    fn spread_places_exactly_d_evenly() {
+        for len in 1..40 {
+            for d in 0..=len {
+                for phase in [0.0, 0.3, 0.99] {
+                    let s = spread(&vec![0.0; len], d, phase);
+                    assert_eq!(s.iter().filter(|&&b| b).count(), d, "len {len} d {d}");
+                }
+            }
+        }
+        let s = spread(&[0.0; 12], 3, 0.0);
+        let at: Vec<usize> = (0..12).filter(|&i| s[i]).collect();
+        assert_eq!(at, [3, 7, 11]);
+    }
+
+    #[test]
+    fn spread_follows_the_density() {
+        let mut excess = vec![0.0; 40];
+        for x in &mut excess[15..25] {
+            *x = 1.0;
+        }
+        let s = spread(&excess, 5, 0.0);
+        let inside = (15..25).filter(|&i| s[i]).count();
+        assert!(inside >= 3, "{s:?}");
+    }
+
+    #[test]
+    fn links_cover_both_rounds() {
+        for (n, m) in [(6, 12), (12, 18), (18, 9), (10, 10), (7, 13)] {
+            let t: Vec<f64> = (0..=m).map(|j| j as f64 * n as f64 / m as f64).collect();
+            let cells = link(&t, n, 0.4);
+            let into: u32 = cells.iter().map(|c| c.kind.into()).sum();
+            let makes: u32 = cells.iter().map(|c| c.kind.makes()).sum();
+            assert_eq!((into as usize, makes as usize), (n, m));
+        }
+    }
+
+    #[test]
+    fn inverse_of_a_line() {
+        let t: Vec<f64> = (0..=12).map(|j| j as f64 / 2.0).collect();
+        let x = invert(&t, 6);
+        for (i, xi) in x.iter().enumerate() {
+            assert!((xi - 2.0 * i as f64).abs() < 1e-12);
+        }
+    }
+}
