@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use knit3d::pipeline::{self, Stage};
-use knit3d::settings::{Scale, Settings};
+use knit3d::settings::{Scale, Settings, Swatch, YarnSettings};
 use knit3d::{Error, Result};
 
 #[derive(Parser)]
@@ -56,6 +56,42 @@ struct GenerateArgs {
     /// Choose each patch's start point at random with this seed (default: deterministic).
     #[arg(long)]
     seed: Option<u64>,
+    /// The most yarn colours the pattern may use.
+    #[arg(long = "colors", visible_alias = "colours", default_value_t = 6)]
+    colours: usize,
+    /// Yarn one single crochet uses, in cm (default: from the stitch size, ≈ 3.1 cm at 5 mm).
+    #[arg(long, conflicts_with = "swatch")]
+    yarn_cm_per_stitch: Option<f64>,
+    /// Calibrate the yarn from a swatch: STITCHES,ROUNDS,CM (that many sc × rounds used CM).
+    #[arg(long, value_name = "STITCHES,ROUNDS,CM", value_parser = parse_swatch)]
+    swatch: Option<Swatch>,
+    /// Yarn left as a tail at every colour change and at each patch's start and end, in cm.
+    #[arg(long, default_value_t = 15.0)]
+    tail_cm: f64,
+    /// Length of one skein of yarn, in metres.
+    #[arg(long, default_value_t = 100.0)]
+    skein_m: f64,
+    /// Your pace, for the time estimate.
+    #[arg(long, default_value_t = 20.0)]
+    stitches_per_minute: f64,
+}
+
+fn parse_swatch(text: &str) -> std::result::Result<Swatch, String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let [stitches, rounds, cm] = parts[..] else {
+        return Err("expected STITCHES,ROUNDS,CM, e.g. 20,20,1240".into());
+    };
+    Ok(Swatch {
+        stitches: stitches
+            .parse()
+            .map_err(|_| format!("stitches {stitches:?} is not a whole number"))?,
+        rounds: rounds
+            .parse()
+            .map_err(|_| format!("rounds {rounds:?} is not a whole number"))?,
+        cm: cm
+            .parse()
+            .map_err(|_| format!("yarn length {cm:?} is not a number of cm"))?,
+    })
 }
 
 fn main() -> ExitCode {
@@ -89,7 +125,14 @@ fn generate(args: GenerateArgs) -> Result<()> {
         stitch_width_mm: args.stitch_width_mm,
         row_height_mm: args.row_height_mm,
         seed: args.seed,
-        ..Settings::default()
+        max_colours: args.colours,
+        yarn: YarnSettings {
+            cm_per_stitch: args.yarn_cm_per_stitch,
+            tail_cm: args.tail_cm,
+            skein_m: args.skein_m,
+            stitches_per_minute: args.stitches_per_minute,
+            swatch: args.swatch,
+        },
     };
     let output = args
         .output

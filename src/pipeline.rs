@@ -7,7 +7,7 @@ use crate::pattern::{PatchPattern, StitchKind};
 use crate::project::{self, ModelInfo, Project};
 use crate::segment::{Patches, Topology};
 use crate::settings::{Scale, Settings};
-use crate::{Error, Result, Warning, mesh, pattern, seams, segment, stitch, wrap};
+use crate::{Error, Result, Warning, colour, mesh, pattern, seams, segment, stitch, wrap};
 
 /// What to generate from.
 #[derive(Clone, Debug)]
@@ -159,6 +159,13 @@ pub fn generate(
     timings.push(("wrapping".to_string(), wrapping));
     timings.push(("meshing".to_string(), meshing));
 
+    progress(Stage::Colour);
+    let clock = Instant::now();
+    let solid = solid_colours(seam_file.as_ref(), input.seams)?;
+    let (palette, colour_warnings) = colour::paint(&mesh, &mut patterns, &solid, &input.settings);
+    warnings.extend(colour_warnings);
+    timings.push(("colour".to_string(), clock.elapsed().as_secs_f64()));
+
     let seams = joins
         .iter()
         .map(|j| project::Seam {
@@ -181,15 +188,41 @@ pub fn generate(
         model_unit_mm,
         patches: patterns,
         seams,
-        palette: vec![crate::project::Yarn {
-            name: "cream".into(),
-            rgb: [245, 235, 215],
-        }],
+        palette,
         warnings,
         timings,
         stuffed: None,
     };
     Ok((project, rows))
+}
+
+/// The seam file's solid patch colours, parsed; an unknown colour is an error naming the file.
+fn solid_colours(
+    seam_file: Option<&seams::SeamFile>,
+    path: Option<&Path>,
+) -> Result<Vec<(String, [u8; 3])>> {
+    let Some(file) = seam_file else {
+        return Ok(Vec::new());
+    };
+    file.patches
+        .iter()
+        .filter_map(|p| Some((p, p.colour.as_ref()?)))
+        .map(|(p, text)| match colour::parse_colour(text) {
+            Some(rgb) => Ok((p.name.clone(), rgb)),
+            None => Err(Error::input(
+                path.unwrap_or(Path::new("seams")),
+                format!(
+                    "patch {:?}: colour {text:?} is neither \"#rrggbb\" nor a colour name ({})",
+                    p.name,
+                    colour::NAMES
+                        .iter()
+                        .map(|(n, _)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )),
+        })
+        .collect()
 }
 
 fn sha256_hex(bytes: &[u8]) -> String {

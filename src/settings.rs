@@ -41,6 +41,16 @@ pub struct YarnSettings {
     pub skein_m: f64,
     /// Working pace.
     pub stitches_per_minute: f64,
+    /// A swatch the crocheter measured: the rate when `cm_per_stitch` is not given.
+    pub swatch: Option<Swatch>,
+}
+
+/// A crocheted swatch of `stitches` × `rounds` single crochet that used `cm` of yarn.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Swatch {
+    pub stitches: u32,
+    pub rounds: u32,
+    pub cm: f64,
 }
 
 impl Default for Settings {
@@ -63,6 +73,7 @@ impl Default for YarnSettings {
             tail_cm: 15.0,
             skein_m: 100.0,
             stitches_per_minute: 20.0,
+            swatch: None,
         }
     }
 }
@@ -79,6 +90,14 @@ impl Settings {
         positive("--row-height-mm", self.row_height_mm)?;
         if let Some(c) = self.yarn.cm_per_stitch {
             positive("--yarn-cm-per-stitch", c)?;
+        }
+        if let Some(s) = self.yarn.swatch {
+            if s.stitches == 0 || s.rounds == 0 {
+                return Err(Error::Usage(
+                    "--swatch needs at least one stitch and one round".into(),
+                ));
+            }
+            positive("--swatch yarn length", s.cm)?;
         }
         positive("--skein-m", self.yarn.skein_m)?;
         positive("--stitches-per-minute", self.yarn.stitches_per_minute)?;

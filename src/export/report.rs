@@ -48,6 +48,8 @@ pub fn report(project: &Project, rows: &[PatchRow]) -> String {
         }
     }
     out.push('\n');
+    out.push_str(&yarn_summary(&crate::yarn::estimate(project)));
+    out.push('\n');
     let _ = writeln!(out, "{:<14} {:>10}", "stage", "seconds");
     for (stage, seconds) in &project.timings {
         let _ = writeln!(out, "{stage:<14} {seconds:>10.4}");
@@ -93,5 +95,47 @@ pub fn fidelity_report(project: &Project, seconds: f64) -> String {
             d.mean_mm, d.p95_mm, d.mean_percent, d.p95_percent
         );
     }
+    out
+}
+
+/// The yarn table: one line per colour, then the totals and the rate used.
+pub fn yarn_summary(estimate: &crate::yarn::YarnEstimate) -> String {
+    use crate::yarn::{RateSource, format_minutes};
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{:<3} {:<14} {:<8} {:>8} {:>9} {:>6}",
+        "#", "yarn", "rgb", "stitches", "metres", "skeins"
+    );
+    for c in &estimate.colours {
+        let [r, g, b] = c.rgb;
+        let _ = writeln!(
+            out,
+            "{:<3} {:<14} #{r:02x}{g:02x}{b:02x} {:>8} {:>9.1} {:>6}",
+            c.index + 1,
+            c.name,
+            c.stitches,
+            c.length_m,
+            c.skeins
+        );
+    }
+    let t = &estimate.totals;
+    let _ = writeln!(
+        out,
+        "{:<3} {:<14} {:<8} {:>8} {:>9.1} {:>6}",
+        "", "total", "", t.stitches, t.yarn_m, t.skeins
+    );
+    let source = match estimate.rate_source {
+        RateSource::Given => "as given",
+        RateSource::Swatch => "from your swatch",
+        RateSource::StitchSize => "from the stitch size",
+    };
+    let _ = writeln!(
+        out,
+        "{:.2} cm of yarn per stitch ({source}), {} colour changes; about {} of crochet",
+        estimate.cm_per_stitch,
+        t.colour_changes,
+        format_minutes(t.minutes)
+    );
     out
 }
