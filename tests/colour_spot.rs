@@ -1,0 +1,214 @@
+//! Spot, the textured cow: its paint becomes at least four yarns, dark on its spots and pink on
+//! its muzzle. Stitches are laid on the surface in test code (bands of 5 mm, ordered around the
+//! band) so this test does not depend on the wrap and stitch stages. Spot's texture (1024²):
+//! cream body, dark grey spots, grey hooves, light grey inner ears, brown horns, pink muzzle
+//! and udder, black eyes (smaller than a stitch at 150 mm, so they merge away).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use glam::{DVec2, DVec3};
+use knit3d::colour;
+use knit3d::mesh::{Material, Mesh, Texture};
+use knit3d::pattern::{PatchPattern, Round, Start, Stitch, StitchKind};
+use knit3d::settings::Settings;
+
+const SIZE_MM: f64 = 150.0;
+const STITCH: f64 = 5.0;
+
+fn spot_path() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models/spot/spot_textured.obj")
+}
+
+/// Spot scaled so its longest side is 150 mm (as `generate` does by default).
+fn spot() -> Mesh {
+    let (models, materials) = tobj::load_obj(
+        spot_path(),
+        &tobj::LoadOptions {
+            triangulate: true,
+            single_index: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let materials = materials.unwrap();
+    let m = &models[0].mesh;
+    let positions: Vec<DVec3> = m
+        .positions
+        .chunks(3)
+        .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+        .collect();
+    let triangles: Vec<[u32; 3]> = m.indices.chunks(3).map(|t| [t[0], t[1], t[2]]).collect();
+    let uv = |i: u32| [m.texcoords[2 * i as usize], m.texcoords[2 * i as usize + 1]];
+    let corner_uv = triangles.iter().map(|t| t.map(uv)).collect();
+    let dir = spot_path().parent().unwrap().to_path_buf();
+    let image = image::open(dir.join(materials[0].diffuse_texture.as_ref().unwrap()))
+        .unwrap()
+        .to_rgb8();
+    let mut mesh = Mesh {
+        face_group: vec![0; triangles.len()],
+        groups: vec!["spot".into()],
+        face_material: Some(vec![0; triangles.len()]),
+        corner_uv: Some(corner_uv),
+        materials: vec![Material {
+            name: "spot".into(),
+            diffuse: [1.0; 3],
+            texture: Some(Texture {
+                width: image.width(),
+                height: image.height(),
+                rgb: image.into_raw(),
+            }),
+        }],
+        positions,
+        triangles,
+        ..Mesh::default()
+    };
+    let (lo, hi) = mesh.bounds();
+    mesh.scale(SIZE_MM / (hi - lo).max_element());
+    mesh
+}
+
+/// About one surface point per 5 mm cell, grouped into rounds by height and ordered around.
+fn stitches_on(mesh: &Mesh) -> PatchPattern {
+    // Points of every triangle on a fine barycentric grid, one per 5 mm voxel (the one nearest
+    // the voxel's centre).
+    let mut cells: BTreeMap<[i64; 3], (f64, DVec3)> = BTreeMap::new();
+    for t in 0..mesh.triangles.len() {
+        let [a, b, c] = mesh.corners(t);
+        let n = 4;
+        for i in 0..=n {
+            for j in 0..=n - i {
+                let (u, v) = (i as f64 / n as f64, j as f64 / n as f64);
+                let p = a + (b - a) * u + (c - a) * v;
+                let key = (p / STITCH).floor().as_i64vec3().to_array();
+                let centre = ((p / STITCH).floor() + 0.5) * STITCH;
+                let d = p.distance(centre);
+                let e = cells.entry(key).or_insert((f64::INFINITY, p));
+                if d < e.0 {
+                    *e = (d, p);
+                }
+            }
+        }
+    }
+    let mut bands: BTreeMap<i64, Vec<DVec3>> = BTreeMap::new();
+    for (key, (_, p)) in cells {
+        bands.entry(key[1]).or_default().push(p);
+    }
+    let rounds = bands
+        .into_values()
+        .map(|mut points| {
+            let centre = points.iter().sum::<DVec3>() / points.len() as f64;
+            points.sort_by(|a, b| {
+                let angle = |p: &DVec3| DVec2::new(p.x - centre.x, p.z - centre.z).to_angle();
+                angle(a).total_cmp(&angle(b))
+            });
+            Round {
+                stitches: points
+                    .iter()
+                    .map(|p| Stitch {
+                        kind: StitchKind::Sc,
+                        into: 1,
+                        makes: 1,
+                        colour: 0,
+                        pos: p.as_vec3().to_array(),
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    PatchPattern {
+        name: "spot".into(),
+        start: Start::MagicRing,
+        rounds,
+    }
+}
+
+/// The surface point whose texture coordinate is nearest to pixel (x, y) of the 1024² texture.
+fn point_at_pixel(mesh: &Mesh, x: f64, y: f64) -> DVec3 {
+    let target = DVec2::new(x / 1024.0, 1.0 - y / 1024.0);
+    let uv = mesh.corner_uv.as_ref().unwrap();
+    let (t, _) = uv
+        .iter()
+        .enumerate()
+        .map(|(t, c)| {
+            let centroid = c
+                .iter()
+                .map(|c| DVec2::new(c[0] as f64, c[1] as f64))
+                .sum::<DVec2>()
+                / 3.0;
+            (t, centroid.distance(target))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    let [a, b, c] = mesh.corners(t);
+    (a + b + c) / 3.0
+}
+
+fn yarn_near<'a>(
+    pattern: &PatchPattern,
+    palette: &'a [knit3d::project::Yarn],
+    p: DVec3,
+) -> &'a knit3d::project::Yarn {
+    let s = pattern
+        .rounds
+        .iter()
+        .flat_map(|r| &r.stitches)
+        .min_by(|a, b| {
+            let d = |s: &Stitch| glam::Vec3::from_array(s.pos).as_dvec3().distance(p);
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap();
+    &palette[s.colour as usize]
+}
+
+fn lightness(rgb: [u8; 3]) -> f64 {
+    // Rec. 709 luma of sRGB: enough to tell dark from light.
+    0.2126 * rgb[0] as f64 + 0.7152 * rgb[1] as f64 + 0.0722 * rgb[2] as f64
+}
+
+#[test]
+fn spot_gets_its_spots_and_muzzle_in_their_yarns() {
+    let mesh = spot();
+    let mut patterns = vec![stitches_on(&mesh)];
+    let (palette, warnings) = colour::paint(&mesh, &mut patterns, &[], &Settings::default());
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let p = &patterns[0];
+    let mut counts = vec![0usize; palette.len()];
+    for s in p.rounds.iter().flat_map(|r| &r.stitches) {
+        counts[s.colour as usize] += 1;
+    }
+    for (y, n) in palette.iter().zip(&counts) {
+        eprintln!("{:<12} {:?} {n}", y.name, y.rgb);
+    }
+    assert!(palette.len() >= 4 && palette.len() <= 6, "{palette:?}");
+    assert_eq!(palette[0].name, "cream", "the body is cream: {palette:?}");
+
+    // The big spots, in texture pixels.
+    for (x, y) in [
+        (225.0, 250.0),
+        (295.0, 355.0),
+        (710.0, 805.0),
+        (900.0, 745.0),
+    ] {
+        let yarn = yarn_near(p, &palette, point_at_pixel(&mesh, x, y));
+        assert!(lightness(yarn.rgb) < 90.0, "spot at ({x}, {y}) is {yarn:?}");
+    }
+    // The muzzle and the udder.
+    for (x, y) in [(275.0, 830.0), (805.0, 515.0)] {
+        let yarn = yarn_near(p, &palette, point_at_pixel(&mesh, x, y));
+        assert_eq!(yarn.name, "pink", "({x}, {y}) is {yarn:?}");
+    }
+    // The hooves: grey, lighter than the spots.
+    for (x, y) in [(143.0, 58.0), (385.0, 82.0), (643.0, 48.0), (900.0, 60.0)] {
+        let yarn = yarn_near(p, &palette, point_at_pixel(&mesh, x, y));
+        assert_eq!(yarn.name, "grey", "hoof at ({x}, {y}) is {yarn:?}");
+    }
+    // The horns.
+    for (x, y) in [(158.0, 590.0), (392.0, 592.0)] {
+        let yarn = yarn_near(p, &palette, point_at_pixel(&mesh, x, y));
+        assert!(
+            yarn.name.contains("brown"),
+            "horn at ({x}, {y}) is {yarn:?}"
+        );
+    }
+}
