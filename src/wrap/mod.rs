@@ -1,5 +1,19 @@
 //! Wrapping (the paper's §2.2): cover a disk-like patch with contours of constant spacing,
 //! stepped inward from its outer boundary. Entry point: [`wrap`].
+//!
+//! Each round computes the Euclidean 3D distance from the previous contour for the vertices of
+//! a band next to it only, grown over the mesh from the previous contour through the vertices
+//! closer than a row height (so a fold of the surface that comes near in space but is far
+//! along the surface is never reached). The iso-line at one row height is traced through the
+//! band's triangles with marching triangles ([`march`]); the vertices it leaves behind are
+//! covered for good, so a later contour never runs back over them. Distances come from a
+//! kd-tree over the contour ([`nearest`]), so one round costs time in proportion to its band
+//! and the whole wrapping is linear in the patch's vertices.
+
+mod centre;
+mod march;
+mod nearest;
+mod surface;
 
 use glam::DVec3;
 
@@ -7,15 +21,24 @@ use crate::Warning;
 use crate::segment::Patch;
 use crate::settings::Settings;
 
+use march::{EdgePoint, loop_length};
+use nearest::PolylineDistance;
+use surface::Surface;
+
 /// The contours of one patch, from the outer boundary inward.
 #[derive(Clone, Debug, Default)]
 pub struct Contours {
     /// Closed polylines (the first point is not repeated), `loops[0]` the outer boundary, each
-    /// next one a row height further in.
+    /// next one a row height further in. Every loop runs the same way as the outer boundary: the
+    /// part of the patch further in lies to its left, seen from the side the patch's triangles
+    /// face (outside the model).
     pub loops: Vec<Vec<DVec3>>,
     /// What is left at the centre once no further contour fits.
     pub centre: Centre,
     pub warnings: Vec<Warning>,
+    /// Where the contour split and a branch was capped, in wrapping order (one entry per capped
+    /// branch, including branches too small to warn about).
+    pub branches: Vec<Branch>,
 }
 
 /// The end of the wrapping at the patch's centre.
@@ -33,8 +56,473 @@ impl Default for Centre {
     }
 }
 
+/// A branch of the patch that was capped off when the contour split into several loops.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Branch {
+    /// Index into [`Contours::loops`] of the loop that was kept where the split happened: the
+    /// branch lies beyond `loops[contour - 1]`, beside `loops[contour]`.
+    pub contour: usize,
+    /// Surface area left unworked, in mm².
+    pub area_mm2: f64,
+    /// Length of the capped branch's contour (its opening), in mm.
+    pub opening_mm: f64,
+    /// A point on the capped branch's contour.
+    pub at: DVec3,
+}
+
+/// Edges longer than this many row heights are split before wrapping, so the distance field,
+/// linear within a triangle, traces contours within a few percent of a row of the true ones.
+const REFINE_ROWS: f64 = 0.5;
+/// An innermost contour shorter than this many stitch widths is no round (fewer stitches than
+/// a magic ring holds): it is left to the centre.
+const MIN_LOOP_STITCHES: f64 = 2.0;
+/// Capped branches smaller than this many stitches' area are noise, capped without a warning.
+const WARN_BRANCH_STITCHES: f64 = 1.0;
+
 /// Wraps a workable patch (a disk after hole filling) into contours.
+///
+/// Input: `patch.positions` in mm, `patch.triangles` (holes already filled),
+/// `patch.boundaries[0]` the outer boundary; `settings.row_height_mm` (h) is the spacing of the
+/// contours, `settings.stitch_width_mm` (w) decides what is too small to be a round and how
+/// long a centre must be to become a chain.
+///
+/// Output: [`Contours`]: `loops[0]` the outer boundary, then one loop per row height inward
+/// (every point of `loops[k + 1]` about h from `loops[k]`), the centre, and a warning for every
+/// capped branch naming the patch and the round (in working order, counting the innermost loop
+/// as round 1) where the branch would be sewn on.
 pub fn wrap(patch: &Patch, settings: &Settings) -> Contours {
-    let _ = (patch, settings);
-    todo!("wrapping")
+    let h = settings.row_height_mm;
+    let w = settings.stitch_width_mm;
+    let mut out = Contours::default();
+    let Some(outer) = patch.boundaries.first() else {
+        out.warnings.push(Warning::patch(
+            &patch.name,
+            "the patch has no boundary to start wrapping from (a closed surface needs a seam)",
+        ));
+        return out;
+    };
+    let n = patch.positions.len() as u32;
+    let boundary: Vec<DVec3> = outer
+        .vertices
+        .iter()
+        .filter(|&&v| v < n)
+        .map(|&v| patch.positions[v as usize])
+        .collect();
+    if !(h.is_finite() && h > 0.0 && w.is_finite() && w > 0.0) || boundary.len() < 3 {
+        out.warnings.push(Warning::patch(
+            &patch.name,
+            "cannot wrap: the row height and stitch width must be positive and the boundary needs three points",
+        ));
+        out.centre = centre::centre(&boundary, &[], w.abs());
+        out.loops.push(boundary);
+        return out;
+    }
+
+    let surface = Surface::new(
+        &patch.positions,
+        &patch.triangles,
+        &outer.vertices,
+        REFINE_ROWS * h,
+    );
+    let mut wrapper = Wrapper::new(&surface, h);
+    let mut loops_ep: Vec<Vec<EdgePoint>> = Vec::new();
+    let mut first: Vec<EdgePoint> = surface
+        .boundary
+        .iter()
+        .map(|&v| EdgePoint {
+            out: v,
+            inn: v,
+            pos: surface.positions[v as usize],
+        })
+        .collect();
+    let reversed = boundary_runs_backwards(&surface);
+    if reversed {
+        first.reverse();
+    }
+    let mut boundary = boundary;
+    if reversed {
+        boundary.reverse();
+    }
+    out.loops.push(boundary);
+    loops_ep.push(first);
+
+    // Each round covers at least one vertex or moves the contour along every edge it crosses
+    // by a row; this bound is never reached on a sane patch and stops a degenerate one.
+    let max_rounds = 2 * surface.positions.len() + 16;
+    let mut region: Vec<(DVec3, f64)> = Vec::new();
+    let mut capped: Vec<(Branch, bool)> = Vec::new();
+    for round in 1..=max_rounds as u32 {
+        let prev = loops_ep.last().map(Vec::as_slice).unwrap_or(&[]);
+        let step = wrapper.step(prev, round);
+        match wrapper.choose(step.loops, round, w * h * WARN_BRANCH_STITCHES) {
+            Some((kept, caps)) => {
+                for (area, opening, at, warn) in caps {
+                    capped.push((
+                        Branch {
+                            contour: out.loops.len(),
+                            area_mm2: area,
+                            opening_mm: opening,
+                            at,
+                        },
+                        warn,
+                    ));
+                }
+                out.loops.push(dedup(kept.iter().map(|p| p.pos).collect()));
+                loops_ep.push(kept);
+            }
+            None => {
+                region = step.region;
+                break;
+            }
+        }
+    }
+
+    // Innermost loops too short to hold stitches go to the centre.
+    while out.loops.len() > 1
+        && out
+            .loops
+            .last()
+            .is_some_and(|l| loop_length(l) < MIN_LOOP_STITCHES * w)
+    {
+        out.loops.pop();
+    }
+    let last = out.loops.last().map(Vec::as_slice).unwrap_or(&[]);
+    out.centre = centre::centre(last, &region, w);
+
+    let rounds = out.loops.len();
+    for (b, warn) in capped {
+        if warn {
+            // The branch opens between loops[contour] and loops[contour - 1]: the round that
+            // first goes around it, in working order, is loops[contour - 1].
+            let round = rounds.saturating_sub(b.contour) + 1;
+            out.warnings.push(Warning {
+                patch: Some(patch.name.clone()),
+                round: Some(round as u32),
+                message: format!(
+                    "the rounds split here: a branch of {:.1} cm² (an opening {:.0} mm around) was capped and is not crocheted; add a seam here to make it its own patch",
+                    b.area_mm2 / 100.0,
+                    b.opening_mm
+                ),
+            });
+        }
+        out.branches.push(b);
+    }
+    out
+}
+
+/// Whether the boundary runs against the triangles' winding (the patch on its right), judged
+/// by the majority of its edges.
+fn boundary_runs_backwards(s: &Surface) -> bool {
+    let n = s.boundary.len();
+    let mut vote = 0i64;
+    for i in 0..n {
+        let (a, b) = (s.boundary[i], s.boundary[(i + 1) % n]);
+        for &t in s.triangles_of(a) {
+            let t = s.triangles[t as usize];
+            for k in 0..3 {
+                if t[k] == a && t[(k + 1) % 3] == b {
+                    vote += 1;
+                } else if t[k] == b && t[(k + 1) % 3] == a {
+                    vote -= 1;
+                }
+            }
+        }
+    }
+    vote < 0
+}
+
+/// Drops consecutive points closer than a micrometre (a contour through a vertex meets it
+/// from two edges).
+fn dedup(mut points: Vec<DVec3>) -> Vec<DVec3> {
+    points.dedup_by(|a, b| a.distance_squared(*b) < 1e-12);
+    while points.len() > 1 && points[0].distance_squared(points[points.len() - 1]) < 1e-12 {
+        points.pop();
+    }
+    points
+}
+
+/// The outcome of one round.
+struct Step {
+    /// The loops of the new iso-line.
+    loops: Vec<Vec<EdgePoint>>,
+    /// The vertices that were inside the previous contour and are closer to it than a row,
+    /// with their distances: what the centre is made of when no loop is left.
+    region: Vec<(DVec3, f64)>,
+}
+
+/// The state carried from round to round.
+struct Wrapper<'a> {
+    s: &'a Surface,
+    h: f64,
+    /// Vertices behind the current contour, never to be wrapped again.
+    covered: Vec<bool>,
+    /// Distance from the previous contour, valid where `stamp` is the current round.
+    d: Vec<f64>,
+    stamp: Vec<u32>,
+    /// The nearest contour vertex found for each vertex: the next query's head start.
+    hint: Vec<u32>,
+    tri_stamp: Vec<u32>,
+    edge_point: Vec<u32>,
+    /// Flood-fill labels for splitting the region into components.
+    label_round: Vec<u32>,
+    label: Vec<u32>,
+}
+
+impl<'a> Wrapper<'a> {
+    fn new(s: &'a Surface, h: f64) -> Self {
+        let nv = s.positions.len();
+        Wrapper {
+            s,
+            h,
+            covered: vec![false; nv],
+            d: vec![0.0; nv],
+            stamp: vec![0; nv],
+            hint: vec![0; nv],
+            tri_stamp: vec![0; s.triangles.len()],
+            edge_point: vec![u32::MAX; s.edge_count],
+            label_round: vec![0; nv],
+            label: vec![0; nv],
+        }
+    }
+
+    /// One round: the band next to `prev`, its distances, the iso-line one row further in.
+    /// Marks the band's vertices nearer than a row as covered.
+    fn step(&mut self, prev: &[EdgePoint], round: u32) -> Step {
+        let s = self.s;
+        let h = self.h;
+        let prev_pos: Vec<DVec3> = prev.iter().map(|p| p.pos).collect();
+        let tree = PolylineDistance::new(&prev_pos);
+        let mut queue: Vec<u32> = Vec::new();
+        let mut outside_seeds: Vec<u32> = Vec::new();
+        for (k, p) in prev.iter().enumerate() {
+            for v in [p.inn, p.out] {
+                if self.stamp[v as usize] == round {
+                    continue;
+                }
+                let (dist, j) = tree.distance(s.positions[v as usize], Some(k as u32));
+                self.stamp[v as usize] = round;
+                self.hint[v as usize] = j;
+                if self.covered[v as usize] {
+                    self.d[v as usize] = -dist;
+                    outside_seeds.push(v);
+                } else {
+                    self.d[v as usize] = dist;
+                    if dist < h {
+                        queue.push(v);
+                    }
+                }
+            }
+        }
+        // Grow the band over the mesh through vertices nearer than a row.
+        let mut head = 0;
+        while head < queue.len() {
+            let v = queue[head];
+            head += 1;
+            let hint = self.hint[v as usize];
+            for &u in s.neighbours(v) {
+                let ui = u as usize;
+                if self.covered[ui] || self.stamp[ui] == round {
+                    continue;
+                }
+                let (dist, j) = tree.distance(s.positions[ui], Some(hint));
+                self.stamp[ui] = round;
+                self.d[ui] = dist;
+                self.hint[ui] = j;
+                if dist < h {
+                    queue.push(u);
+                }
+            }
+        }
+
+        let mut candidates: Vec<u32> = Vec::new();
+        for &v in queue.iter().chain(&outside_seeds) {
+            for &t in s.triangles_of(v) {
+                if self.tri_stamp[t as usize] != round {
+                    self.tri_stamp[t as usize] = round;
+                    candidates.push(t);
+                }
+            }
+        }
+        let beyond = h + s.max_edge;
+        let loops = {
+            let (covered, d, stamp, hint) = (&self.covered, &self.d, &self.stamp, &self.hint);
+            let inside = |v: u32| {
+                let v = v as usize;
+                !covered[v] && (stamp[v] != round || d[v] >= h)
+            };
+            let value = |v: u32| {
+                let v = v as usize;
+                if stamp[v] == round {
+                    d[v]
+                } else if covered[v] {
+                    0.0
+                } else {
+                    beyond
+                }
+            };
+            let crossing = |out: u32, inn: u32| {
+                let (po, pi) = (s.positions[out as usize], s.positions[inn as usize]);
+                let (vo, vi) = (value(out), value(inn));
+                let linear = if vi > vo {
+                    ((h - vo) / (vi - vo)).clamp(0.0, 1.0)
+                } else {
+                    0.5
+                };
+                if covered[out as usize]
+                    || stamp[out as usize] != round
+                    || stamp[inn as usize] != round
+                {
+                    // An edge from behind the previous contour (a mesh coarser than a row):
+                    // the distance is not monotone along it, interpolate.
+                    return po.lerp(pi, linear);
+                }
+                // The distance along the edge is not linear (it bends by about L²/8d): find
+                // where it equals a row by regula falsi (Illinois), so the error of one round
+                // does not carry into the next.
+                let hint = Some(hint[inn as usize]);
+                let (mut t0, mut f0, mut t1, mut f1) = (0.0, vo - h, 1.0, vi - h);
+                let mut t = linear;
+                let mut side = 0;
+                for _ in 0..12 {
+                    if f0.is_nan() || f1.is_nan() || f1 <= f0 {
+                        break;
+                    }
+                    t = (t0 * f1 - t1 * f0) / (f1 - f0);
+                    let f = tree.distance(po.lerp(pi, t), hint).0 - h;
+                    if f.abs() < 1e-7 * h {
+                        break;
+                    }
+                    if f < 0.0 {
+                        (t0, f0) = (t, f);
+                        if side == -1 {
+                            f1 *= 0.5;
+                        }
+                        side = -1;
+                    } else {
+                        (t1, f1) = (t, f);
+                        if side == 1 {
+                            f0 *= 0.5;
+                        }
+                        side = 1;
+                    }
+                }
+                po.lerp(pi, t.clamp(0.0, 1.0))
+            };
+            march::trace(s, &candidates, inside, crossing, &mut self.edge_point)
+        };
+        let region = queue
+            .iter()
+            .map(|&v| (s.positions[v as usize], self.d[v as usize]))
+            .collect();
+        for &v in &queue {
+            self.covered[v as usize] = true;
+        }
+        Step { loops, region }
+    }
+
+    /// Picks the loop to go on with from a round's loops: the one around the largest remaining
+    /// area. Every other component of the remaining surface is capped (marked covered) and
+    /// reported as `(area, opening length, a point, worth a warning)`. `None` when no loop is left.
+    #[allow(clippy::type_complexity)]
+    fn choose(
+        &mut self,
+        loops: Vec<Vec<EdgePoint>>,
+        round: u32,
+        warn_area: f64,
+    ) -> Option<(Vec<EdgePoint>, Vec<(f64, f64, DVec3, bool)>)> {
+        let valid = |l: &Vec<EdgePoint>| {
+            l.len() >= 3 && loop_length(&l.iter().map(|p| p.pos).collect::<Vec<_>>()) > 1e-9
+        };
+        if loops.len() == 1 && valid(&loops[0]) {
+            return loops.into_iter().next().map(|l| (l, Vec::new()));
+        }
+        if loops.is_empty() {
+            return None;
+        }
+        // Label the components of the remaining surface that the loops bound.
+        let mut areas: Vec<f64> = Vec::new();
+        let mut loop_comp: Vec<u32> = Vec::with_capacity(loops.len());
+        let mut stack: Vec<u32> = Vec::new();
+        for l in &loops {
+            let mut comp = u32::MAX;
+            for p in l {
+                let v = p.inn as usize;
+                if self.covered[v] {
+                    continue;
+                }
+                if self.label_round[v] == round {
+                    comp = self.label[v];
+                    break;
+                }
+                let c = areas.len() as u32;
+                let mut area = 0.0;
+                self.label_round[v] = round;
+                self.label[v] = c;
+                stack.push(p.inn);
+                while let Some(x) = stack.pop() {
+                    area += self.s.vertex_area[x as usize];
+                    for &u in self.s.neighbours(x) {
+                        let ui = u as usize;
+                        if !self.covered[ui] && self.label_round[ui] != round {
+                            self.label_round[ui] = round;
+                            self.label[ui] = c;
+                            stack.push(u);
+                        }
+                    }
+                }
+                areas.push(area);
+                comp = c;
+                break;
+            }
+            loop_comp.push(comp);
+        }
+        let lengths: Vec<f64> = loops
+            .iter()
+            .map(|l| loop_length(&l.iter().map(|p| p.pos).collect::<Vec<_>>()))
+            .collect();
+        let best = (0..loops.len())
+            .filter(|&i| valid(&loops[i]) && loop_comp[i] != u32::MAX)
+            .max_by(|&a, &b| {
+                let ka = (areas[loop_comp[a] as usize], lengths[a]);
+                let kb = (areas[loop_comp[b] as usize], lengths[b]);
+                ka.partial_cmp(&kb).unwrap_or(std::cmp::Ordering::Equal)
+            })?;
+        let keep = loop_comp[best];
+        // Cap every other component: cover its vertices.
+        let mut caps = Vec::new();
+        for (c, &area) in areas.iter().enumerate() {
+            let c = c as u32;
+            if c == keep {
+                continue;
+            }
+            let mut opening = 0.0;
+            let mut at = None;
+            for (i, l) in loops.iter().enumerate() {
+                if loop_comp[i] == c {
+                    opening += lengths[i];
+                    at = at.or(l.first().map(|p| p.pos));
+                }
+            }
+            let start = loops
+                .iter()
+                .zip(&loop_comp)
+                .find(|(_, lc)| **lc == c)
+                .and_then(|(l, _)| l.iter().find(|p| !self.covered[p.inn as usize]))
+                .map(|p| p.inn);
+            if let Some(v) = start {
+                self.covered[v as usize] = true;
+                stack.push(v);
+                while let Some(x) = stack.pop() {
+                    for &u in self.s.neighbours(x) {
+                        if !self.covered[u as usize] {
+                            self.covered[u as usize] = true;
+                            stack.push(u);
+                        }
+                    }
+                }
+            }
+            caps.push((area, opening, at.unwrap_or(DVec3::ZERO), area >= warn_area));
+        }
+        loops.into_iter().nth(best).map(|l| (l, caps))
+    }
 }

@@ -1,0 +1,172 @@
+//! Marching triangles: the iso-line of a per-vertex field through a set of triangles, joined
+//! into loops.
+
+use glam::DVec3;
+
+use super::surface::Surface;
+
+/// A point of a contour, on the mesh edge from a vertex outside the contour (toward the covered
+/// side, or on it) to one inside (toward the centre). On the outer boundary both are the
+/// boundary vertex itself.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct EdgePoint {
+    pub out: u32,
+    pub inn: u32,
+    pub pos: DVec3,
+}
+
+/// Traces the iso-line between the vertices for which `inside` holds and the others, through
+/// the triangles `candidates` (every triangle with vertices on both sides must be among them).
+/// `crossing(out, inn)` places the iso-line's point on the edge from an outside to an inside
+/// vertex.
+///
+/// Returns closed loops, each running with the inside to its left seen from the side the
+/// triangles' winding faces (the convention of a patch's boundary). `edge_point` is scratch of
+/// one entry per surface edge, all `u32::MAX`, and is left so.
+pub(crate) fn trace(
+    surface: &Surface,
+    candidates: &[u32],
+    inside: impl Fn(u32) -> bool,
+    crossing: impl Fn(u32, u32) -> DVec3,
+    edge_point: &mut [u32],
+) -> Vec<Vec<EdgePoint>> {
+    let mut points: Vec<EdgePoint> = Vec::new();
+    let mut used_edges: Vec<u32> = Vec::new();
+    // Up to two segments meet at a point; `links[p]` are the points joined to it.
+    let mut links: Vec<[u32; 2]> = Vec::new();
+    let mut segments: Vec<(u32, u32)> = Vec::new();
+
+    let mut point_on = |a: u32, b: u32, points: &mut Vec<EdgePoint>, links: &mut Vec<[u32; 2]>| {
+        let Some(e) = surface.edge(a, b) else {
+            return u32::MAX;
+        };
+        let slot = &mut edge_point[e as usize];
+        if *slot == u32::MAX {
+            let (out, inn) = if inside(a) { (b, a) } else { (a, b) };
+            *slot = points.len() as u32;
+            points.push(EdgePoint {
+                out,
+                inn,
+                pos: crossing(out, inn),
+            });
+            links.push([u32::MAX; 2]);
+            used_edges.push(e);
+        }
+        *slot
+    };
+
+    for &t in candidates {
+        let v = surface.triangles[t as usize];
+        let ins = v.map(&inside);
+        let count = ins.iter().filter(|&&x| x).count();
+        if count == 0 || count == 3 {
+            continue;
+        }
+        // The odd vertex out: the one inside if only one is, else the one outside.
+        let i = if count == 1 {
+            ins.iter().position(|&x| x).unwrap_or(0)
+        } else {
+            ins.iter().position(|&x| !x).unwrap_or(0)
+        };
+        let next = point_on(v[i], v[(i + 1) % 3], &mut points, &mut links);
+        let prev = point_on(v[(i + 2) % 3], v[i], &mut points, &mut links);
+        if next == u32::MAX || prev == u32::MAX || next == prev {
+            continue;
+        }
+        // Inside on the left: leave a lone inside corner toward its preceding edge, enter a
+        // lone outside corner from it.
+        let (p, q) = if count == 1 {
+            (next, prev)
+        } else {
+            (prev, next)
+        };
+        segments.push((p, q));
+        for (x, y) in [(p, q), (q, p)] {
+            let l = &mut links[x as usize];
+            if l[0] == u32::MAX {
+                l[0] = y;
+            } else if l[1] == u32::MAX {
+                l[1] = y;
+            }
+        }
+    }
+    for e in used_edges {
+        edge_point[e as usize] = u32::MAX;
+    }
+
+    // Walk the links: open chains (only where a contour meets a mesh border, which a filled
+    // patch does not have) from their ends first, then the cycles.
+    let n = points.len();
+    let mut visited = vec![false; n];
+    let mut loops: Vec<Vec<u32>> = Vec::new();
+    let degree = |p: usize| links[p].iter().filter(|&&x| x != u32::MAX).count();
+    let starts: Vec<usize> = (0..n)
+        .filter(|&p| degree(p) == 1)
+        .chain((0..n).filter(|&p| degree(p) == 2))
+        .collect();
+    for s in starts {
+        if visited[s] {
+            continue;
+        }
+        let mut walk = Vec::new();
+        let (mut prev, mut cur) = (u32::MAX, s as u32);
+        loop {
+            visited[cur as usize] = true;
+            walk.push(cur);
+            let [a, b] = links[cur as usize];
+            let next = if a != u32::MAX && a != prev && !visited[a as usize] {
+                a
+            } else if b != u32::MAX && b != prev && !visited[b as usize] {
+                b
+            } else {
+                break;
+            };
+            prev = cur;
+            cur = next;
+        }
+        loops.push(walk);
+    }
+
+    // Orient each loop by the majority of its segments' own directions.
+    let mut at = vec![u32::MAX; n];
+    let mut which = vec![u32::MAX; n];
+    for (li, l) in loops.iter().enumerate() {
+        for (k, &p) in l.iter().enumerate() {
+            at[p as usize] = k as u32;
+            which[p as usize] = li as u32;
+        }
+    }
+    let mut votes = vec![0i64; loops.len()];
+    for &(p, q) in &segments {
+        let li = which[p as usize];
+        if li == u32::MAX || li != which[q as usize] {
+            continue;
+        }
+        let len = loops[li as usize].len() as u32;
+        let (kp, kq) = (at[p as usize], at[q as usize]);
+        if (kp + 1) % len == kq {
+            votes[li as usize] += 1;
+        } else if (kq + 1) % len == kp {
+            votes[li as usize] -= 1;
+        }
+    }
+    loops
+        .into_iter()
+        .zip(votes)
+        .map(|(l, vote)| {
+            let mut l: Vec<EdgePoint> = l.into_iter().map(|p| points[p as usize]).collect();
+            if vote < 0 {
+                l.reverse();
+            }
+            l
+        })
+        .collect()
+}
+
+/// The length of a closed polyline.
+pub(crate) fn loop_length(points: &[DVec3]) -> f64 {
+    let n = points.len();
+    (0..n)
+        .map(|i| points[i].distance(points[(i + 1) % n]))
+        .sum()
+}

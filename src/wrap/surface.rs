@@ -1,0 +1,289 @@
+//! The surface the contours are traced on: a patch's triangles, refined so that no edge is much
+//! longer than a fraction of a row, with the adjacency the wrapping walks over.
+
+use glam::DVec3;
+
+/// Refinement stops once the mesh has this many triangles, however coarse it still is: a guard
+/// against absurd stitch sizes, not a limit any real patch reaches.
+const MAX_TRIANGLES: usize = 4_000_000;
+
+/// A triangle mesh with vertex adjacency, its edges numbered, and the outer boundary loop.
+pub(crate) struct Surface {
+    pub positions: Vec<DVec3>,
+    pub triangles: Vec<[u32; 3]>,
+    /// The outer boundary as vertex indices, in the patch's order, refined edges included.
+    pub boundary: Vec<u32>,
+    /// A third of the area of every triangle around each vertex.
+    pub vertex_area: Vec<f64>,
+    /// Longest edge after refinement.
+    pub max_edge: f64,
+    /// CSR adjacency: the neighbours of `v` are `nbr[nbr_start[v]..nbr_start[v + 1]]`, each with
+    /// the index of the edge to it in `nbr_edge`.
+    nbr_start: Vec<u32>,
+    nbr: Vec<u32>,
+    nbr_edge: Vec<u32>,
+    /// CSR vertex to triangles.
+    tri_start: Vec<u32>,
+    tri: Vec<u32>,
+    pub edge_count: usize,
+}
+
+impl Surface {
+    /// Builds the surface from a patch's positions, triangles and outer boundary, splitting every
+    /// edge longer than `max_len` (repeatedly, halving) so iso-lines interpolated linearly along
+    /// edges stay close to the true ones. Triangles with an out-of-range or repeated corner are
+    /// dropped; boundary indices out of range are dropped.
+    pub fn new(
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+        boundary: &[u32],
+        max_len: f64,
+    ) -> Surface {
+        let n = positions.len() as u32;
+        let mut positions = positions.to_vec();
+        let mut triangles: Vec<[u32; 3]> = triangles
+            .iter()
+            .copied()
+            .filter(|t| {
+                t.iter().all(|&v| v < n)
+                    && t[0] != t[1]
+                    && t[1] != t[2]
+                    && t[2] != t[0]
+                    && t.iter().all(|&v| positions[v as usize].is_finite())
+            })
+            .collect();
+        let mut boundary: Vec<u32> = boundary.iter().copied().filter(|&v| v < n).collect();
+        if max_len.is_finite() && max_len > 0.0 {
+            refine(&mut positions, &mut triangles, &mut boundary, max_len);
+        }
+
+        let nv = positions.len();
+        // Directed edges both ways, sorted: the CSR adjacency, and the undirected edge ids.
+        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(triangles.len() * 6);
+        for t in &triangles {
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                pairs.push((a, b));
+                pairs.push((b, a));
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        let mut nbr_start = vec![0u32; nv + 1];
+        for &(a, _) in &pairs {
+            nbr_start[a as usize + 1] += 1;
+        }
+        for i in 0..nv {
+            nbr_start[i + 1] += nbr_start[i];
+        }
+        let nbr: Vec<u32> = pairs.iter().map(|&(_, b)| b).collect();
+        let mut nbr_edge = vec![u32::MAX; nbr.len()];
+        let mut edge_count = 0u32;
+        let mut max_edge: f64 = 0.0;
+        for a in 0..nv {
+            for k in nbr_start[a] as usize..nbr_start[a + 1] as usize {
+                let b = nbr[k] as usize;
+                if a < b {
+                    nbr_edge[k] = edge_count;
+                    // The reverse entry: b's list is sorted, find a in it.
+                    let lo = nbr_start[b] as usize;
+                    let hi = nbr_start[b + 1] as usize;
+                    if let Ok(j) = nbr[lo..hi].binary_search(&(a as u32)) {
+                        nbr_edge[lo + j] = edge_count;
+                    }
+                    edge_count += 1;
+                    max_edge = max_edge.max(positions[a].distance(positions[b]));
+                }
+            }
+        }
+
+        let mut tri_start = vec![0u32; nv + 1];
+        for t in &triangles {
+            for &v in t {
+                tri_start[v as usize + 1] += 1;
+            }
+        }
+        for i in 0..nv {
+            tri_start[i + 1] += tri_start[i];
+        }
+        let mut fill = tri_start.clone();
+        let mut tri = vec![0u32; triangles.len() * 3];
+        let mut vertex_area = vec![0.0; nv];
+        for (ti, t) in triangles.iter().enumerate() {
+            let [a, b, c] = t.map(|v| positions[v as usize]);
+            let third = (b - a).cross(c - a).length() / 6.0;
+            for &v in t {
+                tri[fill[v as usize] as usize] = ti as u32;
+                fill[v as usize] += 1;
+                vertex_area[v as usize] += third;
+            }
+        }
+
+        Surface {
+            positions,
+            triangles,
+            boundary,
+            vertex_area,
+            max_edge,
+            nbr_start,
+            nbr,
+            nbr_edge,
+            tri_start,
+            tri,
+            edge_count: edge_count as usize,
+        }
+    }
+
+    pub fn neighbours(&self, v: u32) -> &[u32] {
+        &self.nbr[self.nbr_start[v as usize] as usize..self.nbr_start[v as usize + 1] as usize]
+    }
+
+    pub fn triangles_of(&self, v: u32) -> &[u32] {
+        &self.tri[self.tri_start[v as usize] as usize..self.tri_start[v as usize + 1] as usize]
+    }
+
+    /// The index of the edge between `a` and `b`, if they are neighbours.
+    pub fn edge(&self, a: u32, b: u32) -> Option<u32> {
+        let lo = self.nbr_start[a as usize] as usize;
+        let hi = self.nbr_start[a as usize + 1] as usize;
+        self.nbr[lo..hi]
+            .iter()
+            .position(|&x| x == b)
+            .map(|k| self.nbr_edge[lo + k])
+    }
+}
+
+fn ordered(a: u32, b: u32) -> (u32, u32) {
+    if a < b { (a, b) } else { (b, a) }
+}
+
+/// Splits every edge longer than `max_len` at its midpoint, pass after pass, keeping the mesh
+/// conforming (a triangle with one, two or three split edges becomes two, three or four) and
+/// the winding of every triangle. The boundary loop gets the midpoints of its split edges.
+fn refine(
+    positions: &mut Vec<DVec3>,
+    triangles: &mut Vec<[u32; 3]>,
+    boundary: &mut Vec<u32>,
+    max_len: f64,
+) {
+    let max_sq = max_len * max_len;
+    // Each pass halves the longest edge; 40 passes cover any ratio of sizes a float can hold.
+    for _ in 0..40 {
+        let mut split: Vec<(u32, u32)> = Vec::new();
+        for t in triangles.iter() {
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                if positions[a as usize].distance_squared(positions[b as usize]) > max_sq {
+                    split.push(ordered(a, b));
+                }
+            }
+        }
+        if split.is_empty() {
+            return;
+        }
+        split.sort_unstable();
+        split.dedup();
+        if triangles.len() + 3 * split.len() > MAX_TRIANGLES {
+            return;
+        }
+        let base = positions.len() as u32;
+        for &(a, b) in &split {
+            positions.push(0.5 * (positions[a as usize] + positions[b as usize]));
+        }
+        let mid = |a: u32, b: u32| -> Option<u32> {
+            split
+                .binary_search(&ordered(a, b))
+                .ok()
+                .map(|i| base + i as u32)
+        };
+        let mut out: Vec<[u32; 3]> = Vec::with_capacity(triangles.len() + 3 * split.len());
+        for &v in triangles.iter() {
+            let m = [mid(v[0], v[1]), mid(v[1], v[2]), mid(v[2], v[0])];
+            match m.iter().filter(|x| x.is_some()).count() {
+                0 => out.push(v),
+                1 => {
+                    let i = m.iter().position(|x| x.is_some()).unwrap_or(0);
+                    let r = [v[i], v[(i + 1) % 3], v[(i + 2) % 3]];
+                    let m01 = m[i].unwrap_or(r[0]);
+                    out.push([r[0], m01, r[2]]);
+                    out.push([m01, r[1], r[2]]);
+                }
+                2 => {
+                    // Rotate so the unsplit edge is (r2, r0).
+                    let i = m.iter().position(|x| x.is_none()).unwrap_or(0);
+                    let r = [v[(i + 1) % 3], v[(i + 2) % 3], v[i]];
+                    let m01 = m[(i + 1) % 3].unwrap_or(r[0]);
+                    let m12 = m[(i + 2) % 3].unwrap_or(r[1]);
+                    out.push([m01, r[1], m12]);
+                    let p = |x: u32| positions[x as usize];
+                    if p(r[0]).distance_squared(p(m12)) < p(m01).distance_squared(p(r[2])) {
+                        out.push([r[0], m01, m12]);
+                        out.push([r[0], m12, r[2]]);
+                    } else {
+                        out.push([r[0], m01, r[2]]);
+                        out.push([m01, m12, r[2]]);
+                    }
+                }
+                _ => {
+                    let (m01, m12, m20) = (
+                        m[0].unwrap_or(v[0]),
+                        m[1].unwrap_or(v[1]),
+                        m[2].unwrap_or(v[2]),
+                    );
+                    out.push([v[0], m01, m20]);
+                    out.push([m01, v[1], m12]);
+                    out.push([m20, m12, v[2]]);
+                    out.push([m01, m12, m20]);
+                }
+            }
+        }
+        *triangles = out;
+        if boundary.len() >= 2 {
+            let mut refined = Vec::with_capacity(boundary.len() * 2);
+            for i in 0..boundary.len() {
+                let (a, b) = (boundary[i], boundary[(i + 1) % boundary.len()]);
+                refined.push(a);
+                if let Some(m) = mid(a, b) {
+                    refined.push(m);
+                }
+            }
+            *boundary = refined;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refinement_splits_long_edges_and_keeps_the_boundary() {
+        let positions = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(4.0, 0.0, 0.0),
+            DVec3::new(0.0, 4.0, 0.0),
+        ];
+        let s = Surface::new(&positions, &[[0, 1, 2]], &[0, 1, 2], 1.0);
+        assert!(s.max_edge <= 1.0 + 1e-12, "{}", s.max_edge);
+        let area: f64 = s.vertex_area.iter().sum();
+        assert!((area - 8.0).abs() < 1e-9);
+        // Every triangle keeps the winding (normal +z).
+        for t in &s.triangles {
+            let [a, b, c] = t.map(|v| s.positions[v as usize]);
+            assert!((b - a).cross(c - a).z > 0.0);
+        }
+        // The boundary is a loop of boundary edges with length 4 + 4 + 4√2.
+        let len: f64 = (0..s.boundary.len())
+            .map(|i| {
+                let a = s.positions[s.boundary[i] as usize];
+                let b = s.positions[s.boundary[(i + 1) % s.boundary.len()] as usize];
+                a.distance(b)
+            })
+            .sum();
+        assert!((len - (8.0 + 4.0 * 2f64.sqrt())).abs() < 1e-9, "{len}");
+        for i in 0..s.boundary.len() {
+            let (a, b) = (s.boundary[i], s.boundary[(i + 1) % s.boundary.len()]);
+            assert!(s.edge(a, b).is_some());
+        }
+    }
+}
