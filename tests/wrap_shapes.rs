@@ -6,7 +6,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use glam::DVec3;
 use knit3d::segment::{Boundary, Patch, Topology};
 use knit3d::settings::Settings;
-use knit3d::wrap::{Centre, Contours, wrap};
+use knit3d::wrap::{Centre, Contours, wrap, wrap_with_branches};
 
 /// A disk-like surface made of rings around a centre point: `ring(i, φ)` is the point of ring
 /// `i` (1..=rings) at angle φ, ring 0 the centre. Ring `i` gets about `perimeter / edge` points.
@@ -366,9 +366,9 @@ fn a_peanut_branches_and_warns() {
         },
         DVec3::new(0.0, 0.0, -1.0),
     );
-    let c = wrap(&patch, &settings(h));
-    assert_eq!(c.branches.len(), 1, "{:?}", c.branches);
-    let b = &c.branches[0];
+    let (c, branches) = wrap_with_branches(&patch, &settings(h));
+    assert_eq!(branches.len(), 1, "{branches:?}");
+    let b = &branches[0];
     // The lobes are alike: the capped one holds a good part of the surface.
     assert!(b.area_mm2 > 0.2 * patch.area, "{b:?}");
     let w = c.warnings.first().expect("a branch warning");

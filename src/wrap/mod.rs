@@ -36,9 +36,6 @@ pub struct Contours {
     /// What is left at the centre once no further contour fits.
     pub centre: Centre,
     pub warnings: Vec<Warning>,
-    /// Where the contour split and a branch was capped, in wrapping order (one entry per capped
-    /// branch, including branches too small to warn about).
-    pub branches: Vec<Branch>,
 }
 
 /// The end of the wrapping at the patch's centre.
@@ -56,7 +53,8 @@ impl Default for Centre {
     }
 }
 
-/// A branch of the patch that was capped off when the contour split into several loops.
+/// A branch of the patch that was capped off when the contour split into several loops
+/// (see [`wrap_with_branches`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Branch {
     /// Index into [`Contours::loops`] of the loop that was kept where the split happened: the
@@ -91,15 +89,22 @@ const WARN_BRANCH_STITCHES: f64 = 1.0;
 /// capped branch naming the patch and the round (in working order, counting the innermost loop
 /// as round 1) where the branch would be sewn on.
 pub fn wrap(patch: &Patch, settings: &Settings) -> Contours {
+    wrap_with_branches(patch, settings).0
+}
+
+/// [`wrap`], also returning every capped branch in wrapping order (branches too small to be
+/// worth a warning included).
+pub fn wrap_with_branches(patch: &Patch, settings: &Settings) -> (Contours, Vec<Branch>) {
     let h = settings.row_height_mm;
     let w = settings.stitch_width_mm;
     let mut out = Contours::default();
+    let mut branches = Vec::new();
     let Some(outer) = patch.boundaries.first() else {
         out.warnings.push(Warning::patch(
             &patch.name,
             "the patch has no boundary to start wrapping from (a closed surface needs a seam)",
         ));
-        return out;
+        return (out, branches);
     };
     let n = patch.positions.len() as u32;
     let boundary: Vec<DVec3> = outer
@@ -115,7 +120,7 @@ pub fn wrap(patch: &Patch, settings: &Settings) -> Contours {
         ));
         out.centre = centre::centre(&boundary, &[], w.abs());
         out.loops.push(boundary);
-        return out;
+        return (out, branches);
     }
 
     let surface = Surface::new(
@@ -205,9 +210,9 @@ pub fn wrap(patch: &Patch, settings: &Settings) -> Contours {
                 ),
             });
         }
-        out.branches.push(b);
+        branches.push(b);
     }
-    out
+    (out, branches)
 }
 
 /// Whether the boundary runs against the triangles' winding (the patch on its right), judged
