@@ -1,0 +1,475 @@
+//! Segmentation: cut the cleaned mesh along the user's seams into patches, and find each
+//! patch's topology. Entry point: [`segment`].
+//!
+//! A patch that is a disk, or a disk with holes, goes on to wrapping: its longest boundary is
+//! the outer one and every other hole is filled with a fan around a new centre vertex (the
+//! crocheter makes a bowl and sews the limbs on afterwards). A closed patch or one of higher
+//! genus is reported with a warning and left out.
+
+mod build;
+mod cut;
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::mesh::Mesh;
+use crate::mesh::closest::SurfaceIndex;
+use crate::seams::{Seam, SeamFile};
+use crate::{Error, Warning};
+use cut::{CutMesh, EdgeMap, Selection, key};
+
+/// What kind of surface a patch is, from its boundaries and Euler characteristic.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Topology {
+    /// One boundary, χ = 1: ready to wrap.
+    Disk,
+    /// One outer boundary and `holes` more, χ = 1 − holes: the holes are filled.
+    DiskWithHoles { holes: usize },
+    /// No boundary, χ = 2: needs a seam.
+    Sphere,
+    /// Anything else (a torus, a disk with a handle): needs more seams.
+    Other { boundaries: usize, euler: i64 },
+}
+
+impl Topology {
+    /// Whether this patch can be wrapped into rounds.
+    pub fn is_workable(self) -> bool {
+        matches!(self, Topology::Disk | Topology::DiskWithHoles { .. })
+    }
+}
+
+/// A closed boundary loop of a patch.
+#[derive(Clone, Debug)]
+pub struct Boundary {
+    /// Vertex indices into the patch's `positions`, in order around the loop (not repeated at
+    /// the end), running so that the patch lies to the left when seen from outside.
+    pub vertices: Vec<u32>,
+    pub length: f64,
+    /// The patch on the other side of this seam, if any (index into [`Patches::patches`]).
+    pub neighbour: Option<usize>,
+}
+
+/// One piece of the toy, crocheted separately. Positions are in the same units as the mesh it
+/// was cut from (millimetres, in the pipeline).
+#[derive(Clone, Debug)]
+pub struct Patch {
+    pub name: String,
+    pub positions: Vec<DVec3>,
+    /// Triangles of the patch, including the fans that fill its holes.
+    pub triangles: Vec<[u32; 3]>,
+    /// For every triangle, the mesh triangle it was cut from (`None` for hole-filling fans).
+    pub source_face: Vec<Option<u32>>,
+    /// All boundary loops of the patch as cut, the outer one (the longest) first. Holes that
+    /// were filled are still listed here: they are where other patches are sewn on.
+    pub boundaries: Vec<Boundary>,
+    /// Euler characteristic V − E + F of the patch as cut (before filling).
+    pub euler: i64,
+    pub topology: Topology,
+    /// Surface area as cut (before filling), in squared mesh units.
+    pub area: f64,
+    /// Number of mesh faces (triangles after cutting) in the patch, before filling.
+    pub faces: usize,
+}
+
+/// Where two patches meet: the crocheter sews them together along this curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeamJoin {
+    /// The two patches, by index into [`Patches::patches`].
+    pub patches: [usize; 2],
+    /// The shared boundary, as a polyline in mesh units.
+    pub curve: Vec<DVec3>,
+}
+
+/// The result of segmentation.
+#[derive(Clone, Debug, Default)]
+pub struct Patches {
+    /// Every patch, workable or not (check [`Patch::topology`]).
+    pub patches: Vec<Patch>,
+    pub seams: Vec<SeamJoin>,
+    pub warnings: Vec<Warning>,
+}
+
+/// Cuts `mesh` into patches along the seams of `seams` (or, without a seam file, along the
+/// OBJ's groups when there are several, else into connected components).
+///
+/// * `mesh`: a cleaned mesh (consistently oriented, outward normals), in millimetres in the
+///   pipeline; `seams`: the seam file in the same units ([`SeamFile::scaled`]).
+///
+/// Returns every patch (named patches first in the seam file's order, then the others from the
+/// largest down), with its boundaries, Euler characteristic and topology, holes filled when it
+/// is a disk with holes; the seams between patches; and warnings: a seam that cuts nothing or
+/// could not be followed, two names for one patch, a patch that is not a disk (add a seam).
+/// An invalid mesh (indices out of range, non-finite positions) is an error.
+pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> {
+    let nv = mesh.positions.len();
+    if let Some(t) = mesh
+        .triangles
+        .iter()
+        .position(|t| t.iter().any(|&v| v as usize >= nv))
+    {
+        return Err(Error::input(
+            "<mesh>",
+            format!("triangle {t} refers to a vertex that does not exist"),
+        ));
+    }
+    if mesh.positions.iter().any(|p| !p.is_finite()) {
+        return Err(Error::input("<mesh>", "a vertex position is not finite"));
+    }
+    let mut warnings = Vec::new();
+    let mut cm = CutMesh::new(mesh.positions.clone(), mesh.triangles.clone());
+    let group_of = |t: usize| mesh.face_group.get(t).copied().unwrap_or(0);
+    let group_mode =
+        seams.is_none() && (1..mesh.triangles.len()).any(|t| group_of(t) != group_of(0));
+    if group_mode {
+        // Without a seam file, the boundaries between the OBJ's groups are the seams.
+        let edges = EdgeMap::new(&mesh.triangles);
+        for tri in &mesh.triangles {
+            for i in 0..3 {
+                let (a, b) = (tri[i], tri[(i + 1) % 3]);
+                if let [t1, t2] = edges.faces(a, b)
+                    && group_of(*t1 as usize) != group_of(*t2 as usize)
+                {
+                    cm.cut.insert(key(a, b));
+                }
+            }
+        }
+    }
+    if let Some(file) = seams {
+        let index = SurfaceIndex::new(&mesh.positions, &mesh.triangles);
+        for (i, seam) in file.seams.iter().enumerate() {
+            let label = seam.label(i);
+            match seam {
+                Seam::Plane {
+                    point,
+                    normal,
+                    radius,
+                    ..
+                } => {
+                    let n = DVec3::from_array(*normal).normalize_or_zero();
+                    if n == DVec3::ZERO || !radius.is_finite() || *radius <= 0.0 {
+                        warnings.push(Warning::new(format!(
+                            "{label}: no direction or radius; skipped"
+                        )));
+                        continue;
+                    }
+                    let centre = DVec3::from_array(*point);
+                    let outcome = cm.cut_plane(
+                        n,
+                        centre,
+                        &Selection::Within {
+                            centre,
+                            radius: *radius,
+                        },
+                    );
+                    if outcome.edges == 0 {
+                        warnings.push(Warning::new(plane_miss(&label, *radius, &outcome.pieces)));
+                    }
+                }
+                Seam::Line { points, closed, .. } => {
+                    cut_line(
+                        &mut cm,
+                        mesh,
+                        &index,
+                        points,
+                        *closed,
+                        &label,
+                        &mut warnings,
+                    );
+                }
+            }
+        }
+    }
+
+    let (pieces, piece_of) = build::pieces(&cm);
+    // Names: from the seam file, else from the groups, else "patch k" from the largest down.
+    let mut names: Vec<Option<String>> = vec![None; pieces.len()];
+    let mut rank: Vec<(u8, usize)> = vec![(2, 0); pieces.len()];
+    if let Some(file) = seams.filter(|f| !f.patches.is_empty()) {
+        let index = SurfaceIndex::new(&cm.positions, &cm.triangles);
+        for (k, named) in file.patches.iter().enumerate() {
+            let Some(hit) = index.closest(DVec3::from_array(named.inside)) else {
+                continue;
+            };
+            let p = piece_of[hit.triangle as usize];
+            match &names[p] {
+                Some(first) => warnings.push(Warning::patch(
+                    named.name.clone(),
+                    format!("its point lies in the same patch as \"{first}\" (no seam separates them); the patch keeps the name \"{first}\""),
+                )),
+                None => {
+                    names[p] = Some(named.name.clone());
+                    rank[p] = (0, k);
+                }
+            }
+        }
+    }
+    if group_mode {
+        for (p, piece) in pieces.iter().enumerate() {
+            if names[p].is_some() {
+                continue;
+            }
+            let t = piece.mesh_triangles[0] as usize;
+            let g = group_of(cm.origin[t] as usize);
+            if let Some(name) = mesh.groups.get(g as usize).filter(|n| !n.trim().is_empty()) {
+                names[p] = Some(name.clone());
+                rank[p] = (1, g as usize);
+            }
+        }
+    }
+    let mut order: Vec<usize> = (0..pieces.len()).collect();
+    order.sort_by(|&a, &b| {
+        rank[a]
+            .cmp(&rank[b])
+            .then(pieces[b].patch.area.total_cmp(&pieces[a].patch.area))
+            .then(a.cmp(&b))
+    });
+    let mut taken: std::collections::HashSet<String> = names.iter().flatten().cloned().collect();
+    let mut used: std::collections::HashSet<String> = std::collections::HashSet::new();
+    let mut counter = 0;
+    let mut final_names = vec![String::new(); pieces.len()];
+    for &p in &order {
+        let name = match &names[p] {
+            Some(n) if used.insert(n.clone()) => n.clone(),
+            Some(n) => {
+                // A group in several pieces: "ear", "ear 2", ...
+                let mut k = 2;
+                while taken.contains(&format!("{n} {k}")) {
+                    k += 1;
+                }
+                let name = format!("{n} {k}");
+                taken.insert(name.clone());
+                name
+            }
+            None => loop {
+                counter += 1;
+                let name = format!("patch {counter}");
+                if !taken.contains(&name) {
+                    taken.insert(name.clone());
+                    break name;
+                }
+            },
+        };
+        used.insert(name.clone());
+        final_names[p] = name;
+    }
+    let mut new_index = vec![0usize; pieces.len()];
+    for (i, &p) in order.iter().enumerate() {
+        new_index[p] = i;
+    }
+    let joins_old = build::joins(&pieces);
+    let mut slots: Vec<Option<Patch>> = pieces.into_iter().map(|p| Some(p.patch)).collect();
+    let mut patches = Vec::with_capacity(order.len());
+    for &p in &order {
+        let Some(mut patch) = slots[p].take() else {
+            continue;
+        };
+        patch.name = final_names[p].clone();
+        for b in &mut patch.boundaries {
+            b.neighbour = b.neighbour.map(|q| new_index[q]);
+        }
+        match patch.topology {
+            Topology::Sphere => warnings.push(Warning::patch(
+                patch.name.clone(),
+                "closed (it has no boundary), so it cannot be worked in rounds: add a seam across it (a Plane or a closed Line)",
+            )),
+            Topology::Other { boundaries, euler } => warnings.push(Warning::patch(
+                patch.name.clone(),
+                format!(
+                    "not a disk ({boundaries} boundaries, Euler characteristic {euler}: it has a handle or a tunnel): add a seam across the handle"
+                ),
+            )),
+            _ => {}
+        }
+        patches.push(patch);
+    }
+    let mut seams_out: Vec<SeamJoin> = joins_old
+        .into_iter()
+        .map(|j| {
+            let [a, b] = j.patches.map(|q| new_index[q]);
+            if a < b {
+                SeamJoin {
+                    patches: [a, b],
+                    curve: j.curve,
+                }
+            } else {
+                let mut curve = j.curve;
+                curve.reverse();
+                SeamJoin {
+                    patches: [b, a],
+                    curve,
+                }
+            }
+        })
+        .collect();
+    seams_out.sort_by_key(|s| s.patches);
+    Ok(Patches {
+        patches,
+        seams: seams_out,
+        warnings,
+    })
+}
+
+/// The warning for a plane that cut nothing, saying why.
+fn plane_miss(label: &str, radius: f64, pieces: &[(f64, f64)]) -> String {
+    // The piece that the smallest radius would take whole.
+    let nearest = pieces.iter().min_by(|a, b| a.1.total_cmp(&b.1));
+    match nearest {
+        Some(&(near, far)) => format!(
+            "{label} cuts nothing: no piece of the plane's cut lies wholly within radius {radius:.4} of its point; the nearest piece lies {near:.4} to {far:.4} from it: make the radius larger than {far:.4} (or move the point)"
+        ),
+        None => format!("{label} cuts nothing: the plane does not meet the surface"),
+    }
+}
+
+/// Cuts a line drawn on the surface: snaps its points, then joins consecutive points along the
+/// intersection of the surface with the plane through both points that contains their
+/// averaged normal.
+fn cut_line(
+    cm: &mut CutMesh,
+    mesh: &Mesh,
+    index: &SurfaceIndex,
+    points: &[[f64; 3]],
+    closed: bool,
+    label: &str,
+    warnings: &mut Vec<Warning>,
+) {
+    // Area-weighted vertex normals, interpolated: smoother than face normals, so the joining
+    // planes do not tilt with the facets.
+    let mut vertex_normal = vec![DVec3::ZERO; mesh.positions.len()];
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let [a, b, c] = mesh.corners(t);
+        let n = (b - a).cross(c - a);
+        for &v in tri {
+            vertex_normal[v as usize] += n;
+        }
+    }
+    let surface_normal = |hit: &crate::mesh::closest::Hit| {
+        let tri = mesh.triangles[hit.triangle as usize];
+        let n = (0..3).fold(DVec3::ZERO, |acc, i| {
+            acc + vertex_normal[tri[i] as usize].normalize_or_zero() * hit.bary[i]
+        });
+        let [a, b, c] = mesh.corners(hit.triangle as usize);
+        n.try_normalize()
+            .unwrap_or_else(|| (b - a).cross(c - a).normalize_or_zero())
+    };
+    let (lo, hi) = mesh.bounds();
+    let reach = (3.0 * cm.mean_edge()).max(0.03 * lo.distance(hi));
+    let mut verts: Vec<(u32, DVec3)> = Vec::new();
+    for (k, p) in points.iter().enumerate() {
+        let p = DVec3::from_array(*p);
+        let Some(hit) = index.closest(p) else { return };
+        let normal = surface_normal(&hit);
+        let is_end = !closed && (k == 0 || k + 1 == points.len());
+        // An open line's end near a boundary or another seam goes exactly onto it.
+        let onto = if is_end {
+            let neighbour = if k == 0 {
+                points.get(1)
+            } else {
+                points.get(k.wrapping_sub(1))
+            };
+            let limit = neighbour.map_or(reach, |q| {
+                reach.min(0.5 * hit.point.distance(DVec3::from_array(*q)))
+            });
+            nearest_cut_or_boundary(cm, hit.point).filter(|(_, _, d)| *d <= limit)
+        } else {
+            None
+        };
+        let v = match onto {
+            Some((t, bary, _)) => cm.insert_point(t, bary),
+            None => match cm.locate(hit.triangle, hit.point) {
+                Some((t, bary)) => cm.insert_point(t, bary),
+                None => return,
+            },
+        };
+        verts.push((v, normal));
+    }
+    let count = verts.len();
+    let pairs = if closed { count } else { count - 1 };
+    let mut cut_any = false;
+    for i in 0..pairs {
+        let (va, na) = verts[i];
+        let (vb, nb) = verts[(i + 1) % count];
+        if va == vb {
+            continue;
+        }
+        let (a, b) = (cm.positions[va as usize], cm.positions[vb as usize]);
+        let mut reached = false;
+        for n in [na + nb, na, nb] {
+            let m = (b - a).cross(n);
+            if m.length() <= 1e-9 * (b - a).length() {
+                continue;
+            }
+            let outcome = cm.cut_plane(m.normalize(), a, &Selection::Path { from: va, to: vb });
+            if outcome.reached {
+                reached = true;
+                cut_any |= outcome.edges > 0;
+                break;
+            }
+        }
+        if !reached {
+            warnings.push(Warning::new(format!(
+                "{label}: could not join point {} to point {} along the surface; add a point between them",
+                i + 1,
+                (i + 1) % count + 1
+            )));
+        }
+    }
+    if !cut_any {
+        warnings.push(Warning::new(format!("{label} cuts nothing")));
+        return;
+    }
+    if !closed {
+        let edges = EdgeMap::new(&cm.triangles);
+        for (k, &(v, _)) in [verts[0], verts[count - 1]].iter().enumerate() {
+            if !ends_on_cut_or_boundary(cm, &edges, v) {
+                warnings.push(Warning::new(format!(
+                    "{label}: its {} point is not on a boundary or another seam, so the line ends inside a patch (a slit)",
+                    if k == 0 { "first" } else { "last" }
+                )));
+            }
+        }
+    }
+}
+
+/// The nearest point to `p` on a cut or boundary edge of `cm`: (a triangle with that edge,
+/// barycentrics there, distance).
+fn nearest_cut_or_boundary(cm: &CutMesh, p: DVec3) -> Option<(usize, [f64; 3], f64)> {
+    let edges = EdgeMap::new(&cm.triangles);
+    let mut best: Option<(usize, [f64; 3], f64)> = None;
+    for (t, tri) in cm.triangles.iter().enumerate() {
+        for i in 0..3 {
+            let (u, v) = (tri[i], tri[(i + 1) % 3]);
+            if !(cm.cut.contains(&key(u, v)) || edges.faces(u, v).len() == 1) {
+                continue;
+            }
+            let (pu, pv) = (cm.positions[u as usize], cm.positions[v as usize]);
+            let s = ((p - pu).dot(pv - pu) / (pv - pu).length_squared().max(f64::MIN_POSITIVE))
+                .clamp(0.0, 1.0);
+            let d = pu.lerp(pv, s).distance(p);
+            if best.is_none_or(|b| d < b.2) {
+                let mut bary = [0.0; 3];
+                bary[i] = 1.0 - s;
+                bary[(i + 1) % 3] = s;
+                best = Some((t, bary, d));
+            }
+        }
+    }
+    best
+}
+
+fn ends_on_cut_or_boundary(cm: &CutMesh, edges: &EdgeMap, v: u32) -> bool {
+    let mut others: Vec<u32> = Vec::new();
+    for tri in &cm.triangles {
+        if let Some(i) = tri.iter().position(|&x| x == v) {
+            others.push(tri[(i + 1) % 3]);
+            others.push(tri[(i + 2) % 3]);
+        }
+    }
+    others.sort_unstable();
+    others.dedup();
+    let cuts = others
+        .iter()
+        .filter(|&&w| cm.cut.contains(&key(v, w)))
+        .count();
+    others.iter().any(|&w| edges.faces(v, w).len() != 2) || cuts >= 2
+}
