@@ -212,3 +212,34 @@ fn spot_gets_its_spots_and_muzzle_in_their_yarns() {
         );
     }
 }
+
+#[test]
+fn the_teddy_is_brown_with_beige_paws_muzzle_and_ears() {
+    // The example teddy is painted per vertex: fur, a lighter muzzle / inner ears / foot pads,
+    // and eyes and a nose smaller than four stitches at 150 mm (they merge into the fur).
+    let mut mesh = knit3d::examples::teddy();
+    let (lo, hi) = mesh.bounds();
+    mesh.scale(SIZE_MM / (hi - lo).max_element());
+    let mut patterns = vec![stitches_on(&mesh)];
+    let (palette, warnings) = colour::paint(&mesh, &mut patterns, &[], &Settings::default());
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let names: Vec<&str> = palette.iter().map(|y| y.name.as_str()).collect();
+    assert_eq!(names, ["light brown", "beige"]);
+    // Where a stitch lies on a face whose corners all have one paint, its yarn is that paint's.
+    let index = knit3d::mesh::closest::SurfaceIndex::new(&mesh.positions, &mesh.triangles);
+    let colours = mesh.vertex_colour.as_ref().unwrap();
+    let (mut agree, mut total) = (0, 0);
+    for s in patterns[0].rounds.iter().flat_map(|r| &r.stitches) {
+        let hit = index
+            .closest(glam::Vec3::from_array(s.pos).as_dvec3())
+            .unwrap();
+        let corners = mesh.triangles[hit.triangle as usize].map(|v| colours[v as usize]);
+        if corners.iter().any(|c| *c != corners[0]) || corners[0][0] < 0.3 {
+            continue; // a border, or an eye or the nose
+        }
+        let want = if corners[0][0] > 0.8 { 1 } else { 0 };
+        total += 1;
+        agree += usize::from(s.colour == want);
+    }
+    assert!(agree * 100 >= total * 98, "{agree} of {total}");
+}
