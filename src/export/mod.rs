@@ -3,4 +3,4 @@
 
 mod report;
 
-pub use report::{fidelity_report, report};
+pub use report::{fidelity_report, report, yarn_summary};

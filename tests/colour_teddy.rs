@@ -1,0 +1,82 @@
+//! The example teddy through the real stages (segment, wrap, stitch, pattern), then painted and
+//! counted: its fur and its lighter muzzle come out in their yarns, and the yarn adds up.
+
+use knit3d::pattern::PatchPattern;
+use knit3d::settings::Settings;
+use knit3d::{colour, examples, pattern, seams, segment, stitch, wrap, yarn};
+
+fn teddy_patterns(settings: &Settings) -> (knit3d::mesh::Mesh, Vec<PatchPattern>) {
+    let mut mesh = examples::teddy();
+    let (lo, hi) = mesh.bounds();
+    let mm = 150.0 / (hi - lo).max_element();
+    mesh.scale(mm);
+    let seams = seams::parse(
+        &examples::teddy_seams(),
+        std::path::Path::new("teddy.seams.ron"),
+    )
+    .unwrap()
+    .scaled(mm);
+    let patches = segment::segment(&mesh, Some(&seams)).unwrap();
+    let patterns = patches
+        .patches
+        .iter()
+        .filter(|p| p.topology.is_workable())
+        .map(|p| {
+            let contours = wrap::wrap(p, settings);
+            pattern::build(&stitch::stitch(&contours, settings), &p.name)
+        })
+        .collect();
+    (mesh, patterns)
+}
+
+fn share(p: &PatchPattern, colour: u16) -> f64 {
+    let all: Vec<u16> = p
+        .rounds
+        .iter()
+        .flat_map(|r| &r.stitches)
+        .map(|s| s.colour)
+        .collect();
+    all.iter().filter(|&&c| c == colour).count() as f64 / all.len().max(1) as f64
+}
+
+#[test]
+fn the_teddy_pattern_is_brown_with_a_beige_muzzle() {
+    let settings = Settings::default();
+    let (mesh, mut patterns) = teddy_patterns(&settings);
+    assert!(patterns.len() >= 9);
+    let (palette, warnings) = colour::paint(&mesh, &mut patterns, &[], &settings);
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let names: Vec<&str> = palette.iter().map(|y| y.name.as_str()).collect();
+    assert_eq!(names, ["light brown", "beige"]);
+    let by_name = |n: &str| patterns.iter().find(|p| p.name == n).unwrap();
+    assert!(share(by_name("muzzle"), 1) > 0.9);
+    for n in ["body", "left arm", "right arm"] {
+        assert_eq!(share(by_name(n), 0), 1.0, "{n}");
+    }
+    // The inner ears are beige, the backs of the ears fur.
+    let ear = share(by_name("left ear"), 1);
+    assert!(ear > 0.1 && ear < 0.9, "{ear}");
+
+    let e = yarn::estimate_patterns(&patterns, &palette, &settings);
+    let changes: usize = patterns.iter().map(|p| colour::changes(p).len()).sum();
+    assert_eq!(e.totals.colour_changes, changes);
+    let sum: f64 = e.colours.iter().map(|c| c.length_m).sum();
+    assert!((e.totals.yarn_m - sum).abs() < 1e-9);
+    // Every stitch is at least one sc of yarn, plus the tails.
+    let floor = e.totals.stitches as f64 * 0.031 + (changes + 2 * patterns.len()) as f64 * 0.15;
+    assert!(e.totals.yarn_m >= floor - 1e-9);
+    assert!(e.totals.yarn_m < 2.0 * floor);
+}
+
+#[test]
+fn a_solid_colour_for_the_muzzle() {
+    let settings = Settings::default();
+    let (mesh, mut patterns) = teddy_patterns(&settings);
+    let black = colour::parse_colour("black").unwrap();
+    let (palette, _) = colour::paint(&mesh, &mut patterns, &[("muzzle".into(), black)], &settings);
+    let muzzle = patterns.iter().find(|p| p.name == "muzzle").unwrap();
+    let c = muzzle.rounds[0].stitches[0].colour;
+    assert_eq!(palette[c as usize].name, "black");
+    assert_eq!(share(muzzle, c), 1.0);
+    assert_eq!(palette.len(), 3, "{palette:?}");
+}
