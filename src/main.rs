@@ -29,6 +29,66 @@ enum Command {
         /// The project (.knit.ron).
         project: PathBuf,
     },
+    /// Print the written pattern of a project.
+    Print(PrintArgs),
+    /// Write a project as JSON, SVG charts, Markdown or an OBJ of its stitches.
+    Export(ExportArgs),
+}
+
+#[derive(Args)]
+struct PrintArgs {
+    /// The project (.knit.ron) made by `knit3d generate`.
+    project: PathBuf,
+    /// Crochet terms: us (sc) or uk (dc).
+    #[arg(long, value_enum, default_value_t = TermsArg::Us)]
+    terms: TermsArg,
+    /// Plain text or Markdown.
+    #[arg(long, value_enum, default_value_t = TextFormatArg::Text)]
+    format: TextFormatArg,
+}
+
+#[derive(Args)]
+struct ExportArgs {
+    /// The project (.knit.ron) made by `knit3d generate`.
+    project: PathBuf,
+    #[arg(long, value_enum)]
+    format: ExportFormatArg,
+    /// Where to write (default: standard output; for svg a directory gets one file per
+    /// patch and chart).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Crochet terms of the written pattern (md).
+    #[arg(long, value_enum, default_value_t = TermsArg::Us)]
+    terms: TermsArg,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum TermsArg {
+    Us,
+    Uk,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum TextFormatArg {
+    Text,
+    Markdown,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ExportFormatArg {
+    Json,
+    Svg,
+    Md,
+    Obj,
+}
+
+impl From<TermsArg> for knit3d::pattern::Terms {
+    fn from(t: TermsArg) -> Self {
+        match t {
+            TermsArg::Us => knit3d::pattern::Terms::Us,
+            TermsArg::Uk => knit3d::pattern::Terms::Uk,
+        }
+    }
 }
 
 #[derive(Args)]
@@ -109,6 +169,8 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Some(Command::Generate(args)) => generate(args),
         Some(Command::Simulate { project }) => simulate(&project),
+        Some(Command::Print(args)) => print(args),
+        Some(Command::Export(args)) => export(args),
         None => Err(Error::Usage(
             "give a command: knit3d generate MODEL.obj --seams SEAMS.ron (see knit3d --help)"
                 .into(),
@@ -179,6 +241,34 @@ fn simulate(path: &Path) -> Result<()> {
         println!("warning: {w}");
     }
     println!("wrote the stuffed shape into {}", path.display());
+    Ok(())
+}
+
+fn print(args: PrintArgs) -> Result<()> {
+    let project = knit3d::project::Project::load(&args.project)?;
+    let format = match args.format {
+        TextFormatArg::Text => knit3d::export::TextFormat::Text,
+        TextFormatArg::Markdown => knit3d::export::TextFormat::Markdown,
+    };
+    println!(
+        "{}",
+        knit3d::export::written_pattern(&project, args.terms.into(), format)
+    );
+    Ok(())
+}
+
+fn export(args: ExportArgs) -> Result<()> {
+    use knit3d::export::Export;
+    let project = knit3d::project::Project::load(&args.project)?;
+    let format = match args.format {
+        ExportFormatArg::Json => Export::Json,
+        ExportFormatArg::Svg => Export::Svg,
+        ExportFormatArg::Md => Export::Markdown(args.terms.into()),
+        ExportFormatArg::Obj => Export::Obj,
+    };
+    for line in knit3d::export::export(&project, format, args.output.as_deref())? {
+        eprintln!("wrote {}", line.display());
+    }
     Ok(())
 }
 

@@ -1,0 +1,724 @@
+//! The written pattern `knit3d print` shows: a whole amigurumi pattern in the conventions of
+//! published ones — title, finished size, materials, gauge, abbreviations, every piece round by
+//! round, where to stuff and close, and how the pieces go together — as plain text or Markdown.
+//!
+//! Entry point: [`written_pattern`]. [`parse_written_pattern`] reads the rounds back (the
+//! round-trip test uses it to check that the text is exactly the project's stitches).
+
+use std::fmt::Write;
+
+use crate::pattern::written::{
+    self, ParseError, ParsedRound, Terms, colour_name, round_instructions_coloured,
+};
+use crate::pattern::{PatchPattern, Start, StitchKind};
+use crate::project::Project;
+
+/// Plain text or Markdown.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TextFormat {
+    #[default]
+    Text,
+    Markdown,
+}
+
+/// What a chain-started round 1 says before its stitches.
+pub const CHAIN_ROUND_PREFIX: &str =
+    "starting in the 2nd ch from the hook, work along the chain and back along its other side:";
+
+/// How a piece name reads in a pattern: `left_arm` → `Left arm`.
+pub fn display_name(name: &str) -> String {
+    let spaced = name.replace(['_', '-'], " ");
+    let mut chars = spaced.trim().chars();
+    match chars.next() {
+        Some(c) => c.to_uppercase().chain(chars).collect(),
+        None => "Piece".into(),
+    }
+}
+
+/// One line `Rnd a–b: text` of a piece.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RoundLine {
+    /// 1-based, inclusive.
+    pub first: usize,
+    pub last: usize,
+    pub text: String,
+}
+
+/// The rounds of a pattern as written lines: each round with its colour changes, identical
+/// consecutive rounds merged into one line.
+pub fn round_lines(pattern: &PatchPattern, terms: Terms, names: &[String]) -> Vec<RoundLine> {
+    let mut lines: Vec<RoundLine> = Vec::new();
+    let mut current: Option<u16> = None;
+    for (r, round) in pattern.rounds.iter().enumerate() {
+        let mut text = round_instructions_coloured(round, terms, names, current);
+        if r == 0 && matches!(pattern.start, Start::Chain { .. }) {
+            text = format!("{CHAIN_ROUND_PREFIX} {text}");
+        }
+        if let Some(last) = round.stitches.last() {
+            current = Some(last.colour);
+        }
+        match lines.last_mut() {
+            Some(line) if line.text == text && r > 0 => line.last = r + 1,
+            _ => lines.push(RoundLine {
+                first: r + 1,
+                last: r + 1,
+                text,
+            }),
+        }
+    }
+    lines
+}
+
+impl RoundLine {
+    pub fn label(&self) -> String {
+        if self.first == self.last {
+            format!("Rnd {}", self.first)
+        } else {
+            format!("Rnd {}–{}", self.first, self.last)
+        }
+    }
+}
+
+/// Where a seam lies on one piece.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeamSpan {
+    /// 1-based rounds the seam crosses.
+    pub first_round: usize,
+    pub last_round: usize,
+    /// The seam runs along the piece's last round (it is the piece's open edge).
+    pub along_last_round: bool,
+    /// The stitch nearest the middle of the seam: (1-based round, 1-based stitch).
+    pub centre: (usize, usize),
+}
+
+/// Finds the rounds of `pattern` whose stitches lie nearest the seam `curve` (millimetres).
+/// Curve points farther than `reach` from every stitch are ignored (they are off this piece).
+/// Returns `None` when no curve point is near the piece.
+pub fn seam_span(pattern: &PatchPattern, curve: &[[f32; 3]], reach: f32) -> Option<SeamSpan> {
+    let nearest = |q: [f32; 3]| -> Option<(usize, usize, f32)> {
+        let mut best: Option<(usize, usize, f32)> = None;
+        for (r, round) in pattern.rounds.iter().enumerate() {
+            for (s, st) in round.stitches.iter().enumerate() {
+                let d = dist2(st.pos, q);
+                if best.is_none_or(|b| d < b.2) {
+                    best = Some((r, s, d));
+                }
+            }
+        }
+        best
+    };
+    let hits: Vec<(usize, usize)> = curve
+        .iter()
+        .filter_map(|&q| nearest(q))
+        .filter(|h| h.2.sqrt() <= reach)
+        .map(|h| (h.0, h.1))
+        .collect();
+    if hits.is_empty() {
+        return None;
+    }
+    let last = pattern.rounds.len() - 1;
+    let on_last = hits.iter().filter(|h| h.0 + 1 >= last).count();
+    // The seam's middle: the hit nearest the centroid of the near curve points.
+    let near: Vec<[f32; 3]> = curve
+        .iter()
+        .copied()
+        .filter(|&q| nearest(q).is_some_and(|h| h.2.sqrt() <= reach))
+        .collect();
+    let mut c = [0.0f32; 3];
+    for q in &near {
+        for k in 0..3 {
+            c[k] += q[k] / near.len() as f32;
+        }
+    }
+    let (cr, cs, _) = nearest(c)?;
+    // Round spread: ignore the outermost tenth on each side so one stray point does not widen it.
+    let mut rounds: Vec<usize> = hits.iter().map(|h| h.0).collect();
+    rounds.sort_unstable();
+    let trim = rounds.len() / 10;
+    Some(SeamSpan {
+        first_round: rounds[trim] + 1,
+        last_round: rounds[rounds.len() - 1 - trim] + 1,
+        along_last_round: on_last * 10 >= hits.len() * 8,
+        centre: (cr + 1, cs + 1),
+    })
+}
+
+fn dist2(a: [f32; 3], b: [f32; 3]) -> f32 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
+}
+
+/// Standard hook sizes in millimetres.
+const HOOKS_MM: [f64; 16] = [
+    2.0, 2.25, 2.5, 2.75, 3.0, 3.25, 3.5, 3.75, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 8.0, 10.0,
+];
+
+/// A hook for a gauge: amigurumi sc is ~5 mm wide with a 3–3.5 mm hook (DESIGN.md §1), so
+/// about 0.65 × the stitch width, rounded to a standard size.
+pub fn hook_mm(stitch_width_mm: f64) -> f64 {
+    let want = 0.65 * stitch_width_mm;
+    HOOKS_MM
+        .iter()
+        .copied()
+        .min_by(|a, b| (a - want).abs().total_cmp(&(b - want).abs()))
+        .unwrap_or(3.25)
+}
+
+/// The yarn weight that gives a stitch this wide at amigurumi tension.
+pub fn yarn_weight(stitch_width_mm: f64) -> &'static str {
+    match stitch_width_mm {
+        w if w < 3.5 => "fingering / sport weight",
+        w if w < 4.5 => "sport / DK weight",
+        w if w < 5.5 => "DK / light worsted weight",
+        w if w < 7.0 => "worsted / aran weight",
+        w if w < 9.0 => "bulky weight",
+        _ => "super bulky weight",
+    }
+}
+
+/// Pieces with the same written rounds are worked the same way: "make 2".
+struct Piece<'a> {
+    patterns: Vec<&'a PatchPattern>,
+    lines: Vec<RoundLine>,
+}
+
+fn pieces<'a>(project: &'a Project, terms: Terms, names: &[String]) -> Vec<Piece<'a>> {
+    let mut out: Vec<Piece<'a>> = Vec::new();
+    for p in &project.patches {
+        let lines = round_lines(p, terms, names);
+        let first_colour = first_colour(p);
+        match out.iter_mut().find(|piece| {
+            piece.lines == lines
+                && first_colour == first_colour_of(piece)
+                && piece.patterns[0].start == p.start
+        }) {
+            Some(piece) => piece.patterns.push(p),
+            None => out.push(Piece {
+                patterns: vec![p],
+                lines,
+            }),
+        }
+    }
+    out
+}
+
+fn first_colour(p: &PatchPattern) -> Option<u16> {
+    p.rounds
+        .iter()
+        .flat_map(|r| r.stitches.first())
+        .map(|s| s.colour)
+        .next()
+}
+
+fn first_colour_of(piece: &Piece) -> Option<u16> {
+    first_colour(piece.patterns[0])
+}
+
+/// The heading of a piece: `Head (make 1)`, `Left arm, right arm (make 2)`.
+fn piece_heading(patterns: &[&PatchPattern]) -> String {
+    let names: Vec<String> = patterns
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let d = display_name(&p.name);
+            if i == 0 { d } else { d.to_lowercase() }
+        })
+        .collect();
+    format!("{} (make {})", names.join(", "), patterns.len())
+}
+
+/// A small writer that knows the two formats.
+struct Doc {
+    format: TextFormat,
+    out: String,
+}
+
+impl Doc {
+    fn title(&mut self, text: &str) {
+        match self.format {
+            TextFormat::Text => {
+                let _ = writeln!(self.out, "{}\n{}\n", text, "=".repeat(text.chars().count()));
+            }
+            TextFormat::Markdown => {
+                let _ = writeln!(self.out, "# {text}\n");
+            }
+        }
+    }
+
+    fn heading(&mut self, text: &str) {
+        match self.format {
+            TextFormat::Text => {
+                let _ = writeln!(self.out, "{}\n{}\n", text, "-".repeat(text.chars().count()));
+            }
+            TextFormat::Markdown => {
+                let _ = writeln!(self.out, "## {text}\n");
+            }
+        }
+    }
+
+    fn para(&mut self, text: &str) {
+        let _ = writeln!(self.out, "{text}\n");
+    }
+
+    fn bullets(&mut self, items: &[String]) {
+        for item in items {
+            let _ = writeln!(self.out, "- {item}");
+        }
+        self.out.push('\n');
+    }
+
+    /// A line of the piece's instructions (a round, or a step such as stuffing).
+    fn step(&mut self, label: Option<&str>, text: &str) {
+        match (self.format, label) {
+            (TextFormat::Text, Some(l)) => {
+                let _ = writeln!(self.out, "{l}: {text}");
+            }
+            (TextFormat::Text, None) => {
+                let _ = writeln!(self.out, "{text}");
+            }
+            (TextFormat::Markdown, Some(l)) => {
+                let _ = writeln!(self.out, "- **{l}:** {text}");
+            }
+            (TextFormat::Markdown, None) => {
+                let _ = writeln!(self.out, "- *{text}*");
+            }
+        }
+    }
+
+    fn end_steps(&mut self) {
+        self.out.push('\n');
+    }
+}
+
+/// The whole written pattern of a project.
+///
+/// Input: the project, US or UK terms, text or Markdown. Output: the pattern, ready to print.
+pub fn written_pattern(project: &Project, terms: Terms, format: TextFormat) -> String {
+    let mut doc = Doc {
+        format,
+        out: String::new(),
+    };
+    let names: Vec<String> = project.palette.iter().map(|y| y.name.clone()).collect();
+    let settings = &project.settings;
+    let w = settings.stitch_width_mm;
+    let h = settings.row_height_mm;
+    let sc = terms.name(StitchKind::Sc);
+
+    let stem = std::path::Path::new(&project.model.path)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "toy".into());
+    doc.title(&format!(
+        "{} — amigurumi crochet pattern",
+        display_name(&stem)
+    ));
+
+    // Finished size: the bounding box of the stitches (they lie on the model's surface).
+    let mut lo = [f32::INFINITY; 3];
+    let mut hi = [f32::NEG_INFINITY; 3];
+    for s in project
+        .patches
+        .iter()
+        .flat_map(|p| &p.rounds)
+        .flat_map(|r| &r.stitches)
+    {
+        for k in 0..3 {
+            lo[k] = lo[k].min(s.pos[k]);
+            hi[k] = hi[k].max(s.pos[k]);
+        }
+    }
+    let total_stitches = project.stitch_count();
+    let mut intro = Vec::new();
+    if total_stitches > 0 {
+        let ext: Vec<f32> = (0..3).map(|k| (hi[k] - lo[k]) / 10.0).collect();
+        let longest = ext.iter().copied().fold(0.0, f32::max);
+        intro.push(format!(
+            "Finished size: about {longest:.0} cm at its longest ({:.1} × {:.1} × {:.1} cm), stuffed to the shape of the model.",
+            ext[0], ext[1], ext[2]
+        ));
+    }
+    intro.push(format!(
+        "Made of {} piece{} worked in continuous rounds of {sc}, {} stitches in all.",
+        project.patches.len(),
+        if project.patches.len() == 1 { "" } else { "s" },
+        total_stitches
+    ));
+    let estimate = crate::yarn::estimate(project);
+    if estimate.totals.minutes > 0.0 {
+        intro.push(format!(
+            "About {:.0} m of yarn and {} of crochet at {:.0} stitches a minute.",
+            estimate.totals.yarn_m.ceil(),
+            duration(estimate.totals.minutes),
+            settings.yarn.stitches_per_minute
+        ));
+    }
+    intro.push(format!("Written in {} crochet terms.", terms.label()));
+    doc.para(&intro.join(" "));
+
+    // Materials.
+    doc.heading("Materials");
+    let mut materials = Vec::new();
+    for (i, yarn) in project.palette.iter().enumerate() {
+        let hex = format!("#{:02X}{:02X}{:02X}", yarn.rgb[0], yarn.rgb[1], yarn.rgb[2]);
+        let length = match estimate.colours.get(i) {
+            Some(c) => format!(
+                "about {:.0} m ({} skein{} of {:.0} m)",
+                c.length_m.ceil(),
+                c.skeins,
+                if c.skeins == 1 { "" } else { "s" },
+                settings.yarn.skein_m
+            ),
+            None => "not used".to_string(),
+        };
+        materials.push(format!(
+            "Yarn, {}, in {} ({hex}): {length}",
+            yarn_weight(w),
+            yarn.name
+        ));
+    }
+    materials.push(format!(
+        "Crochet hook: {:.2} mm or the size that gives the gauge below (amigurumi is worked tighter than the yarn label suggests)",
+        hook_mm(w)
+    ).replace(".00 mm", " mm"));
+    materials.push("Polyester fibrefill stuffing".into());
+    materials.push("Stitch marker, tapestry needle, scissors".into());
+    doc.bullets(&materials);
+
+    doc.heading("Gauge");
+    doc.para(&format!(
+        "Each {sc} is {w:.1} mm wide and each round {h:.1} mm tall: {:.0} {sc} × {:.0} rounds = 5 cm × 5 cm, worked in the round. Check your gauge on a flat circle before you start; use a smaller hook if your stitches are bigger, a larger one if they are smaller. The finished size follows the gauge.",
+        50.0 / w,
+        50.0 / h
+    ));
+
+    // Abbreviations: only those used.
+    doc.heading(&format!("Abbreviations ({} terms)", terms.label()));
+    let used = |k: StitchKind| {
+        project
+            .patches
+            .iter()
+            .flat_map(|p| &p.rounds)
+            .flat_map(|r| &r.stitches)
+            .any(|s| s.kind == k)
+    };
+    let mut abbrev = Vec::new();
+    let any_chain = project
+        .patches
+        .iter()
+        .any(|p| matches!(p.start, Start::Chain { .. }));
+    let any_ring = project
+        .patches
+        .iter()
+        .any(|p| matches!(p.start, Start::MagicRing));
+    abbrev.push("Rnd: round".to_string());
+    if any_ring {
+        abbrev.push("magic ring: an adjustable loop, pulled closed after the first round".into());
+    }
+    if any_chain {
+        abbrev.push("ch: chain".into());
+    }
+    for k in [StitchKind::Sc, StitchKind::Inc, StitchKind::Dec] {
+        if used(k) {
+            abbrev.push(format!("{}: {}", terms.name(k), terms.meaning(k)));
+        }
+    }
+    abbrev.push("st(s): stitch(es)".into());
+    abbrev.push("[ ] xN: work the stitches in brackets N times in all".into());
+    abbrev.push("(N): the number of stitches at the end of the round".into());
+    doc.bullets(&abbrev);
+
+    doc.heading("Notes");
+    doc.bullets(&[
+        "Work in continuous rounds (a spiral): do not join at the end of a round and do not turn. Mark the first stitch of every round with the stitch marker and move it up as you go.".into(),
+        format!("Every round starts where the one below started; \"{sc} 3\" means one {sc} in each of the next 3 stitches."),
+        "To change colour, work the last stitch before the change until two loops are left on the hook, then finish it with the new colour. Carry or cut the old yarn as you prefer.".into(),
+    ]);
+
+    // The pieces.
+    let seam_reach = (w.max(h) * 1.5) as f32;
+    for piece in pieces(project, terms, &names) {
+        let p = piece.patterns[0];
+        doc.heading(&piece_heading(&piece.patterns));
+        let mut opening = Vec::new();
+        if let Some(c) = first_colour(p) {
+            opening.push(format!("With {}", colour_name(&names, c)));
+        }
+        let start = match &p.start {
+            Start::MagicRing => "make a magic ring.".to_string(),
+            Start::Chain { base, .. } => {
+                // A chain of n worked from its 2nd ch, along one side and back: 2(n−1) loops.
+                let along = base.div_ceil(2);
+                format!(
+                    "ch {}. Round 1 is worked into {base} loops of the chain: {along} along one side and {} back along the other.",
+                    along + 1,
+                    base - along
+                )
+            }
+        };
+        opening.push(start);
+        doc.para(&opening.join(", "));
+
+        let counts: Vec<u32> = p.rounds.iter().map(|r| r.count()).collect();
+        let max = counts.iter().copied().max().unwrap_or(0);
+        let widest = counts.iter().rposition(|&c| c == max).unwrap_or(0);
+        let last = counts.len().saturating_sub(1);
+        let last_count = counts.last().copied().unwrap_or(0);
+        let sewn_at_edge = project.seams.iter().any(|s| {
+            s.patches.contains(&p.name)
+                && seam_span(p, &s.curve, seam_reach).is_some_and(|sp| sp.along_last_round)
+        });
+        // Stuffing starts once the piece narrows to ~70% of its widest round, well before the
+        // opening is too small for fingers.
+        let closing = last_count * 10 < max * 8;
+        let stuff_after = if closing {
+            (widest..last)
+                .find(|&r| counts[r + 1] * 10 <= max * 7)
+                .filter(|&r| r < last)
+        } else {
+            None
+        };
+        for line in &piece.lines {
+            doc.step(Some(&line.label()), &line.text);
+            if stuff_after.is_some_and(|r| r + 1 >= line.first && r < line.last) {
+                doc.step(
+                    None,
+                    &format!(
+                        "Start stuffing firmly now (after Rnd {}), and keep adding stuffing as the opening narrows.",
+                        stuff_after.unwrap_or(0) + 1
+                    ),
+                );
+            }
+        }
+        let finish = if closing && !sewn_at_edge && last_count <= 8 {
+            "Finish stuffing. Fasten off, leaving a 20 cm tail; weave it through the front loops of the last round, pull tight to close the hole, and hide the end inside.".to_string()
+        } else if closing {
+            "Finish stuffing. Fasten off, leaving a long tail (about 40 cm) for sewing.".to_string()
+        } else if widest + 1 >= last && counts.len() <= 6 {
+            "Fasten off, leaving a long tail (about 40 cm) for sewing. Do not stuff (or stuff only lightly, when sewing on).".to_string()
+        } else {
+            "Fasten off, leaving a long tail (about 40 cm) for sewing. Stuff firmly when you sew it on.".to_string()
+        };
+        doc.step(None, &finish);
+        doc.end_steps();
+    }
+
+    // Assembly.
+    if !project.seams.is_empty() {
+        doc.heading("Assembly");
+        let mut steps = Vec::new();
+        for seam in &project.seams {
+            let find = |name: &str| project.patches.iter().find(|p| p.name == name);
+            let (Some(a), Some(b)) = (find(&seam.patches[0]), find(&seam.patches[1])) else {
+                steps.push(format!(
+                    "Sew {} to {} along their shared edge (one of them could not be worked: see the warnings).",
+                    display_name(&seam.patches[0]),
+                    display_name(&seam.patches[1])
+                ));
+                continue;
+            };
+            let sa = seam_span(a, &seam.curve, seam_reach);
+            let sb = seam_span(b, &seam.curve, seam_reach);
+            steps.push(assembly_step(a, sa.as_ref(), b, sb.as_ref()));
+        }
+        steps.push("Weave in all the ends.".into());
+        doc.bullets(&steps);
+    }
+
+    if !project.warnings.is_empty() {
+        doc.heading("Notes from the pattern generator");
+        let warnings: Vec<String> = project.warnings.iter().map(|w| w.to_string()).collect();
+        doc.bullets(&warnings);
+    }
+    let mut out = doc.out;
+    while out.ends_with("\n\n") {
+        out.pop();
+    }
+    out
+}
+
+/// `1 h 20 min`, `45 min`.
+fn duration(minutes: f64) -> String {
+    let m = minutes.round() as u64;
+    match (m / 60, m % 60) {
+        (0, m) => format!("{m} min"),
+        (h, 0) => format!("{h} h"),
+        (h, m) => format!("{h} h {m} min"),
+    }
+}
+
+fn span_words(p: &PatchPattern, s: &SeamSpan) -> String {
+    let rounds = if s.first_round == s.last_round {
+        format!("round {}", s.first_round)
+    } else {
+        format!("rounds {}–{}", s.first_round, s.last_round)
+    };
+    format!(
+        "{} over {rounds}, centred on st {} of Rnd {} (counting from the first stitch of the round)",
+        display_name(&p.name).to_lowercase(),
+        s.centre.1,
+        s.centre.0
+    )
+}
+
+fn last_round_words(p: &PatchPattern) -> String {
+    let n = p.rounds.len();
+    format!(
+        "the last round of the {} (Rnd {n}, {} sts)",
+        display_name(&p.name).to_lowercase(),
+        p.rounds.last().map_or(0, |r| r.count())
+    )
+}
+
+/// One assembly instruction for a seam between `a` and `b`, from where it lies on each.
+fn assembly_step(
+    a: &PatchPattern,
+    sa: Option<&SeamSpan>,
+    b: &PatchPattern,
+    sb: Option<&SeamSpan>,
+) -> String {
+    let edge = |s: Option<&SeamSpan>| s.is_some_and(|s| s.along_last_round);
+    match (edge(sa), edge(sb)) {
+        (true, true) => format!(
+            "Sew {} to {}, stitch to stitch; stuff firmly before the gap closes.",
+            last_round_words(a),
+            last_round_words(b)
+        ),
+        (true, false) | (false, true) => {
+            let (edge_piece, body, span) = if edge(sa) { (a, b, sb) } else { (b, a, sa) };
+            match span {
+                Some(span) => format!(
+                    "Pin {} onto the {}, then sew it on all the way round.",
+                    last_round_words(edge_piece),
+                    span_words(body, span)
+                ),
+                None => format!(
+                    "Sew {} onto the {} where the model joins them.",
+                    last_round_words(edge_piece),
+                    display_name(&body.name).to_lowercase()
+                ),
+            }
+        }
+        (false, false) => match (sa, sb) {
+            (Some(x), Some(y)) => {
+                format!("Sew the {} to the {}.", span_words(a, x), span_words(b, y))
+            }
+            _ => format!(
+                "Sew the {} to the {} where the model joins them.",
+                display_name(&a.name).to_lowercase(),
+                display_name(&b.name).to_lowercase()
+            ),
+        },
+    }
+}
+
+/// A piece read back from a written pattern: the heading's names and every round, with
+/// merged lines expanded.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParsedPiece {
+    /// The display names in the heading (see [`display_name`]), in order.
+    pub names: Vec<String>,
+    pub rounds: Vec<ParsedRound>,
+}
+
+/// Reads every piece's rounds back from a pattern written by [`written_pattern`] (either
+/// format). Round lines must number their rounds 1, 2, … without gaps.
+pub fn parse_written_pattern(text: &str, terms: Terms) -> Result<Vec<ParsedPiece>, ParseError> {
+    let mut pieces: Vec<ParsedPiece> = Vec::new();
+    for raw in text.lines() {
+        let line = raw.trim();
+        let line = line.strip_prefix("## ").unwrap_or(line);
+        if let Some(head) = line.strip_suffix(')')
+            && let Some(open) = head.rfind("(make ")
+            && head[open + 6..].trim().parse::<usize>().is_ok()
+        {
+            let names = head[..open].trim().split(", ").map(display_name).collect();
+            pieces.push(ParsedPiece {
+                names,
+                rounds: Vec::new(),
+            });
+            continue;
+        }
+        let line = line.strip_prefix("- ").unwrap_or(line);
+        let line = line.strip_prefix("**").unwrap_or(line);
+        let Some(rest) = line.strip_prefix("Rnd ") else {
+            continue;
+        };
+        let err = |reason: &str| ParseError {
+            text: raw.to_string(),
+            reason: reason.into(),
+        };
+        let colon = rest
+            .find(':')
+            .ok_or_else(|| err("no ':' after the round"))?;
+        let label = &rest[..colon];
+        let body = rest[colon + 1..].trim_start_matches('*').trim();
+        let (first, last) = match label.split_once(['–', '-']) {
+            Some((a, b)) => (a.trim().parse::<usize>(), b.trim().parse::<usize>()),
+            None => (label.trim().parse::<usize>(), label.trim().parse::<usize>()),
+        };
+        let (Ok(first), Ok(last)) = (first, last) else {
+            return Err(err("the round number is not a number"));
+        };
+        let piece = pieces
+            .last_mut()
+            .ok_or_else(|| err("a round before any piece"))?;
+        if first != piece.rounds.len() + 1 || last < first {
+            return Err(err("rounds out of order"));
+        }
+        let body = body.strip_prefix(CHAIN_ROUND_PREFIX).unwrap_or(body).trim();
+        let parsed = written::parse_round(body, terms)?;
+        for _ in first..=last {
+            piece.rounds.push(parsed.clone());
+        }
+    }
+    Ok(pieces)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::export::samples;
+
+    #[test]
+    fn the_ball_reads_like_a_pattern() {
+        let text = written_pattern(&samples::ball(), Terms::Us, TextFormat::Text);
+        for want in [
+            "Rnd 1: 6 sc in magic ring (6)",
+            "Rnd 2: inc x6 (12)",
+            "Rnd 3: [sc, inc] x6 (18)",
+            "Rnd 4: [sc 2, inc] x6 (24)",
+            "Rnd 5: sc 6, change to brown, sc 18 (24)",
+            "Rnd 6: sc in each st around (24)",
+            "Rnd 7: [sc 2, sc2tog] x6 (18)",
+            "Rnd 2: inc x6 (12)",
+            "Rnd 3–4: sc in each st around (12)",
+            "Head (make 1)",
+            "With cream, make a magic ring.",
+        ] {
+            assert!(text.contains(want), "missing {want:?} in\n{text}");
+        }
+        assert!(text.contains("over rounds 4–6"), "{text}");
+    }
+
+    #[test]
+    fn uk_terms_say_dc() {
+        let text = written_pattern(&samples::ball(), Terms::Uk, TextFormat::Markdown);
+        assert!(
+            text.contains("- **Rnd 1:** 6 dc in magic ring (6)"),
+            "{text}"
+        );
+        assert!(text.contains("[dc 2, dc2tog] x6 (18)"), "{text}");
+        assert!(!text.contains(" sc "), "{text}");
+    }
+
+    #[test]
+    fn a_chain_start_says_ch_and_both_sides() {
+        let text = written_pattern(&samples::oval(), Terms::Us, TextFormat::Text);
+        assert!(text.contains("ch 6."), "{text}");
+        assert!(
+            text.contains(&format!(
+                "Rnd 1: {CHAIN_ROUND_PREFIX} [inc, sc 3, inc] x2 (14)"
+            )),
+            "{text}"
+        );
+    }
+}
