@@ -82,8 +82,9 @@ pub fn generate(
 
     progress(Stage::Load);
     let clock = Instant::now();
-    let bytes = std::fs::read(input.model).map_err(|e| Error::io(input.model, e))?;
+    // Load first: it names a missing file, a directory or a huge one as bad input.
     let (mut mesh, load_warnings) = mesh::load_obj(input.model)?;
+    let bytes = std::fs::read(input.model).map_err(|e| Error::io(input.model, e))?;
     warnings.extend(load_warnings);
     let seam_file = match input.seams {
         Some(path) => {

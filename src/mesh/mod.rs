@@ -4,11 +4,14 @@
 //! * [`clean`] welds coincident vertices, drops degenerate faces and unused vertices, splits
 //!   non-manifold edges and orients every connected component consistently.
 
+mod clean;
 pub mod closest;
 mod load;
+mod scan;
 mod write;
 
-pub use load::load_obj;
+pub use clean::{MeshStats, WELD_TOLERANCE, clean};
+pub use load::{MAX_OBJ_BYTES, load_obj};
 pub use write::obj_string;
 
 use glam::DVec3;

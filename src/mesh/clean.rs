@@ -1,0 +1,658 @@
+//! Cleaning a triangle soup into one consistent, manifold surface.
+
+use std::collections::{HashMap, VecDeque};
+
+use glam::DVec3;
+
+use super::Mesh;
+use crate::{Error, Result, Warning};
+
+/// Vertices closer than this fraction of the bounding box diagonal are one vertex.
+pub const WELD_TOLERANCE: f64 = 1e-6;
+
+/// How many places a warning lists before it only counts.
+const LIST: usize = 3;
+
+/// Cleans a mesh into a manifold, consistently oriented surface. Pure: no I/O.
+///
+/// In: any triangle mesh whose per-face and per-vertex attributes have the right lengths.
+/// Out: the same surface with
+/// 1. coincident vertices welded (closer than [`WELD_TOLERANCE`] × the bounding-box diagonal;
+///    their vertex colours averaged),
+/// 2. degenerate faces (repeated vertex, or thinner than the weld tolerance) and duplicate
+///    faces dropped,
+/// 3. non-manifold edges (more than two faces) and non-manifold vertices (two fans meeting at a
+///    point, a bowtie) split apart, with a warning naming where,
+/// 4. every connected component oriented consistently (breadth-first flipping) and, when it is
+///    closed (or nearly: it encloses a clear volume), outward (positive signed volume),
+/// 5. unused vertices dropped.
+///
+/// Every per-face attribute (`face_group`, `face_material`, `corner_uv`) and per-vertex one
+/// (`vertex_colour`) stays aligned. Errors ([`Error::Input`] with the path `mesh`, which the
+/// loader replaces by the file's) for non-finite positions, out-of-range indices, attribute
+/// vectors of the wrong length, and a mesh with no faces left.
+pub fn clean(mesh: Mesh) -> Result<(Mesh, Vec<Warning>)> {
+    validate(&mesh)?;
+    let mut warnings = Vec::new();
+    let mut mesh = weld(mesh);
+    drop_degenerate(&mut mesh, &mut warnings);
+    if mesh.triangles.is_empty() {
+        return Err(Error::input(
+            "mesh",
+            "no faces left: every face is degenerate (zero area or a repeated vertex)",
+        ));
+    }
+    make_manifold(&mut mesh, &mut warnings);
+    orient(&mut mesh, &mut warnings);
+    drop_unused(&mut mesh);
+    Ok((mesh, warnings))
+}
+
+fn validate(mesh: &Mesh) -> Result<()> {
+    let bad = |m: String| Err(Error::input("mesh", m));
+    if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
+        return bad(format!("vertex {} is not finite", i + 1));
+    }
+    let n = mesh.positions.len();
+    if n > u32::MAX as usize {
+        return bad("too many vertices".into());
+    }
+    if let Some(t) = mesh
+        .triangles
+        .iter()
+        .position(|t| t.iter().any(|&v| v as usize >= n))
+    {
+        return bad(format!("face {} refers to a missing vertex", t + 1));
+    }
+    let f = mesh.triangles.len();
+    let lengths = [
+        ("face_group", Some(mesh.face_group.len()), f),
+        (
+            "face_material",
+            mesh.face_material.as_ref().map(Vec::len),
+            f,
+        ),
+        ("corner_uv", mesh.corner_uv.as_ref().map(Vec::len), f),
+        (
+            "vertex_colour",
+            mesh.vertex_colour.as_ref().map(Vec::len),
+            n,
+        ),
+    ];
+    for (name, len, want) in lengths {
+        if let Some(len) = len
+            && len != want
+        {
+            return bad(format!("{name} has {len} entries, expected {want}"));
+        }
+    }
+    if let Some(g) = mesh
+        .face_group
+        .iter()
+        .find(|&&g| g as usize >= mesh.groups.len())
+    {
+        return bad(format!("face group {g} is not in the group list"));
+    }
+    if let Some(fm) = &mesh.face_material
+        && let Some(m) = fm.iter().find(|&&m| m as usize >= mesh.materials.len())
+    {
+        return bad(format!("face material {m} is not in the material list"));
+    }
+    Ok(())
+}
+
+fn diagonal(mesh: &Mesh) -> f64 {
+    let (lo, hi) = mesh.bounds();
+    (hi - lo).length()
+}
+
+/// Welds vertices within the tolerance with a hash grid of cell size = tolerance: a vertex
+/// only needs to look at its own and the 26 neighbouring cells. Greedy: each vertex joins the
+/// first earlier representative within reach, so the result follows the file's order.
+fn weld(mut mesh: Mesh) -> Mesh {
+    let tol = WELD_TOLERANCE * diagonal(&mesh);
+    let n = mesh.positions.len();
+    let mut map = vec![0u32; n];
+    let mut reps: Vec<u32> = Vec::new();
+    if tol > 0.0 {
+        let (lo, _) = mesh.bounds();
+        let cell = |p: DVec3| {
+            let c = ((p - lo) / tol).floor();
+            (c.x as i64, c.y as i64, c.z as i64)
+        };
+        let mut grid: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::with_capacity(n);
+        for (i, p) in mesh.positions.iter().enumerate() {
+            let (x, y, z) = cell(*p);
+            let mut found = None;
+            'search: for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        if let Some(list) = grid.get(&(x + dx, y + dy, z + dz)) {
+                            for &r in list {
+                                if mesh.positions[reps[r as usize] as usize].distance(*p) <= tol {
+                                    found = Some(r);
+                                    break 'search;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            map[i] = match found {
+                Some(r) => r,
+                None => {
+                    let r = reps.len() as u32;
+                    reps.push(i as u32);
+                    grid.entry((x, y, z)).or_default().push(r);
+                    r
+                }
+            };
+        }
+    } else {
+        // All vertices at one point (or none): they are one vertex.
+        reps.extend((n > 0).then_some(0));
+    }
+    let positions = reps.iter().map(|&i| mesh.positions[i as usize]).collect();
+    if let Some(colours) = &mesh.vertex_colour {
+        let mut sum = vec![[0f32; 4]; reps.len()];
+        for (i, c) in colours.iter().enumerate() {
+            let s = &mut sum[map[i] as usize];
+            for k in 0..3 {
+                s[k] += c[k];
+            }
+            s[3] += 1.0;
+        }
+        mesh.vertex_colour = Some(
+            sum.iter()
+                .map(|s| [s[0] / s[3], s[1] / s[3], s[2] / s[3]])
+                .collect(),
+        );
+    }
+    mesh.positions = positions;
+    for t in &mut mesh.triangles {
+        *t = t.map(|v| map[v as usize]);
+    }
+    mesh
+}
+
+/// Keeps the faces for which `keep` is true, with their attributes.
+fn retain_faces(mesh: &mut Mesh, keep: &[bool]) {
+    fn filter<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
+        let mut i = 0;
+        v.retain(|_| {
+            i += 1;
+            keep[i - 1]
+        });
+    }
+    filter(&mut mesh.triangles, keep);
+    filter(&mut mesh.face_group, keep);
+    if let Some(m) = &mut mesh.face_material {
+        filter(m, keep);
+    }
+    if let Some(uv) = &mut mesh.corner_uv {
+        filter(uv, keep);
+    }
+}
+
+/// Drops faces with a repeated vertex, faces thinner than the weld tolerance, and second
+/// copies of a face (the same three vertices).
+fn drop_degenerate(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
+    let tol = WELD_TOLERANCE * diagonal(mesh);
+    let mut seen = HashMap::with_capacity(mesh.triangles.len());
+    let (mut repeated, mut thin, mut duplicate) = (0usize, 0usize, 0usize);
+    let keep: Vec<bool> = (0..mesh.triangles.len())
+        .map(|t| {
+            let [a, b, c] = mesh.triangles[t];
+            if a == b || b == c || a == c {
+                repeated += 1;
+                return false;
+            }
+            let [pa, pb, pc] = mesh.corners(t);
+            let longest = pa.distance(pb).max(pb.distance(pc)).max(pc.distance(pa));
+            // Twice the area over the longest side is the smallest height.
+            if (pb - pa).cross(pc - pa).length() <= tol * longest {
+                thin += 1;
+                return false;
+            }
+            let mut key = [a, b, c];
+            key.sort_unstable();
+            if seen.insert(key, t).is_some() {
+                duplicate += 1;
+                return false;
+            }
+            true
+        })
+        .collect();
+    retain_faces(mesh, &keep);
+    if repeated + thin > 0 {
+        warnings.push(Warning::new(format!(
+            "dropped {} degenerate faces ({repeated} with a repeated vertex after welding, \
+             {thin} of zero area)",
+            repeated + thin
+        )));
+    }
+    if duplicate > 0 {
+        warnings.push(Warning::new(format!(
+            "dropped {duplicate} duplicate faces (the same three vertices as another face)"
+        )));
+    }
+}
+
+/// An undirected edge (smaller vertex first), a face on it and which of the face's edges it is.
+type EdgeFace = ((u32, u32), u32, u8);
+
+/// Pairs of faces joined on an edge, and the faces left over.
+type Pairing = (Vec<(u32, u32)>, Vec<u32>);
+
+/// The faces around each undirected edge: `(face, k)` where edge `k` of a face runs from its
+/// corner `k` to corner `k + 1`. Sorted by edge, so each edge is one run.
+fn edge_runs(triangles: &[[u32; 3]]) -> Vec<EdgeFace> {
+    let mut edges: Vec<EdgeFace> = triangles
+        .iter()
+        .enumerate()
+        .flat_map(|(f, t)| {
+            (0..3u8).map(move |k| {
+                let (a, b) = (t[k as usize], t[(k as usize + 1) % 3]);
+                ((a.min(b), a.max(b)), f as u32, k)
+            })
+        })
+        .collect();
+    edges.sort_unstable();
+    edges
+}
+
+fn runs<T, K: PartialEq>(v: &[T], key: impl Fn(&T) -> K) -> impl Iterator<Item = &[T]> {
+    let mut start = 0;
+    std::iter::from_fn(move || {
+        if start >= v.len() {
+            return None;
+        }
+        let k = key(&v[start]);
+        let end = start + v[start..].iter().take_while(|e| key(e) == k).count();
+        let run = &v[start..end];
+        start = end;
+        Some(run)
+    })
+}
+
+/// A disjoint-set forest over corners.
+struct Sets(Vec<u32>);
+
+impl Sets {
+    fn find(&mut self, mut x: u32) -> u32 {
+        while self.0[x as usize] != x {
+            let parent = self.0[self.0[x as usize] as usize];
+            self.0[x as usize] = parent;
+            x = parent;
+        }
+        x
+    }
+    fn union(&mut self, a: u32, b: u32) {
+        let (a, b) = (self.find(a), self.find(b));
+        if a != b {
+            self.0[a.max(b) as usize] = a.min(b);
+        }
+    }
+}
+
+fn format_point(p: DVec3) -> String {
+    format!("({:.4}, {:.4}, {:.4})", p.x, p.y, p.z)
+}
+
+fn list_places(points: &[DVec3]) -> String {
+    let mut s: Vec<String> = points.iter().take(LIST).map(|p| format_point(*p)).collect();
+    if points.len() > LIST {
+        s.push(format!("and {} more", points.len() - LIST));
+    }
+    s.join(", ")
+}
+
+/// Pairs the faces around each edge (twins), then gives every fan of faces around a vertex
+/// (corners joined through twin edges) its own copy of the vertex. On an edge with more than
+/// two faces the faces are paired by angle around the edge, neighbours with opposite
+/// directions along it (two sheets touching along an edge come apart); the others become
+/// boundary there.
+fn make_manifold(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
+    let edges = edge_runs(&mesh.triangles);
+    let mut sets = Sets((0..3 * mesh.triangles.len() as u32).collect());
+    let mut edge_places = Vec::new();
+    let mut on_bad_edge = std::collections::HashSet::new();
+    for run in runs(&edges, |e| e.0) {
+        let (a, b) = run[0].0;
+        let pairs = match run.len() {
+            1 => continue,
+            2 => vec![(run[0].1, run[1].1)],
+            _ => {
+                edge_places.push((mesh.positions[a as usize] + mesh.positions[b as usize]) / 2.0);
+                on_bad_edge.extend([a, b]);
+                pair_around_edge(mesh, run).0
+            }
+        };
+        for (f, g) in pairs {
+            for v in [a, b] {
+                sets.union(corner(mesh, f, v), corner(mesh, g, v));
+            }
+        }
+    }
+    let split = split_vertices(mesh, &mut sets);
+    let pinched: Vec<DVec3> = split
+        .iter()
+        .filter(|v| !on_bad_edge.contains(v))
+        .map(|&v| mesh.positions[v as usize])
+        .collect();
+    // Faces left unpaired on a non-manifold edge may still be tied to their old neighbours
+    // around a vertex, so the split could not separate them: detach them outright.
+    for _ in 0..4 {
+        let edges = edge_runs(&mesh.triangles);
+        let mut detached = false;
+        for run in runs(&edges, |e| e.0).filter(|r| r.len() > 2) {
+            let (a, b) = run[0].0;
+            for f in pair_around_edge(mesh, run).1 {
+                detach(mesh, f, [a, b]);
+                detached = true;
+            }
+        }
+        if !detached {
+            break;
+        }
+    }
+    if !edge_places.is_empty() {
+        warnings.push(Warning::new(format!(
+            "split {} non-manifold edges (more than two faces on one edge) at {}",
+            edge_places.len(),
+            list_places(&edge_places)
+        )));
+    }
+    if !pinched.is_empty() {
+        warnings.push(Warning::new(format!(
+            "split {} non-manifold vertices (surfaces touching at a point) at {}",
+            pinched.len(),
+            list_places(&pinched)
+        )));
+    }
+}
+
+/// The corner of face `f` at vertex `v`, as an index into the corner sets.
+fn corner(mesh: &Mesh, f: u32, v: u32) -> u32 {
+    let k = mesh.triangles[f as usize]
+        .iter()
+        .position(|&x| x == v)
+        .unwrap_or(0);
+    3 * f + k as u32
+}
+
+/// Pairs the faces on a non-manifold edge: sorted by angle around the edge, each face is
+/// paired with its next neighbour when they run along the edge in opposite directions.
+/// Returns the pairs and the faces left over.
+fn pair_around_edge(mesh: &Mesh, run: &[EdgeFace]) -> Pairing {
+    let (a, b) = run[0].0;
+    let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
+    let axis = (pb - pa).normalize_or_zero();
+    let u = axis.any_orthonormal_vector();
+    let v = axis.cross(u);
+    let mut around: Vec<(f64, u32, bool)> = run
+        .iter()
+        .map(|&(_, f, k)| {
+            let t = mesh.triangles[f as usize];
+            let third = t[(k as usize + 2) % 3];
+            let w = mesh.positions[third as usize] - pa;
+            let forward = t[k as usize] == a;
+            (w.dot(v).atan2(w.dot(u)), f, forward)
+        })
+        .collect();
+    around.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    let n = around.len();
+    // Try both ways of starting the circular pairing and keep the one that pairs more.
+    let mut best: Option<Pairing> = None;
+    for start in 0..2.min(n) {
+        let mut used = vec![false; n];
+        let mut pairs = Vec::new();
+        for step in 0..n {
+            let i = (start + step) % n;
+            let j = (i + 1) % n;
+            if !used[i] && !used[j] && i != j && around[i].2 != around[j].2 {
+                used[i] = true;
+                used[j] = true;
+                pairs.push((around[i].1, around[j].1));
+            }
+        }
+        let left: Vec<u32> = (0..n).filter(|&i| !used[i]).map(|i| around[i].1).collect();
+        if best.as_ref().is_none_or(|b| pairs.len() > b.0.len()) {
+            best = Some((pairs, left));
+        }
+    }
+    best.unwrap_or_default()
+}
+
+/// Gives each set of corners of a vertex its own vertex (the first keeps the old index).
+/// Returns the vertices that were split (once each).
+fn split_vertices(mesh: &mut Mesh, sets: &mut Sets) -> Vec<u32> {
+    let mut first_root: Vec<u32> = vec![u32::MAX; mesh.positions.len()];
+    let mut copy_of_root: HashMap<u32, u32> = HashMap::new();
+    let mut split = Vec::new();
+    let mut was_split = vec![false; mesh.positions.len()];
+    for f in 0..mesh.triangles.len() {
+        for k in 0..3 {
+            let v = mesh.triangles[f][k];
+            let root = sets.find((3 * f + k) as u32);
+            let first = &mut first_root[v as usize];
+            if *first == u32::MAX {
+                *first = root;
+            } else if *first != root {
+                let new = *copy_of_root.entry(root).or_insert_with(|| {
+                    if !was_split[v as usize] {
+                        was_split[v as usize] = true;
+                        split.push(v);
+                    }
+                    mesh.positions.push(mesh.positions[v as usize]);
+                    if let Some(c) = &mut mesh.vertex_colour {
+                        c.push(c[v as usize]);
+                    }
+                    (mesh.positions.len() - 1) as u32
+                });
+                mesh.triangles[f][k] = new;
+            }
+        }
+    }
+    split
+}
+
+/// Gives face `f` fresh copies of the vertices `edge`.
+fn detach(mesh: &mut Mesh, f: u32, edge: [u32; 2]) {
+    for k in 0..3 {
+        let v = mesh.triangles[f as usize][k];
+        if edge.contains(&v) {
+            mesh.positions.push(mesh.positions[v as usize]);
+            if let Some(c) = &mut mesh.vertex_colour {
+                c.push(c[v as usize]);
+            }
+            mesh.triangles[f as usize][k] = (mesh.positions.len() - 1) as u32;
+        }
+    }
+}
+
+/// Flips faces so that each connected component is consistently oriented, then turns closed
+/// components (and open ones that clearly enclose a volume) outward.
+fn orient(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
+    let nf = mesh.triangles.len();
+    let edges = edge_runs(&mesh.triangles);
+    // Neighbour across each edge: (face, same direction along the edge?).
+    let mut twin = vec![[None::<(u32, bool)>; 3]; nf];
+    let mut boundary = vec![false; nf];
+    for run in runs(&edges, |e| e.0) {
+        match run {
+            [(_, f, k), (_, g, j)] => {
+                let same = mesh.triangles[*f as usize][*k as usize]
+                    == mesh.triangles[*g as usize][*j as usize];
+                twin[*f as usize][*k as usize] = Some((*g, same));
+                twin[*g as usize][*j as usize] = Some((*f, same));
+            }
+            _ => {
+                for &(_, f, _) in run {
+                    boundary[f as usize] = true;
+                }
+            }
+        }
+    }
+    let mut flip = vec![false; nf];
+    let mut component = vec![u32::MAX; nf];
+    let mut components: Vec<Vec<u32>> = Vec::new();
+    let mut non_orientable = 0;
+    let mut queue = VecDeque::new();
+    for seed in 0..nf {
+        if component[seed] != u32::MAX {
+            continue;
+        }
+        let id = components.len() as u32;
+        let mut faces = vec![seed as u32];
+        component[seed] = id;
+        queue.push_back(seed);
+        let mut conflict = false;
+        while let Some(f) = queue.pop_front() {
+            for &(g, same) in twin[f].iter().flatten() {
+                // Opposite directions along a shared edge are consistent.
+                let want = flip[f] ^ same;
+                let g = g as usize;
+                if component[g] == u32::MAX {
+                    component[g] = id;
+                    flip[g] = want;
+                    faces.push(g as u32);
+                    queue.push_back(g);
+                } else if flip[g] != want {
+                    conflict = true;
+                }
+            }
+        }
+        non_orientable += conflict as usize;
+        components.push(faces);
+    }
+    for (f, &flipped) in flip.iter().enumerate() {
+        if flipped {
+            flip_face(mesh, f);
+        }
+    }
+    for faces in &components {
+        let closed = faces.iter().all(|&f| !boundary[f as usize]);
+        let centre = faces
+            .iter()
+            .map(|&f| mesh.positions[mesh.triangles[f as usize][0] as usize])
+            .sum::<DVec3>()
+            / faces.len() as f64;
+        let (mut volume, mut area) = (0.0, 0.0);
+        for &f in faces {
+            let [a, b, c] = mesh.corners(f as usize).map(|p| p - centre);
+            volume += a.dot(b.cross(c)) / 6.0;
+            area += 0.5 * (b - a).cross(c - a).length();
+        }
+        // A sphere encloses 0.094 × area^1.5; an open surface with a few holes still
+        // encloses a clear volume, a sheet none to speak of.
+        let encloses = volume.abs() > 0.01 * area.powf(1.5);
+        if volume < 0.0 && (closed || encloses) {
+            for &f in faces {
+                flip_face(mesh, f as usize);
+            }
+        }
+    }
+    if non_orientable > 0 {
+        warnings.push(Warning::new(format!(
+            "{non_orientable} connected parts cannot be oriented consistently (like a Möbius \
+             strip); their faces keep mixed orientations"
+        )));
+    }
+}
+
+fn flip_face(mesh: &mut Mesh, f: usize) {
+    mesh.triangles[f].swap(1, 2);
+    if let Some(uv) = &mut mesh.corner_uv {
+        uv[f].swap(1, 2);
+    }
+}
+
+/// Drops vertices no face uses, keeping the order of the rest.
+fn drop_unused(mesh: &mut Mesh) {
+    let mut map = vec![u32::MAX; mesh.positions.len()];
+    for t in &mesh.triangles {
+        for &v in t {
+            map[v as usize] = 0;
+        }
+    }
+    let mut next = 0u32;
+    for m in map.iter_mut() {
+        if *m == 0 {
+            *m = next;
+            next += 1;
+        }
+    }
+    let keep = |i: &usize| map[*i] != u32::MAX;
+    mesh.positions = (0..mesh.positions.len())
+        .filter(keep)
+        .map(|i| mesh.positions[i])
+        .collect();
+    if let Some(c) = &mesh.vertex_colour {
+        mesh.vertex_colour = Some((0..c.len()).filter(keep).map(|i| c[i]).collect());
+    }
+    for t in &mut mesh.triangles {
+        *t = t.map(|v| map[v as usize]);
+    }
+}
+
+/// Topology counts of a mesh, for tests and reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MeshStats {
+    pub vertices: usize,
+    pub faces: usize,
+    /// Edges with exactly one face.
+    pub boundary_edges: usize,
+    /// Edges with more than two faces.
+    pub non_manifold_edges: usize,
+    /// Closed loops of boundary edges.
+    pub boundary_loops: usize,
+    /// Edge-connected components.
+    pub components: usize,
+}
+
+impl Mesh {
+    /// Counts vertices, faces, boundary edges and loops, non-manifold edges and components.
+    pub fn stats(&self) -> MeshStats {
+        let edges = edge_runs(&self.triangles);
+        let mut boundary: Vec<(u32, u32)> = Vec::new();
+        let mut non_manifold = 0;
+        let mut sets = Sets((0..self.triangles.len() as u32).collect());
+        for run in runs(&edges, |e| e.0) {
+            match run.len() {
+                1 => boundary.push(run[0].0),
+                2 => {}
+                _ => non_manifold += 1,
+            }
+            for w in run.windows(2) {
+                sets.union(w[0].1, w[1].1);
+            }
+        }
+        let components = (0..self.triangles.len() as u32)
+            .filter(|&f| sets.find(f) == f)
+            .count();
+        // Boundary loops: components of the graph of boundary edges.
+        let mut ids: HashMap<u32, u32> = HashMap::new();
+        for &(a, b) in &boundary {
+            for v in [a, b] {
+                let n = ids.len() as u32;
+                ids.entry(v).or_insert(n);
+            }
+        }
+        let mut loops = Sets((0..ids.len() as u32).collect());
+        for &(a, b) in &boundary {
+            loops.union(ids[&a], ids[&b]);
+        }
+        let boundary_loops = (0..ids.len() as u32)
+            .filter(|&v| loops.find(v) == v)
+            .count();
+        MeshStats {
+            vertices: self.positions.len(),
+            faces: self.triangles.len(),
+            boundary_edges: boundary.len(),
+            non_manifold_edges: non_manifold,
+            boundary_loops,
+            components,
+        }
+    }
+}

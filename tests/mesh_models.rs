@@ -1,0 +1,83 @@
+//! The shared real models load, weld, repair and orient as expected.
+
+use std::path::{Path, PathBuf};
+
+use knit3d::mesh::{Mesh, MeshStats, load_obj};
+
+fn model(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/models")
+        .join(rel)
+}
+
+fn load(rel: &str) -> (Mesh, Vec<knit3d::Warning>, MeshStats) {
+    let (mesh, warnings) = load_obj(&model(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
+    let stats = mesh.stats();
+    println!("{rel}: {stats:?}");
+    for w in &warnings {
+        println!("  warning: {w}");
+    }
+    (mesh, warnings, stats)
+}
+
+/// Signed volume of the whole mesh.
+fn volume(mesh: &Mesh) -> f64 {
+    (0..mesh.triangles.len())
+        .map(|t| {
+            let [a, b, c] = mesh.corners(t);
+            a.dot(b.cross(c)) / 6.0
+        })
+        .sum()
+}
+
+#[test]
+fn spot_is_one_closed_outward_surface() {
+    let (mesh, _, stats) = load("spot/spot.obj");
+    assert_eq!(stats.vertices, 2930);
+    assert_eq!(stats.faces, 5856);
+    assert_eq!(stats.boundary_edges, 0);
+    assert_eq!(stats.non_manifold_edges, 0);
+    assert_eq!(stats.components, 1);
+    // Closed genus 0: V - E + F = 2.
+    assert_eq!(stats.vertices + stats.faces - 3 * stats.faces / 2, 2);
+    assert!(volume(&mesh) > 0.0);
+    assert_eq!(mesh.groups, vec!["spot".to_string()]);
+    assert!(mesh.corner_uv.is_some());
+    assert!(mesh.face_material.is_none());
+}
+
+/// The teapot's Bezier patches share positions but not vertices: 1036 boundary edges as
+/// exported. Welded, the patches of each part become one surface. The Utah teapot's parts
+/// are separate surfaces (the handle and spout pierce the body), so four components remain,
+/// with six openings: the body's rim, the lid's rim, and both ends of the handle and spout.
+#[test]
+fn teapot_welds() {
+    let (mesh, _, stats) = load("teapot/teapot.obj");
+    assert_eq!(stats.faces, 6320);
+    assert_eq!(stats.non_manifold_edges, 0);
+    assert_eq!(stats.components, 4, "{stats:?}");
+    assert_eq!(stats.boundary_loops, 6, "{stats:?}");
+    assert_eq!(stats.boundary_edges, 160, "{stats:?}");
+    assert!(volume(&mesh) > 0.0);
+}
+
+#[test]
+fn bunny_has_five_holes() {
+    let (mesh, _, stats) = load("stanford-bunny/stanford-bunny.obj");
+    assert_eq!(stats.components, 1, "{stats:?}");
+    assert_eq!(stats.boundary_loops, 5, "{stats:?}");
+    assert_eq!(stats.non_manifold_edges, 0);
+    assert!(volume(&mesh) > 0.0);
+}
+
+#[test]
+fn suzanne_is_repaired() {
+    let (_, warnings, stats) = load("suzanne/suzanne.obj");
+    assert_eq!(stats.non_manifold_edges, 0, "{stats:?}");
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.message.contains("non-manifold edge")),
+        "{warnings:?}"
+    );
+}
