@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
-use super::cut::{CutMesh, EdgeMap, UnionFind, key};
+use super::cut::{CutMesh, EdgeMap, NON_MANIFOLD, UnionFind, key};
 use super::{Boundary, Patch, SeamJoin, Topology};
 
 /// A patch before it is named.
@@ -24,24 +24,28 @@ pub(crate) struct Piece {
 pub(crate) fn pieces(mesh: &CutMesh) -> (Vec<Piece>, Vec<usize>) {
     let tris = &mesh.triangles;
     let nt = tris.len();
-    let edges = EdgeMap::new(tris);
+    let across = EdgeMap::new(tris).across(tris);
     // Two triangles are joined across an edge they alone share, unless it is cut.
-    let joined = |a: u32, b: u32| -> Option<[u32; 2]> {
-        match edges.faces(a, b) {
-            [t1, t2] if !mesh.cut.contains(&key(a, b)) => Some([*t1, *t2]),
-            _ => None,
-        }
-    };
+    let joined: Vec<[bool; 3]> = tris
+        .iter()
+        .zip(&across)
+        .map(|(tri, acr)| {
+            [0, 1, 2].map(|i| {
+                acr[i] < NON_MANIFOLD && !mesh.cut.contains(&key(tri[i], tri[(i + 1) % 3]))
+            })
+        })
+        .collect();
     let mut faces_uf = UnionFind::new(nt);
     // Corners (3 t + i) that are the same vertex of the same patch: wedges.
     let mut corner_uf = UnionFind::new(3 * nt);
     for (t, tri) in tris.iter().enumerate() {
         for i in 0..3 {
             let (a, b) = (tri[i], tri[(i + 1) % 3]);
-            if a > b {
+            if a > b || !joined[t][i] {
                 continue;
             }
-            if let Some([t1, t2]) = joined(a, b) {
+            let (t1, t2) = (t as u32, across[t][i]);
+            {
                 faces_uf.union(t1, t2);
                 let corner = |t: u32, v: u32| -> Option<u32> {
                     (0..3)
@@ -55,7 +59,6 @@ pub(crate) fn pieces(mesh: &CutMesh) -> (Vec<Piece>, Vec<usize>) {
                 }
             }
         }
-        let _ = t;
     }
     // Pieces in order of their first triangle.
     let mut piece_of_root: HashMap<u32, usize> = HashMap::new();
@@ -71,12 +74,14 @@ pub(crate) fn pieces(mesh: &CutMesh) -> (Vec<Piece>, Vec<usize>) {
         members[p].push(t);
     }
     let mut out = Vec::with_capacity(members.len());
+    let mut local_of_wedge = vec![u32::MAX; 3 * nt];
     for (pi, mem) in members.into_iter().enumerate() {
         out.push(build_piece(
             mesh,
-            &edges,
+            &across,
             &joined,
             &mut corner_uf,
+            &mut local_of_wedge,
             &piece_of,
             pi,
             mem,
@@ -87,26 +92,27 @@ pub(crate) fn pieces(mesh: &CutMesh) -> (Vec<Piece>, Vec<usize>) {
 
 fn build_piece(
     mesh: &CutMesh,
-    edges: &EdgeMap,
-    joined: &dyn Fn(u32, u32) -> Option<[u32; 2]>,
+    across: &[[u32; 3]],
+    joined: &[[bool; 3]],
     corner_uf: &mut UnionFind,
+    local_of_wedge: &mut [u32],
     piece_of: &[usize],
     pi: usize,
     members: Vec<u32>,
 ) -> Piece {
     let tris = &mesh.triangles;
-    let mut local_of_wedge: HashMap<u32, u32> = HashMap::new();
     let mut positions: Vec<DVec3> = Vec::new();
     let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(members.len());
     let mut area = 0.0;
     for &t in &members {
         let tri = tris[t as usize];
         let local = [0, 1, 2].map(|i| {
-            let w = corner_uf.find(3 * t + i as u32);
-            *local_of_wedge.entry(w).or_insert_with(|| {
+            let w = corner_uf.find(3 * t + i as u32) as usize;
+            if local_of_wedge[w] == u32::MAX {
                 positions.push(mesh.positions[tri[i] as usize]);
-                (positions.len() - 1) as u32
-            })
+                local_of_wedge[w] = (positions.len() - 1) as u32;
+            }
+            local_of_wedge[w]
         });
         let [a, b, c] = tri.map(|v| mesh.positions[v as usize]);
         area += 0.5 * (b - a).cross(c - a).length();
@@ -117,20 +123,15 @@ fn build_piece(
     let mut starts: Vec<u32> = Vec::new();
     let mut interior_edges = 0usize;
     for (k, &t) in members.iter().enumerate() {
-        let tri = tris[t as usize];
         for i in 0..3 {
-            let (a, b) = (tri[i], tri[(i + 1) % 3]);
-            if joined(a, b).is_some() {
+            if joined[t as usize][i] {
                 interior_edges += 1; // counted from both sides
                 continue;
             }
-            let across = match edges.faces(a, b) {
-                [t1, t2] => {
-                    let other = if *t1 == t { *t2 } else { *t1 };
-                    Some(piece_of[other as usize]).filter(|&q| q != pi)
-                }
-                _ => None,
-            };
+            let other = across[t as usize][i];
+            let across = (other < NON_MANIFOLD)
+                .then(|| piece_of[other as usize])
+                .filter(|&q| q != pi);
             let (la, lb) = (triangles[k][i], triangles[k][(i + 1) % 3]);
             if next.insert(la, (lb, across)).is_none() {
                 starts.push(la);

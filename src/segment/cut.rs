@@ -22,26 +22,95 @@ pub(crate) fn key(a: u32, b: u32) -> u64 {
     (u64::from(lo) << 32) | u64::from(hi)
 }
 
-/// The triangles on each undirected edge (more than two on a non-manifold edge).
+/// The triangles on each undirected edge (more than two on a non-manifold edge): the
+/// (edge, triangle) pairs sorted by edge, searched by bisection. A sorted list rather than a
+/// hash map of vectors: one allocation, and several times faster to build on 100k triangles.
 pub(crate) struct EdgeMap {
-    map: HashMap<u64, Vec<u32>>,
+    pairs: Vec<(u64, u32)>,
 }
 
 impl EdgeMap {
     pub(crate) fn new(triangles: &[[u32; 3]]) -> EdgeMap {
-        let mut map: HashMap<u64, Vec<u32>> = HashMap::with_capacity(triangles.len() * 3 / 2);
+        let mut pairs = Vec::with_capacity(triangles.len() * 3);
         for (t, tri) in triangles.iter().enumerate() {
             for i in 0..3 {
-                map.entry(key(tri[i], tri[(i + 1) % 3]))
-                    .or_default()
-                    .push(t as u32);
+                pairs.push((key(tri[i], tri[(i + 1) % 3]), t as u32));
             }
         }
-        EdgeMap { map }
+        pairs.sort_unstable();
+        EdgeMap { pairs }
     }
 
-    pub(crate) fn faces(&self, a: u32, b: u32) -> &[u32] {
-        self.map.get(&key(a, b)).map_or(&[], |v| v.as_slice())
+    /// The triangles on edge `(a, b)`, in increasing order.
+    pub(crate) fn faces(&self, a: u32, b: u32) -> EdgeFaces<'_> {
+        let k = key(a, b);
+        let start = self.pairs.partition_point(|p| p.0 < k);
+        let mut end = start;
+        while end < self.pairs.len() && self.pairs[end].0 == k {
+            end += 1;
+        }
+        EdgeFaces {
+            pairs: &self.pairs[start..end],
+        }
+    }
+}
+
+/// No triangle across this side: a boundary edge.
+pub(crate) const BOUNDARY: u32 = u32::MAX;
+/// More than one triangle across this side: a non-manifold edge.
+pub(crate) const NON_MANIFOLD: u32 = u32::MAX - 1;
+
+impl EdgeMap {
+    /// For every triangle side `i` (from corner `i` to corner `i + 1`), the triangle across it,
+    /// or [`BOUNDARY`] or [`NON_MANIFOLD`].
+    pub(crate) fn across(&self, triangles: &[[u32; 3]]) -> Vec<[u32; 3]> {
+        let mut out = vec![[BOUNDARY; 3]; triangles.len()];
+        let mut start = 0;
+        while start < self.pairs.len() {
+            let mut end = start + 1;
+            while end < self.pairs.len() && self.pairs[end].0 == self.pairs[start].0 {
+                end += 1;
+            }
+            let run = &self.pairs[start..end];
+            for &(k, t) in run {
+                let tri = triangles[t as usize];
+                let Some(i) = (0..3).find(|&i| key(tri[i], tri[(i + 1) % 3]) == k) else {
+                    continue;
+                };
+                out[t as usize][i] = match run {
+                    [_] => BOUNDARY,
+                    [a, b] => {
+                        if a.1 == t {
+                            b.1
+                        } else {
+                            a.1
+                        }
+                    }
+                    _ => NON_MANIFOLD,
+                };
+            }
+            start = end;
+        }
+        out
+    }
+}
+
+/// The triangles on one edge.
+pub(crate) struct EdgeFaces<'a> {
+    pairs: &'a [(u64, u32)],
+}
+
+impl EdgeFaces<'_> {
+    pub(crate) fn len(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// The two triangles of a manifold interior edge.
+    pub(crate) fn pair(&self) -> Option<[u32; 2]> {
+        match self.pairs {
+            [a, b] => Some([a.1, b.1]),
+            _ => None,
+        }
     }
 }
 
@@ -132,7 +201,6 @@ impl CutMesh {
             d[from as usize] = 0.0;
             d[to as usize] = 0.0;
         }
-        let edges = EdgeMap::new(&self.triangles);
         // Snap vertices very near the zero set onto it (decided per vertex, so consistently).
         let mut snapped = vec![false; nv];
         for tri in &self.triangles {
@@ -198,15 +266,20 @@ impl CutMesh {
                 });
             }
         }
-        // Existing edges on the zero set that separate the two sides.
+        // Existing edges on the zero set that separate the two sides (the edge map is built
+        // only when there are such edges: it is the costliest step of a cut).
+        let mut edges: Option<EdgeMap> = None;
         for tri in &self.triangles {
             for i in 0..3 {
                 let (u, v) = (tri[i], tri[(i + 1) % 3]);
                 if u < v
                     && sign(u) == 0
                     && sign(v) == 0
-                    && let [t1, t2] = edges.faces(u, v)
-                    && label[*t1 as usize] != label[*t2 as usize]
+                    && let Some([t1, t2]) = edges
+                        .get_or_insert_with(|| EdgeMap::new(&self.triangles))
+                        .faces(u, v)
+                        .pair()
+                    && label[t1 as usize] != label[t2 as usize]
                 {
                     segments.push(Segment {
                         nodes: [u, v],
@@ -375,7 +448,12 @@ impl CutMesh {
             let along = ((p - pu).dot(pv - pu) / (pv - pu).length_squared().max(f64::MIN_POSITIVE))
                 .clamp(0.0, 1.0);
             self.positions[w as usize] = pu.lerp(pv, along);
-            let faces: Vec<u32> = EdgeMap::new(&self.triangles).faces(u, v).to_vec();
+            let faces: Vec<u32> = (0..self.triangles.len() as u32)
+                .filter(|&f| {
+                    let t = self.triangles[f as usize];
+                    t.contains(&u) && t.contains(&v)
+                })
+                .collect();
             for f in faces {
                 let f = f as usize;
                 let ft = self.triangles[f];

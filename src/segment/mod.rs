@@ -126,8 +126,8 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
         for tri in &mesh.triangles {
             for i in 0..3 {
                 let (a, b) = (tri[i], tri[(i + 1) % 3]);
-                if let [t1, t2] = edges.faces(a, b)
-                    && group_of(*t1 as usize) != group_of(*t2 as usize)
+                if let Some([t1, t2]) = edges.faces(a, b).pair()
+                    && group_of(t1 as usize) != group_of(t2 as usize)
                 {
                     cm.cut.insert(key(a, b));
                 }
@@ -135,7 +135,8 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
         }
     }
     if let Some(file) = seams {
-        let index = SurfaceIndex::new(&mesh.positions, &mesh.triangles);
+        // Lines are snapped to the surface as loaded (not as cut so far).
+        let mut index: Option<SurfaceIndex> = None;
         for (i, seam) in file.seams.iter().enumerate() {
             let label = seam.label(i);
             match seam {
@@ -166,15 +167,9 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
                     }
                 }
                 Seam::Line { points, closed, .. } => {
-                    cut_line(
-                        &mut cm,
-                        mesh,
-                        &index,
-                        points,
-                        *closed,
-                        &label,
-                        &mut warnings,
-                    );
+                    let index = index
+                        .get_or_insert_with(|| SurfaceIndex::new(&mesh.positions, &mesh.triangles));
+                    cut_line(&mut cm, mesh, index, points, *closed, &label, &mut warnings);
                 }
             }
         }
