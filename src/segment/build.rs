@@ -75,14 +75,17 @@ pub(crate) fn pieces(mesh: &CutMesh) -> (Vec<Piece>, Vec<usize>) {
     }
     let mut out = Vec::with_capacity(members.len());
     let mut local_of_wedge = vec![u32::MAX; 3 * nt];
+    let sides = Sides {
+        mesh,
+        across: &across,
+        joined: &joined,
+        piece_of: &piece_of,
+    };
     for (pi, mem) in members.into_iter().enumerate() {
         out.push(build_piece(
-            mesh,
-            &across,
-            &joined,
+            &sides,
             &mut corner_uf,
             &mut local_of_wedge,
-            &piece_of,
             pi,
             mem,
         ));
@@ -90,16 +93,27 @@ pub(crate) fn pieces(mesh: &CutMesh) -> (Vec<Piece>, Vec<usize>) {
     (out, piece_of)
 }
 
+/// What every piece needs to know about the cut mesh's triangle sides.
+struct Sides<'a> {
+    mesh: &'a CutMesh,
+    across: &'a [[u32; 3]],
+    joined: &'a [[bool; 3]],
+    piece_of: &'a [usize],
+}
+
 fn build_piece(
-    mesh: &CutMesh,
-    across: &[[u32; 3]],
-    joined: &[[bool; 3]],
+    sides: &Sides,
     corner_uf: &mut UnionFind,
     local_of_wedge: &mut [u32],
-    piece_of: &[usize],
     pi: usize,
     members: Vec<u32>,
 ) -> Piece {
+    let Sides {
+        mesh,
+        across,
+        joined,
+        piece_of,
+    } = *sides;
     let tris = &mesh.triangles;
     let mut positions: Vec<DVec3> = Vec::new();
     let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(members.len());
