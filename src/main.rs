@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
+use knit3d::Result;
 use knit3d::pipeline::{self, Stage};
 use knit3d::settings::{Scale, Settings, Swatch, YarnSettings};
-use knit3d::{Error, Result};
 
 #[derive(Parser)]
 #[command(
@@ -33,6 +33,8 @@ enum Command {
     Print(PrintArgs),
     /// Write a project as JSON, SVG charts, Markdown or an OBJ of its stitches.
     Export(ExportArgs),
+    /// Follow a project stitch by stitch (the default: the teddy in patterns/).
+    Open(OpenArgs),
 }
 
 #[derive(Args)]
@@ -60,6 +62,18 @@ struct ExportArgs {
     /// Crochet terms of the written pattern (md).
     #[arg(long, value_enum, default_value_t = TermsArg::Us)]
     terms: TermsArg,
+}
+
+#[derive(Args, Default)]
+struct OpenArgs {
+    /// The project (.knit.ron); default patterns/teddy.knit.ron, made first if missing.
+    project: Option<PathBuf>,
+    /// Crochet terms: us (sc) or uk (dc); `t` switches while open.
+    #[arg(long, value_enum)]
+    terms: Option<TermsArg>,
+    /// Draw X V A instead of X V Λ (for terminals without Λ).
+    #[arg(long)]
+    ascii: bool,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -171,11 +185,21 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Simulate { project }) => simulate(&project),
         Some(Command::Print(args)) => print(args),
         Some(Command::Export(args)) => export(args),
-        None => Err(Error::Usage(
-            "give a command: knit3d generate MODEL.obj --seams SEAMS.ron (see knit3d --help)"
-                .into(),
-        )),
+        Some(Command::Open(args)) => open(args),
+        None => open(OpenArgs::default()),
     }
+}
+
+fn open(args: OpenArgs) -> Result<()> {
+    let project = match args.project {
+        Some(p) => p,
+        None => knit3d::tui::default_project()?,
+    };
+    let options = knit3d::tui::Options {
+        terms: args.terms.map(Into::into),
+        ascii: args.ascii,
+    };
+    knit3d::tui::open(&project, options)
 }
 
 fn generate(args: GenerateArgs) -> Result<()> {

@@ -12,7 +12,9 @@
 use super::{Round, StitchKind};
 
 /// Which crochet terms to write.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub enum Terms {
     #[default]
     Us,

@@ -1,1 +1,215 @@
-//! (not yet written)
+//! The knitting companion (`knit3d open`): follow a pattern stitch by stitch in the terminal.
+//!
+//! The architecture is the simplest honest loop (ratatui's todo-list example, gitui's key map):
+//!
+//! * all state is in an [`App`]; keys and mouse become [`Action`]s through the one key map
+//!   ([`keymap::BINDINGS`], which also writes the `?` list and the hint bar);
+//! * [`App::update`] applies one action (unit-tested without a terminal);
+//! * [`ui::draw`] draws the screen as a pure function of the app;
+//! * after every action the progress is saved beside the project
+//!   ([`progress::path_for`]), atomically, so a `kill -9` loses nothing.
+//!
+//! [`open`] runs it on the real terminal; [`sample`] makes small projects in code.
+
+pub mod app;
+pub mod chart;
+pub mod howto;
+pub mod keymap;
+pub mod panel;
+pub mod progress;
+pub mod sample;
+pub mod style;
+pub mod ui;
+
+pub use crate::pattern::Terms;
+pub use app::App;
+pub use keymap::Action;
+pub use progress::Progress;
+pub use style::{Colours, Look};
+
+use std::io::stdout;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use crossterm::event::{self, Event, KeyEventKind, MouseButton, MouseEventKind};
+use crossterm::execute;
+
+use crate::project::Project;
+use crate::{Error, Result};
+
+/// How to open a project.
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    /// Terms to use; `None` keeps what the progress file says (US the first time).
+    pub terms: Option<Terms>,
+    pub ascii: bool,
+}
+
+/// Loads `path` and its progress, fitted to the project (notes say what changed, if anything).
+pub fn load(path: &Path, options: Options, look: Look) -> Result<(App, Vec<String>)> {
+    let project = Project::load(path)?;
+    let progress_path = progress::path_for(path);
+    let (progress, notes) = match Progress::load(&progress_path)? {
+        Some(mut p) => {
+            let notes = p.reconcile(&project);
+            (p, notes)
+        }
+        None => (Progress::new(&project), Vec::new()),
+    };
+    let title = path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let mut app = App::new(project, &progress, title, look);
+    if let Some(t) = options.terms {
+        app.terms = t;
+    }
+    Ok((app, notes))
+}
+
+/// Opens the project at `path` in the terminal until the user quits (or SIGHUP / SIGTERM).
+pub fn open(path: &Path, options: Options) -> Result<()> {
+    let look = Look {
+        colours: Colours::from_env(),
+        ascii: options.ascii,
+    };
+    let (mut app, notes) = load(path, options, look)?;
+    let progress_path = progress::path_for(path);
+    if !notes.is_empty() {
+        let mut lines = vec![
+            "This project was regenerated since you last worked on it.".to_string(),
+            String::new(),
+        ];
+        lines.extend(notes);
+        app.window = Some(app::Window::Notice { lines, scroll: 0 });
+    }
+    // Save straight away: a reconciled progress is written before any key, so the note is
+    // shown once and the file always matches the project.
+    let mut saved = app.progress().to_ron();
+    crate::project::write_atomically(&progress_path, saved.as_bytes())?;
+
+    // A dropped SSH connection (SIGHUP) or a polite kill (SIGTERM): leave cleanly. Progress is
+    // already saved after every action; the loop checks this flag between events.
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGHUP, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(signal, Arc::clone(&stop)).map_err(|e| Error::io(path, e))?;
+    }
+
+    let mut terminal = ratatui::try_init().map_err(|e| Error::io("the terminal", e))?;
+    // ratatui's panic hook restores raw mode and the screen; add mouse capture to what is undone.
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let _ = execute!(stdout(), event::DisableMouseCapture);
+        hook(info);
+    }));
+    let _ = execute!(stdout(), event::EnableMouseCapture);
+    let result = run(&mut terminal, &mut app, &stop, &progress_path, &mut saved);
+    let _ = execute!(stdout(), event::DisableMouseCapture);
+    ratatui::restore();
+    result
+}
+
+fn run(
+    terminal: &mut ratatui::DefaultTerminal,
+    app: &mut App,
+    stop: &AtomicBool,
+    progress_path: &Path,
+    saved: &mut String,
+) -> Result<()> {
+    let tty = |e| Error::io("the terminal", e);
+    let size = terminal.size().map_err(tty)?;
+    app.update(Action::Resize {
+        width: size.width,
+        height: size.height,
+    });
+    let mut dirty = true;
+    while !app.quit && !stop.load(Ordering::Relaxed) {
+        // Draw only when something changed: no flicker, nothing sent over a quiet SSH link.
+        if dirty {
+            terminal.draw(|f| ui::draw(f, app)).map_err(tty)?;
+            dirty = false;
+        }
+        if !event::poll(Duration::from_millis(250)).map_err(tty)? {
+            continue;
+        }
+        let Some(action) = action_for(&event::read().map_err(tty)?, app) else {
+            continue;
+        };
+        app.update(action);
+        dirty = true;
+        let now = app.progress().to_ron();
+        if now != *saved {
+            match crate::project::write_atomically(progress_path, now.as_bytes()) {
+                Ok(()) => *saved = now,
+                Err(e) => app.message = Some(format!("could not save your progress: {e}")),
+            }
+        }
+    }
+    Ok(())
+}
+
+/// What a terminal event means for `app`.
+pub fn action_for(event: &Event, app: &App) -> Option<Action> {
+    match event {
+        Event::Key(key) if key.kind != KeyEventKind::Release => {
+            keymap::action_for(key, app.context())
+        }
+        Event::Mouse(m) => match m.kind {
+            MouseEventKind::Down(MouseButton::Left) => Some(Action::Click {
+                column: m.column,
+                row: m.row,
+            }),
+            MouseEventKind::Down(MouseButton::Right) => Some(Action::RightClick {
+                column: m.column,
+                row: m.row,
+            }),
+            MouseEventKind::ScrollUp if app.window.is_some() => Some(Action::ScrollUp),
+            MouseEventKind::ScrollDown if app.window.is_some() => Some(Action::ScrollDown),
+            MouseEventKind::ScrollUp => Some(Action::Up),
+            MouseEventKind::ScrollDown => Some(Action::Down),
+            _ => None,
+        },
+        Event::Resize(width, height) => Some(Action::Resize {
+            width: *width,
+            height: *height,
+        }),
+        _ => None,
+    }
+}
+
+/// The project `knit3d` opens with no arguments: `patterns/teddy.knit.ron` in the current
+/// directory, else in the crate's own `patterns/`. If it does not exist yet it is generated
+/// from `teddy.obj` and `teddy.seams.ron` beside it (the first run takes a few seconds).
+pub fn default_project() -> Result<PathBuf> {
+    let here = Path::new("patterns");
+    let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("patterns");
+    let dir = [here.to_path_buf(), crate_dir]
+        .into_iter()
+        .find(|d| d.join("teddy.knit.ron").exists() || d.join("teddy.obj").exists())
+        .ok_or_else(|| {
+            Error::Usage(
+                "no patterns/teddy.knit.ron or patterns/teddy.obj here: give a project, knit3d open PROJECT.knit.ron"
+                    .into(),
+            )
+        })?;
+    let project = dir.join("teddy.knit.ron");
+    if !project.exists() {
+        let model = dir.join("teddy.obj");
+        let seams = dir.join("teddy.seams.ron");
+        eprintln!(
+            "knit3d: making {} from {} (once)…",
+            project.display(),
+            model.display()
+        );
+        let input = crate::pipeline::Input {
+            model: &model,
+            seams: seams.exists().then_some(seams.as_path()),
+            settings: crate::settings::Settings::default(),
+        };
+        let (p, _) = crate::pipeline::generate(&input, &mut |_| {})?;
+        p.save(&project)?;
+    }
+    Ok(project)
+}

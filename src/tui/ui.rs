@@ -1,0 +1,302 @@
+//! The whole screen, drawn as a pure function of the [`App`]: patch tabs, the chart, the side
+//! panel (or, on narrow screens, a strip under the chart), the status line, the key hints, and
+//! any open window.
+
+use ratatui::Frame;
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Modifier, Style, Stylize};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
+
+use super::app::{App, Window};
+use super::{chart, howto, keymap, panel};
+
+/// Screens at least this wide get the side panel beside the chart.
+pub const WIDE: u16 = 100;
+const PANEL_WIDTH: u16 = 44;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Areas {
+    pub tabs: Rect,
+    /// The chart's frame, and the stitches' area inside it.
+    pub chart_block: Rect,
+    pub chart: Rect,
+    /// The written round and a summary, under the chart (narrow screens).
+    pub strip: Rect,
+    pub panel: Rect,
+    pub status: Rect,
+    pub hints: Rect,
+}
+
+/// Where everything goes on a screen of `app.size`.
+pub fn layout(app: &App) -> Areas {
+    layout_at(app, Rect::new(0, 0, app.size.0, app.size.1))
+}
+
+/// Where everything goes on the screen `area`.
+pub fn layout_at(app: &App, area: Rect) -> Areas {
+    let [tabs, middle, status, hints] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Min(0),
+        Constraint::Length(1),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    let mut a = Areas {
+        tabs,
+        status,
+        hints,
+        ..Areas::default()
+    };
+    if area.width >= WIDE {
+        if app.panel_swapped {
+            a.chart_block = middle;
+        } else {
+            [a.chart_block, a.panel] =
+                Layout::horizontal([Constraint::Min(0), Constraint::Length(PANEL_WIDTH)])
+                    .areas(middle);
+        }
+    } else if app.panel_swapped {
+        a.panel = middle;
+    } else {
+        [a.chart_block, a.strip] =
+            Layout::vertical([Constraint::Min(0), Constraint::Length(2)]).areas(middle);
+    }
+    a.chart = Block::bordered().inner(a.chart_block);
+    a
+}
+
+/// The patch tabs that fit: (patch index, x, label), scrolled so the current one shows.
+fn tabs(app: &App, area: Rect) -> Vec<(usize, u16, String)> {
+    let labels: Vec<String> = app
+        .project
+        .patches
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let (done, total) = app.patch_done(i);
+            let mark = if total > 0 && done == total {
+                " ✓"
+            } else {
+                ""
+            };
+            format!(" {}{mark} ", p.name)
+        })
+        .collect();
+    let widths: Vec<u16> = labels
+        .iter()
+        .map(|l| l.chars().count() as u16 + 1)
+        .collect();
+    let mut first = 0;
+    while first < app.patch && widths[first..=app.patch].iter().sum::<u16>() > area.width {
+        first += 1;
+    }
+    let mut x = area.x;
+    let mut out = Vec::new();
+    for (i, label) in labels.into_iter().enumerate().skip(first) {
+        if x >= area.right() {
+            break;
+        }
+        let w = widths[i];
+        out.push((i, x, label));
+        x = x.saturating_add(w);
+    }
+    out
+}
+
+/// The patch whose tab is at (`column`, `row`).
+pub fn tab_at(app: &App, area: Rect, column: u16, row: u16) -> Option<usize> {
+    if row != area.y {
+        return None;
+    }
+    tabs(app, area)
+        .into_iter()
+        .find(|(_, x, l)| column >= *x && column < x + l.chars().count() as u16)
+        .map(|(i, _, _)| i)
+}
+
+/// Draws the screen.
+pub fn draw(frame: &mut Frame, app: &App) {
+    let area = frame.area();
+    render(app, area, frame.buffer_mut());
+}
+
+/// Draws the screen into `area` of `buf`.
+pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
+    let a = layout_at(app, area);
+    for (i, x, label) in tabs(app, a.tabs) {
+        let style = if i == app.patch {
+            Style::new().add_modifier(Modifier::REVERSED | Modifier::BOLD)
+        } else {
+            Style::new().add_modifier(Modifier::DIM)
+        };
+        let room = a.tabs.right().saturating_sub(x) as usize;
+        buf.set_stringn(x, a.tabs.y, &label, room, style);
+    }
+    if !a.chart_block.is_empty() {
+        let title = match app.project.patches.get(app.patch) {
+            Some(p) => format!(
+                " {} · patch {}/{} ",
+                p.name,
+                app.patch + 1,
+                app.project.patches.len()
+            ),
+            None => " no patches ".to_string(),
+        };
+        let view = chart::View::new(app, a.chart);
+        let rounds = app.rounds();
+        let shown_to = (view.first_round + view.rows).min(rounds);
+        let bottom = if rounds > view.rows {
+            format!(
+                " rounds {}–{} of {} ",
+                view.first_round + 1,
+                shown_to,
+                rounds
+            )
+        } else {
+            format!(" {rounds} rounds ")
+        };
+        Block::bordered()
+            .title(title)
+            .title_bottom(Line::from(bottom).right_aligned())
+            .border_style(Style::new().add_modifier(Modifier::DIM))
+            .render(a.chart_block, buf);
+        if app.has_patches() {
+            chart::render(app, a.chart, buf);
+        } else {
+            Paragraph::new("This project has no patches to crochet: see its warnings (p).")
+                .wrap(Wrap { trim: true })
+                .render(a.chart, buf);
+        }
+    }
+    let totals = panel::totals(app);
+    if !a.strip.is_empty() {
+        let mut lines = panel::written_lines(app);
+        lines.truncate(1);
+        lines.push(panel::summary(app, &totals));
+        Paragraph::new(lines).render(a.strip, buf);
+    }
+    if !a.panel.is_empty() {
+        Paragraph::new(panel::lines(app, &totals))
+            .wrap(Wrap { trim: false })
+            .block(
+                Block::bordered()
+                    .title(" Pattern ")
+                    .border_style(Style::new().add_modifier(Modifier::DIM)),
+            )
+            .render(a.panel, buf);
+    }
+    status_line(app).render(a.status, buf);
+    hint_line(app).render(a.hints, buf);
+    if let Some(w) = &app.window {
+        window(app, w, area, buf);
+    }
+}
+
+/// `ball  Round 3/8  Stitch 5/18  ·  patch 23% · toy 11% done`, and the stitch under the cursor.
+pub fn status_line(app: &App) -> Line<'static> {
+    let Some(p) = app.project.patches.get(app.patch) else {
+        return Line::from(" no patches").reversed();
+    };
+    let (r, s) = app.cursor();
+    let pct = |(done, total): (usize, usize)| if total == 0 { 0 } else { done * 100 / total };
+    let mut spans = vec![
+        Span::raw(format!(" {} ", p.name)).bold(),
+        Span::raw(format!(
+            " Round {}/{}  Stitch {}/{} ",
+            r + 1,
+            p.rounds.len(),
+            s + 1,
+            app.round_len(r)
+        )),
+        Span::raw(format!(
+            " · patch {}% · toy {}% done ",
+            pct(app.patch_done(app.patch)),
+            pct(app.toy_done())
+        )),
+    ];
+    if let Some(st) = app.stitch() {
+        let made = if app.is_made(r, s) { " (made)" } else { "" };
+        spans.push(Span::raw(format!(
+            " · {} {}{made}",
+            app.look.symbol(st.kind),
+            app.terms.name(st.kind)
+        )));
+    }
+    Line::from(spans).reversed()
+}
+
+fn hint_line(app: &App) -> Line<'static> {
+    if let Some(m) = &app.message {
+        return Line::from(format!(" {m}")).bold();
+    }
+    let mut spans = Vec::new();
+    for (key, what) in keymap::hints() {
+        spans.push(Span::raw(format!(" {key}")).bold());
+        spans.push(Span::raw(format!(" {what} ")).dim());
+    }
+    Line::from(spans)
+}
+
+/// A centred window over the chart.
+fn window(app: &App, w: &Window, area: Rect, buf: &mut Buffer) {
+    let (title, lines, scroll): (String, Vec<Line>, u16) = match w {
+        Window::Keys { scroll } => (
+            " Keys ".into(),
+            keymap::help_lines()
+                .into_iter()
+                .map(|(k, h)| {
+                    Line::from(vec![Span::raw(format!("{k:>18}  ")).bold(), Span::raw(h)])
+                })
+                .collect(),
+            *scroll,
+        ),
+        Window::HowTo { scroll } => {
+            let (r, s) = app.cursor();
+            let mut lines = vec![Line::from(format!("Round {}, stitch {}", r + 1, s + 1)).dim()];
+            for topic in howto::topics(&app.project, app.patch, r, s) {
+                let (t, body) = howto::explain(topic, app.terms, &app.project);
+                lines.push(Line::default());
+                lines.push(Line::from(t).bold());
+                lines.extend(body.into_iter().map(Line::from));
+            }
+            lines.push(Line::default());
+            lines.push(
+                Line::from(format!(
+                    "{} terms (t switches) · ↑↓ scroll · Esc close",
+                    match app.terms {
+                        super::Terms::Us => "US",
+                        super::Terms::Uk => "UK",
+                    }
+                ))
+                .dim(),
+            );
+            (" How to ".into(), lines, *scroll)
+        }
+        Window::Notice { lines, scroll } => (
+            " Your progress ".into(),
+            lines
+                .iter()
+                .cloned()
+                .map(Line::from)
+                .chain([Line::default(), Line::from("Esc or Enter to go on").dim()])
+                .collect(),
+            *scroll,
+        ),
+    };
+    let width = area.width.saturating_sub(4).min(84);
+    let height = (lines.len() as u16 + 2).min(area.height.saturating_sub(2));
+    let rect = Rect::new(
+        area.x + (area.width - width) / 2,
+        area.y + (area.height - height) / 2,
+        width,
+        height,
+    );
+    Clear.render(rect, buf);
+    Paragraph::new(lines)
+        .wrap(Wrap { trim: false })
+        .scroll((scroll, 0))
+        .block(Block::bordered().title(title))
+        .render(rect, buf);
+}

@@ -1,0 +1,132 @@
+//! Whole-screen snapshots of the front end through ratatui's `TestBackend`: the text and every
+//! cell's colours and modifiers (the buffer's `Debug` form lists style changes).
+
+use knit3d::tui::{Action, App, Colours, Look, Progress, sample, ui};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+
+fn app(project: knit3d::project::Project, colours: Colours, size: (u16, u16)) -> App {
+    let progress = Progress::new(&project);
+    let mut app = App::new(
+        project,
+        &progress,
+        "ball.knit.ron".into(),
+        Look {
+            colours,
+            ascii: false,
+        },
+    );
+    app.update(Action::Resize {
+        width: size.0,
+        height: size.1,
+    });
+    app
+}
+
+fn screen(app: &App) -> String {
+    let mut terminal = Terminal::new(TestBackend::new(app.size.0, app.size.1)).unwrap();
+    terminal.draw(|f| ui::draw(f, app)).unwrap();
+    format!("{:?}", terminal.backend().buffer())
+}
+
+/// Round 1 and half of round 2 made: made stitches filled, the cursor on round 2.
+fn working(app: &mut App) {
+    for _ in 0..9 {
+        app.update(Action::Made);
+    }
+}
+
+#[test]
+fn ball_80x24_256_colours() {
+    let mut a = app(sample::ball_project(), Colours::Palette256, (80, 24));
+    working(&mut a);
+    insta::assert_snapshot!(screen(&a));
+}
+
+#[test]
+fn ball_120x40_true_colour() {
+    let mut a = app(sample::ball_project(), Colours::True, (120, 40));
+    working(&mut a);
+    insta::assert_snapshot!(screen(&a));
+}
+
+#[test]
+fn ball_80x24_no_colour_ascii() {
+    let project = sample::ball_project();
+    let progress = Progress::new(&project);
+    let mut a = App::new(
+        project,
+        &progress,
+        "ball".into(),
+        Look {
+            colours: Colours::None,
+            ascii: true,
+        },
+    );
+    a.update(Action::Resize {
+        width: 80,
+        height: 24,
+    });
+    working(&mut a);
+    a.update(Action::LastRound);
+    insta::assert_snapshot!(screen(&a));
+}
+
+#[test]
+fn how_to_window_uk_terms() {
+    let mut a = app(sample::ball_project(), Colours::True, (80, 24));
+    working(&mut a);
+    a.update(Action::ToggleTerms);
+    a.update(Action::HowTo);
+    insta::assert_snapshot!(screen(&a));
+}
+
+#[test]
+fn keys_window_120x40() {
+    let mut a = app(sample::ball_project(), Colours::True, (120, 40));
+    a.update(Action::Keys);
+    insta::assert_snapshot!(screen(&a));
+}
+
+#[test]
+fn narrow_panel_behind_a_key() {
+    let mut a = app(sample::ball_project(), Colours::Palette256, (80, 24));
+    a.update(Action::TogglePanel);
+    insta::assert_snapshot!(screen(&a));
+}
+
+#[test]
+fn large_patch_scrolls_to_follow_the_cursor() {
+    let mut a = app(sample::large_project(3000), Colours::None, (80, 24));
+    for _ in 0..1500 {
+        a.update(Action::Made);
+    }
+    a.update(Action::RoundEnd);
+    insta::assert_snapshot!(screen(&a));
+}
+
+#[test]
+fn clicking_a_drawn_stitch_puts_the_cursor_there() {
+    let mut a = app(sample::ball_project(), Colours::None, (80, 24));
+    let text = screen(&a);
+    // Find round 3's row (the line starting "│3") and click its fourth stitch.
+    let lines: Vec<&str> = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with('"'))
+        .collect();
+    let row = lines.iter().position(|l| l.contains("│3  ")).unwrap() as u16;
+    let col = lines[row as usize]
+        .trim_start()
+        .trim_start_matches('"')
+        .chars()
+        .position(|c| c == 'X')
+        .unwrap() as u16;
+    a.update(Action::Click {
+        column: col + 6,
+        row,
+    });
+    assert_eq!(a.cursor(), (2, 3));
+    a.update(Action::RightClick { column: col, row });
+    assert_eq!(a.cursor(), (2, 0));
+    assert!(a.window.is_some(), "a right click explains the stitch");
+}
