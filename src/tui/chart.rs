@@ -132,7 +132,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         };
         buf.set_stringn(area.x, y, &label, view.label as usize, label_style);
         let x0 = view.x0();
-        if view.first_stitch > 0 && round.stitches.len() > 0 {
+        if view.first_stitch > 0 && !round.stitches.is_empty() {
             buf.set_string(x0 - 1, y, "‹", dim);
         }
         let end = round.stitches.len().min(view.first_stitch + view.cols);

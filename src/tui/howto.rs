@@ -50,13 +50,13 @@ pub fn topics(project: &Project, p: usize, r: usize, s: usize) -> Vec<Topic> {
             .rev()
             .find_map(|round| round.stitches.last())
     };
-    if let Some(b) = before {
-        if b.colour != stitch.colour {
-            out.push(Topic::ColourChange {
-                from: b.colour,
-                to: stitch.colour,
-            });
-        }
+    if let Some(b) = before
+        && b.colour != stitch.colour
+    {
+        out.push(Topic::ColourChange {
+            from: b.colour,
+            to: stitch.colour,
+        });
     }
     let last_round = pattern.rounds.len() - 1;
     let closes = pattern.rounds[last_round].count() <= 8 && pattern.rounds.len() > 2;

@@ -200,7 +200,7 @@ pub fn status_line(app: &App) -> Line<'static> {
         return Line::from(" no patches").reversed();
     };
     let (r, s) = app.cursor();
-    let pct = |(done, total): (usize, usize)| if total == 0 { 0 } else { done * 100 / total };
+    let pct = |(done, total): (usize, usize)| (done * 100).checked_div(total).unwrap_or(0);
     let mut spans = vec![
         Span::raw(format!(" {} ", p.name)).bold(),
         Span::raw(format!(
