@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use knit3d::examples;
+use knit3d::mesh::load_obj;
 use knit3d::seams;
 use knit3d::segment::{Patches, Topology, segment};
 
@@ -101,4 +102,21 @@ fn ball_is_one_piece_closed_by_a_small_cap() {
         (9.0..13.0).contains(&stitches),
         "opening of {stitches} stitches"
     );
+}
+#[test]
+fn committed_files_load_as_the_generated_models() {
+    for (name, mesh) in [
+        ("teddy.obj", examples::teddy()),
+        ("ball.obj", examples::ball()),
+    ] {
+        let (loaded, warnings) = load_obj(&pattern(name)).unwrap_or_else(|e| panic!("{e}"));
+        assert!(warnings.is_empty(), "{name}: {warnings:?}");
+        assert_eq!(loaded.positions.len(), mesh.positions.len(), "{name}");
+        assert_eq!(loaded.triangles.len(), mesh.triangles.len(), "{name}");
+        assert_eq!(
+            loaded.vertex_colour.is_some(),
+            mesh.vertex_colour.is_some(),
+            "{name}: colours"
+        );
+    }
 }
