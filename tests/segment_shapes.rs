@@ -6,7 +6,7 @@ use std::path::Path;
 
 use glam::DVec3;
 use knit3d::mesh::Mesh;
-use knit3d::seams::{self, SeamFile};
+use knit3d::seams::{self, NamedPatch, Seam, SeamFile};
 use knit3d::segment::{Patch, Patches, Topology, segment};
 
 /// A unit sphere: an octahedron subdivided `levels` times, projected, outward-facing.
@@ -524,4 +524,39 @@ fn bad_meshes_are_errors_not_panics() {
     );
     let p = segment(&m, Some(&s)).unwrap();
     assert!(!p.patches.is_empty());
+    // Seam files made in code skip parse's checks: still no panic.
+    let s = SeamFile {
+        seams: vec![
+            Seam::Line {
+                name: None,
+                points: vec![],
+                closed: true,
+            },
+            Seam::Line {
+                name: None,
+                points: vec![[f64::NAN; 3], [0.0, 0.0, 1.0]],
+                closed: false,
+            },
+            Seam::Plane {
+                name: None,
+                point: [f64::NAN; 3],
+                normal: [0.0, 0.0, 1.0],
+                radius: 1.0,
+            },
+            Seam::Plane {
+                name: None,
+                point: [0.0; 3],
+                normal: [0.0; 3],
+                radius: f64::NAN,
+            },
+        ],
+        patches: vec![NamedPatch {
+            name: "x".into(),
+            inside: [f64::NAN; 3],
+            colour: None,
+        }],
+    };
+    let p = segment(&m, Some(&s)).unwrap();
+    assert_eq!(p.patches.len(), 1);
+    assert!(p.warnings.len() >= 3, "{:?}", p.warnings);
 }

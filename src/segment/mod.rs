@@ -352,7 +352,13 @@ fn cut_line(
     let mut verts: Vec<(u32, DVec3)> = Vec::new();
     for (k, p) in points.iter().enumerate() {
         let p = DVec3::from_array(*p);
-        let Some(hit) = index.closest(p) else { return };
+        let Some(hit) = index.closest(p) else {
+            warnings.push(Warning::new(format!(
+                "{label}: point {} cannot be placed on the surface; the line is skipped",
+                k + 1
+            )));
+            return;
+        };
         let normal = surface_normal(&hit);
         let is_end = !closed && (k == 0 || k + 1 == points.len());
         // An open line's end near a boundary or another seam goes exactly onto it.
@@ -379,6 +385,10 @@ fn cut_line(
         verts.push((v, normal));
     }
     let count = verts.len();
+    if count < 2 || (closed && count < 3) {
+        warnings.push(Warning::new(format!("{label}: too few points; skipped")));
+        return;
+    }
     let pairs = if closed { count } else { count - 1 };
     let mut cut_any = false;
     for i in 0..pairs {

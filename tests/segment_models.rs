@@ -1,0 +1,153 @@
+//! The shared real models, cut with their seam files in `tests/fixtures/`, split into the
+//! expected named patches with the expected topology.
+
+use std::path::{Path, PathBuf};
+
+use knit3d::mesh::{Mesh, load_obj};
+use knit3d::seams::{self, SeamFile};
+use knit3d::segment::{Patches, Topology, segment};
+
+fn model(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/models")
+        .join(rel)
+}
+
+fn fixture(name: &str) -> SeamFile {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name);
+    let text = std::fs::read_to_string(&path).unwrap();
+    seams::parse(&text, &path).unwrap()
+}
+
+fn load(rel: &str) -> Mesh {
+    load_obj(&model(rel)).unwrap().0
+}
+
+/// Cuts `mesh` with `seams`, both scaled to a 150 mm toy as the pipeline does.
+fn cut(mut mesh: Mesh, seams: SeamFile) -> Patches {
+    let (lo, hi) = mesh.bounds();
+    let factor = 150.0 / (hi - lo).max_element();
+    mesh.scale(factor);
+    segment(&mesh, Some(&seams.scaled(factor))).unwrap()
+}
+
+fn check(p: &Patches, expected: &[(&str, Topology)]) {
+    let got: Vec<(&str, Topology)> = p
+        .patches
+        .iter()
+        .map(|x| (x.name.as_str(), x.topology))
+        .collect();
+    assert_eq!(got, expected);
+    assert!(p.warnings.is_empty(), "{:?}", p.warnings);
+    for patch in &p.patches {
+        // Holes are filled: one fan triangle per hole edge, around one new vertex per hole.
+        let hole_edges: usize = patch.boundaries[1..].iter().map(|b| b.vertices.len()).sum();
+        assert_eq!(
+            patch.triangles.len(),
+            patch.faces + hole_edges,
+            "{}",
+            patch.name
+        );
+        assert!(
+            patch
+                .boundaries
+                .windows(2)
+                .all(|w| w[0].length >= w[1].length)
+        );
+        assert!(patch.area > 0.0);
+    }
+}
+
+const DISK: Topology = Topology::Disk;
+
+fn holes(holes: usize) -> Topology {
+    Topology::DiskWithHoles { holes }
+}
+
+#[test]
+fn spot_splits_into_head_ears_horns_body_legs_and_tail() {
+    let p = cut(load("spot/spot.obj"), fixture("spot.seams.ron"));
+    check(
+        &p,
+        &[
+            ("body", holes(5)),
+            ("head", holes(4)),
+            ("right ear", DISK),
+            ("left ear", DISK),
+            ("right horn", DISK),
+            ("left horn", DISK),
+            ("front right leg", DISK),
+            ("front left leg", DISK),
+            ("back right leg", DISK),
+            ("back left leg", DISK),
+            ("tail", DISK),
+        ],
+    );
+    // Every limb is sewn onto the body or the head, along one closed seam.
+    assert_eq!(p.seams.len(), 10);
+    for (i, patch) in p.patches.iter().enumerate().skip(2) {
+        let onto = if patch.name.contains("ear") || patch.name.contains("horn") {
+            1
+        } else {
+            0
+        };
+        assert_eq!(patch.boundaries[0].neighbour, Some(onto), "{}", patch.name);
+        assert!(p.seams.iter().any(|s| s.patches == [onto, i]));
+    }
+    // Left and right are mirror images (Spot is symmetric).
+    let area = |n: &str| p.patches.iter().find(|x| x.name == n).unwrap().area;
+    for (l, r) in [
+        ("left ear", "right ear"),
+        ("left horn", "right horn"),
+        ("front left leg", "front right leg"),
+    ] {
+        assert!((area(l) - area(r)).abs() < 1e-3 * area(l), "{l} {r}");
+    }
+}
+
+#[test]
+fn bunny_splits_into_head_ears_body_and_tail() {
+    let p = cut(
+        load("stanford-bunny/stanford-bunny.obj"),
+        fixture("bunny.seams.ron"),
+    );
+    // The body's outer edge is the neck; its holes are the tail and the five scanner holes.
+    check(
+        &p,
+        &[
+            ("body", holes(6)),
+            ("head", holes(2)),
+            ("left ear", DISK),
+            ("right ear", DISK),
+            ("tail", DISK),
+        ],
+    );
+    assert_eq!(p.patches[0].boundaries[0].neighbour, Some(1));
+    assert_eq!(p.seams.len(), 4);
+}
+
+#[test]
+fn teapot_splits_into_body_lid_spout_and_handle() {
+    let p = cut(load("teapot/teapot.obj"), fixture("teapot.seams.ron"));
+    check(
+        &p,
+        &[
+            ("body", DISK),
+            ("lid", DISK),
+            ("spout", holes(1)),
+            ("handle", holes(1)),
+        ],
+    );
+    assert!(p.seams.is_empty(), "the pieces are separate surfaces");
+}
+
+#[test]
+fn without_seams_spot_is_one_closed_patch_with_a_warning() {
+    let p = segment(&load("spot/spot.obj"), None).unwrap();
+    assert_eq!(p.patches.len(), 1);
+    assert_eq!(p.patches[0].topology, Topology::Sphere);
+    assert_eq!(p.warnings.len(), 1);
+    assert!(p.warnings[0].message.contains("add a seam"));
+}
