@@ -25,7 +25,11 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("segment");
     group.sample_size(10);
     for (name, model, file) in [
-        ("bunny", "stanford-bunny/stanford-bunny.obj", "bunny.seams.ron"),
+        (
+            "bunny",
+            "stanford-bunny/stanford-bunny.obj",
+            "bunny.seams.ron",
+        ),
         ("spot", "spot/spot.obj", "spot.seams.ron"),
     ] {
         let (mesh, seams) = scaled(model, file);
