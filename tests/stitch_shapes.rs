@@ -404,3 +404,137 @@ fn degenerate_contours_still_give_a_pattern() {
     let p = pattern::build(&StitchMesh::default(), "empty");
     check_workable(&p).unwrap();
 }
+
+/// Gaps (in stitches of the round below, relative to the even spacing) between the
+/// increases of every round after the second.
+fn inc_gap_ratios(p: &PatchPattern) -> Vec<f64> {
+    let mut ratios = Vec::new();
+    for round in &p.rounds[2..] {
+        let mut at = Vec::new();
+        let mut below = 0;
+        for s in &round.stitches {
+            if s.kind == StitchKind::Inc {
+                at.push(below);
+            }
+            below += s.into as usize;
+        }
+        if at.len() < 2 {
+            continue;
+        }
+        let even = below as f64 / at.len() as f64;
+        for k in 0..at.len() {
+            let gap = (at[(k + 1) % at.len()] + below - at[k]) % below;
+            ratios.push(gap as f64 / even);
+        }
+    }
+    ratios
+}
+
+#[test]
+fn noisy_disk_increases_stay_even() {
+    // A disk whose contours wobble by ±0.6 mm (a coarse mesh's marching triangles).
+    let mut c = disk(60.0, W);
+    for (k, l) in c.loops.iter_mut().enumerate() {
+        for (i, p) in l.iter_mut().enumerate() {
+            let a = p.z.atan2(p.x);
+            let wobble = 0.4 * (3.0 * a + k as f64).sin() + 0.2 * ((7 * i) as f64).sin();
+            *p *= 1.0 + wobble / p.length().max(1.0);
+        }
+    }
+    let (_, p) = run(&c);
+    let ratios = inc_gap_ratios(&p);
+    let max = ratios.iter().copied().fold(0.0, f64::max);
+    let min = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+    eprintln!("noisy disk counts {:?}: inc gaps {min:.2}–{max:.2} of even", counts(&p));
+    assert!(max < 1.7 && min > 0.4, "{ratios:?}");
+}
+
+#[test]
+fn the_surface_is_covered_by_stitches() {
+    // Every point of the hemisphere lies within about a stitch of some stitch.
+    let r = 40.0;
+    let (_, p) = run(&hemisphere(r, W));
+    let stitches: Vec<DVec3> = p.rounds.iter().flat_map(|r| &r.stitches).map(|s| pos(s.pos)).collect();
+    let mut worst: f64 = 0.0;
+    for i in 0..40 {
+        for j in 0..160 {
+            let polar = FRAC_PI_2 * i as f64 / 39.0;
+            let a = TAU * j as f64 / 160.0;
+            let q = DVec3::new(polar.sin() * a.cos(), polar.cos(), polar.sin() * a.sin()) * r;
+            let d = stitches.iter().map(|s| s.distance(q)).fold(f64::INFINITY, f64::min);
+            worst = worst.max(d);
+        }
+    }
+    eprintln!("farthest surface point from a stitch: {worst:.2} mm");
+    assert!(worst < 1.0 * W, "{worst}");
+}
+
+/// How far, in stitch widths along the round, each stitch's top is from its bottom.
+fn slants(mesh: &StitchMesh) -> Vec<f64> {
+    let mut out = Vec::new();
+    for k in 1..mesh.rounds.len() {
+        let (round, below) = (&mesh.rounds[k], &mesh.rounds[k - 1]);
+        let n = round.points.len();
+        for cell in &round.stitches {
+            let top = match cell.kind {
+                StitchKind::Inc => round.mids[cell.top],
+                _ => round.points[cell.top],
+            };
+            let bottom = match cell.kind {
+                StitchKind::Dec => below.mids[cell.below],
+                _ => below.points[cell.below],
+            };
+            let tangent = (round.points[(cell.top + 1) % n] - round.points[(cell.top + n - 1) % n])
+                .normalize_or_zero();
+            out.push((top - bottom).dot(tangent).abs() / W);
+        }
+    }
+    out
+}
+
+/// The boundary of the union of two disks of `radius` centred at (±`apart`, 0, 0): a peanut
+/// whose waist is concave. Its outward offsets are the same union with larger radii.
+fn peanut(radius: f64, apart: f64, y: f64) -> Vec<DVec3> {
+    let mut pts = Vec::new();
+    let per = 120;
+    for (centre, from) in [(apart, -std::f64::consts::PI), (-apart, 0.0)] {
+        for i in 0..per {
+            let a = from + TAU * i as f64 / per as f64;
+            let p = DVec3::new(centre + radius * a.cos(), y, radius * a.sin());
+            if p.distance(DVec3::new(-centre, y, 0.0)) >= radius {
+                pts.push(p);
+            }
+        }
+    }
+    // Order by angle round the origin (the union is star-shaped about it).
+    pts.sort_by(|a, b| a.z.atan2(a.x).total_cmp(&b.z.atan2(b.x)));
+    pts
+}
+
+#[test]
+fn a_peanut_keeps_its_stitches_upright() {
+    // Working outward from a chain along the peanut's axis, the lobes grow and the concave
+    // waist does not: the increases go on the lobes, and no stitch leans by more than
+    // a couple of stitches (the linking adds dec/inc pairs where it would).
+    let (r0, apart) = (10.5, 10.0);
+    let loops: Vec<Vec<DVec3>> = (0..8)
+        .rev()
+        .map(|k| peanut(r0 + k as f64 * W, apart, 0.0))
+        .collect();
+    let chain = vec![DVec3::new(-apart, 0.0, 0.0), DVec3::new(apart, 0.0, 0.0)];
+    let (mesh, p) = run(&contours(loops, Centre::Chain(chain)));
+    let c = counts(&p);
+    let waist_decs = p
+        .rounds
+        .iter()
+        .flat_map(|r| &r.stitches)
+        .filter(|s| s.kind == StitchKind::Dec && (s.pos[0] as f64).abs() < 0.5 * apart)
+        .count();
+    let s = slants(&mesh);
+    let worst = s.iter().copied().fold(0.0, f64::max);
+    let mean = s.iter().sum::<f64>() / s.len() as f64;
+    eprintln!(
+        "peanut counts {c:?}: {waist_decs} decs at the waist, slant mean {mean:.2} worst {worst:.2} stitches"
+    );
+    assert!(worst < 2.0, "{worst}");
+}

@@ -215,40 +215,154 @@ pub(crate) struct Cell {
 /// Links a round of `m` points to the round below of `n` points (n/2 ≤ m ≤ 2n), given the
 /// correspondence `t` from [`correspondence`]. Every point of both rounds belongs to exactly
 /// one cell, in order.
+///
+/// First a plan with only the `|m − n|` increases (or decreases) the counts need, spread by
+/// [`spread`]; then [`refine`] may add inc/dec pairs where the plan would slant the stitches
+/// by more than about a stitch and a half (a bent tube: incs on the outside of the bend, decs
+/// on the inside), keeping to the plan everywhere else.
 pub(crate) fn link(t: &[f64], n: usize, phase: f64) -> Vec<Cell> {
     let m = t.len() - 1;
-    let mut cells = Vec::with_capacity(m.max(n));
-    if m >= n {
-        // Increases: over below-stitch i lie x[i + 1] − x[i] stitches of this round.
-        let x = invert(t, n);
+    let x = invert(t, n);
+    let (plan_inc, plan_dec) = if m >= n {
+        // Over below-stitch i lie x[i + 1] − x[i] stitches of this round.
         let excess: Vec<f64> = (0..n).map(|i| x[i + 1] - x[i] - 1.0).collect();
-        let inc = spread(&excess, m - n, phase);
-        let mut top = 0;
-        for (below, &is_inc) in inc.iter().enumerate() {
-            let kind = if is_inc {
-                StitchKind::Inc
-            } else {
-                StitchKind::Sc
-            };
-            cells.push(Cell { kind, below, top });
-            top += kind.makes() as usize;
-        }
+        (spread(&excess, m - n, phase), vec![false; m])
     } else {
-        // Decreases: under stitch j lie t[j + 1] − t[j] stitches of the round below.
+        // Under stitch j lie t[j + 1] − t[j] stitches of the round below.
         let excess: Vec<f64> = (0..m).map(|j| t[j + 1] - t[j] - 1.0).collect();
-        let dec = spread(&excess, n - m, phase);
-        let mut below = 0;
-        for (top, &is_dec) in dec.iter().enumerate() {
-            let kind = if is_dec {
-                StitchKind::Dec
-            } else {
-                StitchKind::Sc
-            };
-            cells.push(Cell { kind, below, top });
-            below += kind.into() as usize;
-        }
+        (vec![false; n], spread(&excess, n - m, phase))
+    };
+    refine(&x, m, &plan_inc, &plan_dec).unwrap_or_else(|| follow(n, m, &plan_inc, &plan_dec))
+}
+
+/// The cells of a plan that has only increases or only decreases.
+fn follow(n: usize, m: usize, plan_inc: &[bool], plan_dec: &[bool]) -> Vec<Cell> {
+    let mut cells = Vec::with_capacity(n.max(m));
+    let (mut below, mut top) = (0, 0);
+    while below < n && top < m {
+        let kind = if plan_inc[below] && top + 1 < m {
+            StitchKind::Inc
+        } else if plan_dec[top] && below + 1 < n {
+            StitchKind::Dec
+        } else {
+            StitchKind::Sc
+        };
+        cells.push(Cell { kind, below, top });
+        below += kind.into() as usize;
+        top += kind.makes() as usize;
     }
     cells
+}
+
+/// Slant (in stitches) a cell may have at no cost: a regular round's cells lean by up to half
+/// a stitch either way.
+const FREE_SLANT: f64 = 0.75;
+/// Cost of a shaping stitch the plan did not ask for, against the squared excess slant.
+const UNPLANNED: f64 = 1.5;
+/// How far (in stitches) the linking may stray from the correspondence.
+const BAND: f64 = 5.0;
+
+/// The cheapest monotone linking with only sc (1 below → 1 top), inc (1 → 2) and dec (2 → 1)
+/// cells: dynamic programming over (stitches below consumed, stitches made), as AmiGo's and
+/// autoknit's row couplings do. Cost: each cell's slant beyond [`FREE_SLANT`], squared (the
+/// slant is how far its top is from where the correspondence `x` maps its bottom), plus
+/// [`UNPLANNED`] for an inc or dec the plan does not have. `None` when no linking stays
+/// within [`BAND`] of the correspondence.
+fn refine(x: &[f64], m: usize, plan_inc: &[bool], plan_dec: &[bool]) -> Option<Vec<Cell>> {
+    let n = x.len() - 1;
+    let slant = |below: f64, top: f64| -> f64 {
+        let s = (below - top).abs() - FREE_SLANT;
+        if s > 0.0 { s * s } else { 0.0 }
+    };
+    let at = |i: f64| -> f64 {
+        // The correspondence at a fractional index of the round below.
+        let k = (i.floor() as usize).min(n.saturating_sub(1));
+        x[k] + (x[k + 1] - x[k]) * (i - k as f64)
+    };
+    // Band of tops j for each i.
+    let lo: Vec<usize> = (0..=n)
+        .map(|i| (x[i] - BAND).floor().max(0.0) as usize)
+        .collect();
+    let hi: Vec<usize> = (0..=n)
+        .map(|i| ((x[i] + BAND).ceil() as usize).min(m))
+        .collect();
+    if !(lo[n] <= m && m <= hi[n]) {
+        return None;
+    }
+    let width: Vec<usize> = (0..=n).map(|i| hi[i] + 1 - lo[i].min(hi[i] + 1)).collect();
+    let mut offset = Vec::with_capacity(n + 2);
+    offset.push(0usize);
+    for w in &width {
+        offset.push(offset[offset.len() - 1] + w);
+    }
+    let size = offset[n + 1];
+    let mut cost = vec![f64::INFINITY; size];
+    let mut from = vec![0u8; size];
+    let idx = |i: usize, j: usize| -> Option<usize> {
+        (j >= lo[i] && j <= hi[i]).then(|| offset[i] + j - lo[i])
+    };
+    cost[idx(0, 0)?] = 0.0;
+    for i in 1..=n {
+        for j in lo[i]..=hi[i] {
+            let here = offset[i] + j - lo[i];
+            let mut best = (f64::INFINITY, 0u8);
+            if j >= 1
+                && let Some(p) = idx(i - 1, j - 1)
+            {
+                let c = cost[p] + slant(x[i - 1], (j - 1) as f64);
+                if c < best.0 {
+                    best = (c, 0);
+                }
+            }
+            if j >= 2
+                && let Some(p) = idx(i - 1, j - 2)
+            {
+                let extra = if plan_inc[i - 1] { 0.0 } else { UNPLANNED };
+                let c = cost[p] + slant(x[i - 1], j as f64 - 1.5) + extra;
+                if c < best.0 {
+                    best = (c, 1);
+                }
+            }
+            if i >= 2
+                && j >= 1
+                && let Some(p) = idx(i - 2, j - 1)
+            {
+                let extra = if plan_dec[j - 1] { 0.0 } else { UNPLANNED };
+                let c = cost[p] + slant(at(i as f64 - 1.5), (j - 1) as f64) + extra;
+                if c < best.0 {
+                    best = (c, 2);
+                }
+            }
+            cost[here] = best.0;
+            from[here] = best.1;
+        }
+    }
+    let end = idx(n, m)?;
+    if !cost[end].is_finite() {
+        return None;
+    }
+    let mut cells = Vec::with_capacity(n.max(m));
+    let (mut i, mut j) = (n, m);
+    while i > 0 || j > 0 {
+        let k = idx(i, j)?;
+        let (kind, di, dj) = match from[k] {
+            0 => (StitchKind::Sc, 1, 1),
+            1 => (StitchKind::Inc, 1, 2),
+            _ => (StitchKind::Dec, 2, 1),
+        };
+        if i < di || j < dj {
+            return None;
+        }
+        i -= di;
+        j -= dj;
+        cells.push(Cell {
+            kind,
+            below: i,
+            top: j,
+        });
+    }
+    cells.reverse();
+    Some(cells)
 }
 
 #[cfg(test)]
