@@ -445,7 +445,10 @@ fn noisy_disk_increases_stay_even() {
     let ratios = inc_gap_ratios(&p);
     let max = ratios.iter().copied().fold(0.0, f64::max);
     let min = ratios.iter().copied().fold(f64::INFINITY, f64::min);
-    eprintln!("noisy disk counts {:?}: inc gaps {min:.2}–{max:.2} of even", counts(&p));
+    eprintln!(
+        "noisy disk counts {:?}: inc gaps {min:.2}–{max:.2} of even",
+        counts(&p)
+    );
     assert!(max < 1.7 && min > 0.4, "{ratios:?}");
 }
 
@@ -454,14 +457,22 @@ fn the_surface_is_covered_by_stitches() {
     // Every point of the hemisphere lies within about a stitch of some stitch.
     let r = 40.0;
     let (_, p) = run(&hemisphere(r, W));
-    let stitches: Vec<DVec3> = p.rounds.iter().flat_map(|r| &r.stitches).map(|s| pos(s.pos)).collect();
+    let stitches: Vec<DVec3> = p
+        .rounds
+        .iter()
+        .flat_map(|r| &r.stitches)
+        .map(|s| pos(s.pos))
+        .collect();
     let mut worst: f64 = 0.0;
     for i in 0..40 {
         for j in 0..160 {
             let polar = FRAC_PI_2 * i as f64 / 39.0;
             let a = TAU * j as f64 / 160.0;
             let q = DVec3::new(polar.sin() * a.cos(), polar.cos(), polar.sin() * a.sin()) * r;
-            let d = stitches.iter().map(|s| s.distance(q)).fold(f64::INFINITY, f64::min);
+            let d = stitches
+                .iter()
+                .map(|s| s.distance(q))
+                .fold(f64::INFINITY, f64::min);
             worst = worst.max(d);
         }
     }
