@@ -109,6 +109,14 @@ fn check(name: &str, all: &[(StitchMesh, PatchPattern)], settings: &Settings) {
             decs,
             mesh.warnings.len()
         );
+        // Random placement would stack about a sixth; staggering keeps well under that.
+        if shaped >= 50 {
+            assert!(
+                (stacked as f64) < 0.13 * shaped as f64,
+                "{}: {stacked}/{shaped} stacked",
+                p.name
+            );
+        }
         if spacing.len() > 20 {
             assert!(
                 (mean_spacing - 1.0).abs() < 0.1,

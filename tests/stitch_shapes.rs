@@ -174,7 +174,7 @@ fn disk_increases_are_even_and_staggered() {
     }
     let mean = stacking.iter().sum::<f64>() / stacking.len() as f64;
     eprintln!("mean offset of an inc from the nearest inc below: {mean:.2} of the spacing");
-    assert!(mean > 0.2, "{mean}");
+    assert!(mean > 0.3, "{mean}");
 }
 
 #[test]

@@ -220,19 +220,81 @@ pub(crate) struct Cell {
 /// [`spread`]; then [`refine`] may add inc/dec pairs where the plan would slant the stitches
 /// by more than about a stitch and a half (a bent tube: incs on the outside of the bend, decs
 /// on the inside), keeping to the plan everywhere else.
-pub(crate) fn link(t: &[f64], n: usize, phase: f64) -> Vec<Cell> {
+pub(crate) fn link(t: &[f64], n: usize, phase: f64, shaped_below: &[bool]) -> Vec<Cell> {
     let m = t.len() - 1;
     let x = invert(t, n);
-    let (plan_inc, plan_dec) = if m >= n {
-        // Over below-stitch i lie x[i + 1] − x[i] stitches of this round.
-        let excess: Vec<f64> = (0..n).map(|i| x[i + 1] - x[i] - 1.0).collect();
-        (spread(&excess, m - n, phase), vec![false; m])
+    let away = distance_to_shaped(shaped_below, n);
+    // Over below-stitch i lie x[i + 1] − x[i] stitches of this round; under stitch j lie
+    // t[j + 1] − t[j] stitches of the round below.
+    let (excess, d): (Vec<f64>, usize) = if m >= n {
+        ((0..n).map(|i| x[i + 1] - x[i] - 1.0).collect(), m - n)
     } else {
-        // Under stitch j lie t[j + 1] − t[j] stitches of the round below.
-        let excess: Vec<f64> = (0..m).map(|j| t[j + 1] - t[j] - 1.0).collect();
-        (vec![false; n], spread(&excess, n - m, phase))
+        ((0..m).map(|j| t[j + 1] - t[j] - 1.0).collect(), n - m)
+    };
+    // Where on the round below a shaping slot sits.
+    let below_of = |slot: usize| -> f64 { if m >= n { slot as f64 } else { t[slot] + 0.5 } };
+    // Stagger: of a few evenly spread plans (phases a fraction of the spacing apart), take the
+    // one whose shaping stitches sit furthest from those of the round below, so they do not
+    // stack into ridges (math_crochet's staggered increases).
+    let cap = (n as f64 / (2 * d.max(1)) as f64).max(1.0);
+    let mut best: Option<(f64, Vec<bool>)> = None;
+    for c in 0..PHASES {
+        let plan = spread(&excess, d, phase + c as f64 / PHASES as f64);
+        let score: f64 = plan
+            .iter()
+            .enumerate()
+            .filter(|(_, on)| **on)
+            .map(|(slot, _)| {
+                let b = below_of(slot).rem_euclid(n as f64);
+                let k = (b.round() as usize) % n;
+                away[k].min(cap)
+            })
+            .sum();
+        if best.as_ref().is_none_or(|(s, _)| score > *s + 1e-9) {
+            best = Some((score, plan));
+        }
+    }
+    let plan = best.map(|(_, p)| p).unwrap_or_default();
+    let (plan_inc, plan_dec) = if m >= n {
+        (plan, vec![false; m])
+    } else {
+        (vec![false; n], plan)
     };
     refine(&x, m, &plan_inc, &plan_dec).unwrap_or_else(|| follow(n, m, &plan_inc, &plan_dec))
+}
+
+/// Phases tried for the stagger.
+const PHASES: usize = 6;
+
+/// For every stitch of the round below, how many stitches away (cyclically) the nearest one
+/// made by a shaping stitch is (`f64::INFINITY` when there is none).
+fn distance_to_shaped(shaped: &[bool], n: usize) -> Vec<f64> {
+    let mut away = vec![f64::INFINITY; n];
+    if !shaped.iter().take(n).any(|&s| s) {
+        return away;
+    }
+    // Two sweeps round the loop each way.
+    let mut last = f64::INFINITY;
+    for k in 0..2 * n {
+        let i = k % n;
+        last = if shaped.get(i).copied().unwrap_or(false) {
+            0.0
+        } else {
+            last + 1.0
+        };
+        away[i] = away[i].min(last);
+    }
+    let mut last = f64::INFINITY;
+    for k in (0..2 * n).rev() {
+        let i = k % n;
+        last = if shaped.get(i).copied().unwrap_or(false) {
+            0.0
+        } else {
+            last + 1.0
+        };
+        away[i] = away[i].min(last);
+    }
+    away
 }
 
 /// The cells of a plan that has only increases or only decreases.
@@ -406,7 +468,7 @@ mod tests {
     fn links_cover_both_rounds() {
         for (n, m) in [(6, 12), (12, 18), (18, 9), (10, 10), (7, 13)] {
             let t: Vec<f64> = (0..=m).map(|j| j as f64 * n as f64 / m as f64).collect();
-            let cells = link(&t, n, 0.4);
+            let cells = link(&t, n, 0.4, &[]);
             let into: u32 = cells.iter().map(|c| c.kind.into()).sum();
             let makes: u32 = cells.iter().map(|c| c.kind.makes()).sum();
             assert_eq!((into as usize, makes as usize), (n, m));

@@ -314,7 +314,8 @@ pub fn stitch(contours: &Contours, settings: &Settings) -> StitchMesh {
             .map(|&p| link::nearest_index(&below.points, &below.mids, p))
             .collect();
         let t = link::correspondence(&raw, below.count());
-        let cells = link::link(&t, below.count(), phase(r));
+        let shaped = shaped_tops(below);
+        let cells = link::link(&t, below.count(), phase(r), &shaped);
         let stitches = cells
             .iter()
             .map(|cell| {
@@ -380,7 +381,7 @@ fn link_to_chain(
             .collect(),
     };
     let t = link::correspondence(&raw, n);
-    link::link(&t, n, 0.0)
+    link::link(&t, n, 0.0, &[])
         .into_iter()
         .map(|cell| {
             let top = match cell.kind {
@@ -399,6 +400,24 @@ fn link_to_chain(
             }
         })
         .collect()
+}
+
+/// Which of a round's points were made by an inc or a dec.
+fn shaped_tops(round: &StitchRound) -> Vec<bool> {
+    let mut shaped = vec![false; round.points.len()];
+    for cell in &round.stitches {
+        match cell.kind {
+            StitchKind::Sc => {}
+            StitchKind::Dec => shaped[cell.top] = true,
+            StitchKind::Inc => {
+                shaped[cell.top] = true;
+                if let Some(s) = shaped.get_mut(cell.top + 1) {
+                    *s = true;
+                }
+            }
+        }
+    }
+    shaped
 }
 
 /// The phase of round `r`'s shaping stitches: golden-ratio steps, so that increases of
