@@ -36,6 +36,48 @@ fn working(app: &mut App) {
     }
 }
 
+/// The example teddy, generated from `patterns/` by the real pipeline (once per test run).
+fn teddy() -> knit3d::project::Project {
+    static TEDDY: std::sync::OnceLock<knit3d::project::Project> = std::sync::OnceLock::new();
+    TEDDY
+        .get_or_init(|| {
+            let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("patterns");
+            let model = dir.join("teddy.obj");
+            let seams = dir.join("teddy.seams.ron");
+            let input = knit3d::pipeline::Input {
+                model: &model,
+                seams: Some(&seams),
+                settings: knit3d::settings::Settings::default(),
+            };
+            knit3d::pipeline::generate(&input, &mut |_| {})
+                .expect("the teddy generates")
+                .0
+        })
+        .clone()
+}
+
+// The teddy's screens follow the pipeline: when a stage changes the teddy's pattern on
+// purpose, review and accept these snapshots (`cargo insta review`).
+#[test]
+fn teddy_80x24() {
+    let mut a = app(teddy(), Colours::Palette256, (80, 24));
+    working(&mut a);
+    insta::assert_snapshot!(screen(&a));
+}
+
+#[test]
+fn teddy_120x40_body() {
+    let mut a = app(teddy(), Colours::True, (120, 40));
+    let body = a.project.patches.iter().position(|p| p.name == "body").unwrap();
+    while a.patch != body {
+        a.update(Action::NextPatch);
+    }
+    for _ in 0..100 {
+        a.update(Action::Made);
+    }
+    insta::assert_snapshot!(screen(&a));
+}
+
 #[test]
 fn ball_80x24_256_colours() {
     let mut a = app(sample::ball_project(), Colours::Palette256, (80, 24));

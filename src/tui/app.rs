@@ -48,6 +48,8 @@ pub struct App {
     pub message: Option<String>,
     pub look: Look,
     pub quit: bool,
+    /// The project's yarn and time ([`crate::yarn::estimate`]), counted once.
+    pub yarn: crate::yarn::YarnEstimate,
 }
 
 impl App {
@@ -90,6 +92,7 @@ impl App {
             .position(|p| p.name == progress.current)
             .unwrap_or(0);
         App {
+            yarn: crate::yarn::estimate(&project),
             project,
             title,
             patch,

@@ -100,6 +100,8 @@ fn words(terms: Terms) -> Words {
 pub fn explain(topic: Topic, terms: Terms, project: &Project) -> (String, Vec<String>) {
     let w = words(terms);
     let (sc, name, dec, yo) = (w.sc, w.sc_name, w.dec, w.yo);
+    // At the start of a step: "Yarn over, ...".
+    let yo_ = capitalise(yo);
     let yarn = |i: u16| {
         project
             .palette
@@ -113,8 +115,8 @@ pub fn explain(topic: Topic, terms: Terms, project: &Project) -> (String, Vec<St
             vec![
                 format!("One stitch worked into one stitch of the round below."),
                 format!("1. Insert the hook under both loops of the next stitch."),
-                format!("2. {yo}, pull up a loop (2 loops on the hook)."),
-                format!("3. {yo}, pull through both loops."),
+                format!("2. {yo_}, pull up a loop (2 loops on the hook)."),
+                format!("3. {yo_}, pull through both loops."),
                 format!("In round 1 the hook goes into the ring or chain instead."),
             ],
         ),
@@ -136,8 +138,8 @@ pub fn explain(topic: Topic, terms: Terms, project: &Project) -> (String, Vec<St
                 format!(
                     "   then into the front loop only of the stitch after it (3 loops on the hook)."
                 ),
-                format!("2. {yo}, pull through the two front loops (2 loops left)."),
-                format!("3. {yo}, pull through both."),
+                format!("2. {yo_}, pull through the two front loops (2 loops left)."),
+                format!("3. {yo_}, pull through both."),
                 format!("Standard {dec}: insert into the next stitch, {yo}, pull up a loop;"),
                 format!(
                     "insert into the following stitch, {yo}, pull up a loop; {yo}, pull through all 3."
@@ -214,7 +216,7 @@ pub fn explain(topic: Topic, terms: Terms, project: &Project) -> (String, Vec<St
                     "2. Cut the yarn, leaving a {tail:.0} cm tail (longer if you will sew with it)."
                 ),
                 format!(
-                    "3. {yo} and pull the tail right through the loop on the hook; pull tight."
+                    "3. {yo_} and pull the tail right through the loop on the hook; pull tight."
                 ),
             ],
         ),
@@ -243,6 +245,13 @@ pub fn explain(topic: Topic, terms: Terms, project: &Project) -> (String, Vec<St
             ],
         ),
     }
+}
+
+fn capitalise(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map(|f| f.to_uppercase().chain(c).collect())
+        .unwrap_or_default()
 }
 
 #[cfg(test)]
@@ -290,7 +299,7 @@ mod tests {
         let (uk, lines) = explain(Topic::Sc, Terms::Uk, &p);
         assert!(us.contains("single crochet (sc)"));
         assert!(uk.contains("double crochet (dc)"));
-        assert!(lines.iter().any(|l| l.contains("yarn round hook")));
+        assert!(lines.iter().any(|l| l.contains("Yarn round hook")));
         let (title, lines) = explain(Topic::Chain { base: 8 }, Terms::Us, &p);
         assert!(title.starts_with("Chain"));
         assert!(lines.iter().any(|l| l.contains("chain 5")));

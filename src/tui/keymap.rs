@@ -233,7 +233,7 @@ pub const BINDINGS: &[Binding] = &[
         A::ToggleTerms,
         Everywhere,
         "US or UK crochet terms (sc / dc)",
-        None,
+        Some("US/UK"),
     ),
     b(
         &[k(K::Up), c('k')],
@@ -247,14 +247,14 @@ pub const BINDINGS: &[Binding] = &[
         A::ScrollDown,
         Window,
         "scroll the window down",
-        None,
+        Some("scroll"),
     ),
     b(
         &[k(K::Esc), c('q'), k(K::Enter), c('i'), c('?')],
         A::Close,
         Window,
         "close the window",
-        None,
+        Some("close"),
     ),
     b(&[c('?')], A::Keys, Chart, "this list of keys", Some("keys")),
     b(
@@ -325,10 +325,11 @@ pub fn help_lines() -> Vec<(String, &'static str)> {
     lines
 }
 
-/// The hint bar: the first key of each hinted binding with its short label.
-pub fn hints() -> Vec<(String, &'static str)> {
+/// The hint bar in `context`: the first key of each hinted binding with its short label.
+pub fn hints(context: Context) -> Vec<(String, &'static str)> {
     BINDINGS
         .iter()
+        .filter(|b| b.context == context || b.context == Everywhere)
         .filter_map(|b| b.hint.map(|h| (label(&b.keys[0]), h)))
         .collect()
 }

@@ -7,7 +7,7 @@ use ratatui::text::{Line, Span};
 use super::App;
 use crate::pattern::round_instructions;
 
-/// Yarn and time, for the whole toy and for what is left from the cursor on.
+/// Yarn and time, for the whole toy and for what is left.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Totals {
     /// Per palette colour: metres in all, metres left.
@@ -18,61 +18,51 @@ pub struct Totals {
     pub minutes_left: f64,
 }
 
-/// Yarn and time. A stitch's yarn and time go by what it makes (an increase is two stitches'
-/// worth); "left" counts the stitches not marked made.
+/// Yarn and time: the totals are [`crate::yarn::estimate`]'s (kept in the app); "left" is each
+/// patch's share of them in the stitches not yet marked made, weighted as the estimate weighs
+/// them ([`crate::yarn::stitch_units`]: an increase is two stitches' worth).
 pub fn totals(app: &App) -> Totals {
-    let settings = &app.project.settings;
-    let yarn = &settings.yarn;
-    // DESIGN.md §1: about 12.4 cm of yarn per cm² of fabric.
-    let cm_per_stitch = yarn
-        .cm_per_stitch
-        .unwrap_or(12.4 * settings.stitch_width_mm / 10.0 * settings.row_height_mm / 10.0);
-    let mut colours = vec![(0.0, 0.0); app.project.palette.len()];
-    let mut work = (0.0, 0.0);
+    let est = &app.yarn;
+    let n = est.colours.len();
+    let mut left = vec![0.0; n];
+    let mut minutes_left = 0.0;
     for (p, pattern) in app.project.patches.iter().enumerate() {
-        let mut i = 0;
-        let mut last_colour = None;
-        for round in &pattern.rounds {
-            for st in &round.stitches {
-                let made = app.made[p].get(i).copied().unwrap_or(false);
-                let c = st.colour as usize;
-                if c >= colours.len() {
-                    colours.resize(c + 1, (0.0, 0.0));
-                }
-                let mut cm = f64::from(st.makes) * cm_per_stitch;
-                // A tail at every new yarn (the patch start and each colour change).
-                if last_colour != Some(c) {
-                    cm += yarn.tail_cm;
-                    last_colour = Some(c);
-                }
-                colours[c].0 += cm / 100.0;
-                work.0 += f64::from(st.makes);
-                if !made {
-                    colours[c].1 += cm / 100.0;
-                    work.1 += f64::from(st.makes);
-                }
-                i += 1;
+        let Some(py) = est.patches.get(p) else {
+            continue;
+        };
+        let mut all = vec![0.0; n];
+        let mut open = vec![0.0; n];
+        for (i, st) in pattern.rounds.iter().flat_map(|r| &r.stitches).enumerate() {
+            let c = (st.colour as usize).min(n.saturating_sub(1));
+            let u = crate::yarn::stitch_units(st.kind);
+            all[c] += u;
+            if !app.made[p].get(i).copied().unwrap_or(false) {
+                open[c] += u;
             }
         }
+        let share = |o: f64, a: f64| if a > 0.0 { o / a } else { 0.0 };
+        for c in 0..n {
+            left[c] += py.length_m.get(c).copied().unwrap_or(0.0) * share(open[c], all[c]);
+        }
+        minutes_left += py.minutes * share(open.iter().sum(), all.iter().sum());
     }
-    let pace = yarn.stitches_per_minute.max(0.1);
     Totals {
-        metres: colours.iter().map(|c| c.0).sum(),
-        metres_left: colours.iter().map(|c| c.1).sum(),
-        colours,
-        minutes: work.0 / pace,
-        minutes_left: work.1 / pace,
+        colours: est
+            .colours
+            .iter()
+            .map(|c| c.length_m)
+            .zip(left.iter().copied())
+            .collect(),
+        metres: est.totals.yarn_m,
+        metres_left: left.iter().sum(),
+        minutes: est.totals.minutes,
+        minutes_left,
     }
 }
 
 /// "2 h 05 min", "40 min".
 pub fn duration(minutes: f64) -> String {
-    let m = minutes.round() as u64;
-    if m >= 60 {
-        format!("{} h {:02} min", m / 60, m % 60)
-    } else {
-        format!("{m} min")
-    }
+    crate::yarn::format_minutes(minutes)
 }
 
 /// The current round and the next, written out: `Rnd 3: [sc, inc] x6 (18)`.
@@ -111,9 +101,9 @@ pub fn lines(app: &App, totals: &Totals) -> Vec<Line<'static>> {
     out.extend(written_lines(app));
     out.push(Line::default());
     out.push(heading("Yarn            in all     left"));
-    for (i, y) in app.project.palette.iter().enumerate() {
+    for (i, y) in app.yarn.colours.iter().enumerate() {
         let (all, left) = totals.colours.get(i).copied().unwrap_or((0.0, 0.0));
-        if all == 0.0 {
+        if y.stitches == 0 {
             continue;
         }
         let swatch = match app.look.colours.yarn(y.rgb) {
@@ -134,6 +124,15 @@ pub fn lines(app: &App, totals: &Totals) -> Vec<Line<'static>> {
         "   {:<11}{:>6.1} m {:>6.1} m",
         "total", totals.metres, totals.metres_left
     )));
+    let skeins = app.yarn.totals.skeins;
+    out.push(
+        Line::from(format!(
+            "   {skeins} skein{} of {} m",
+            if skeins == 1 { "" } else { "s" },
+            app.project.settings.yarn.skein_m
+        ))
+        .dim(),
+    );
     out.push(Line::default());
     out.push(heading("Time"));
     out.push(Line::from(format!(
@@ -200,22 +199,24 @@ mod tests {
             },
         );
         let before = totals(&app);
-        assert_eq!(before.metres, before.metres_left);
-        // 5 mm stitches: 3.1 cm each; the ball makes 120 stitches, the arm 66.
-        let stitches: f64 = 120.0 + 66.0;
-        let tails = 0.15 * 5.0; // ball: 3 yarn starts; arm: 2
-        assert!(
-            (before.metres - (stitches * 0.031 + tails)).abs() < 1e-9,
-            "{}",
-            before.metres
-        );
-        assert!((before.minutes - stitches / 20.0).abs() < 1e-9);
+        assert_eq!(before.metres, app.yarn.totals.yarn_m);
+        assert!((before.metres - before.metres_left).abs() < 1e-9);
+        assert!((before.minutes - before.minutes_left).abs() < 1e-9);
+        // Round 1 of the ball: 6 sc in cream, a share of the cream the ball uses.
         for _ in 0..6 {
             app.update(Action::Made);
         }
         let after = totals(&app);
-        assert!((before.metres_left - after.metres_left - (6.0 * 0.031 + 0.15)).abs() < 1e-9);
-        assert!((before.minutes_left - after.minutes_left - 6.0 / 20.0).abs() < 1e-9);
+        let ball = &app.yarn.patches[0];
+        // The ball's cream stitches: rounds 1, 2 and 5 to 8 (6 + 6 + 24 + 18 + 12 + 6 sc-units
+        // of 120 minus rounds 3 and 4's 42 rose units).
+        let cream_units = 120.0 - 42.0;
+        let expect = ball.length_m[0] * 6.0 / cream_units;
+        assert!((before.colours[0].1 - after.colours[0].1 - expect).abs() < 1e-9);
+        assert_eq!(before.colours[1], after.colours[1], "no rose made yet");
+        assert!(
+            (before.minutes_left - after.minutes_left - ball.minutes * 6.0 / 120.0).abs() < 1e-9
+        );
     }
 
     #[test]

@@ -190,7 +190,14 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     status_line(app).render(a.status, buf);
     hint_line(app).render(a.hints, buf);
     if let Some(w) = &app.window {
-        window(app, w, area, buf);
+        // Over the chart and panel, never over the tabs, status line or hints.
+        let middle = Rect::new(
+            area.x,
+            a.tabs.bottom(),
+            area.width,
+            a.status.y.saturating_sub(a.tabs.bottom()),
+        );
+        window(app, w, middle, buf);
     }
 }
 
@@ -232,7 +239,7 @@ fn hint_line(app: &App) -> Line<'static> {
         return Line::from(format!(" {m}")).bold();
     }
     let mut spans = Vec::new();
-    for (key, what) in keymap::hints() {
+    for (key, what) in keymap::hints(app.context()) {
         spans.push(Span::raw(format!(" {key}")).bold());
         spans.push(Span::raw(format!(" {what} ")).dim());
     }
@@ -286,7 +293,7 @@ fn window(app: &App, w: &Window, area: Rect, buf: &mut Buffer) {
         ),
     };
     let width = area.width.saturating_sub(4).min(84);
-    let height = (lines.len() as u16 + 2).min(area.height.saturating_sub(2));
+    let height = (lines.len() as u16 + 2).min(area.height);
     let rect = Rect::new(
         area.x + (area.width - width) / 2,
         area.y + (area.height - height) / 2,
