@@ -195,34 +195,51 @@ fn retain_faces(mesh: &mut Mesh, keep: &[bool]) {
 }
 
 /// Drops faces with a repeated vertex, faces thinner than the weld tolerance, and second
-/// copies of a face (the same three vertices).
+/// copies of a face (the same three vertices). A face together with its reverse is a fin of
+/// no thickness (two quads folded over each other, say): both go, since keeping either leaves
+/// three faces on its edges.
 fn drop_degenerate(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
     let tol = WELD_TOLERANCE * diagonal(mesh);
-    let mut seen = HashMap::with_capacity(mesh.triangles.len());
     let (mut repeated, mut thin, mut duplicate) = (0usize, 0usize, 0usize);
-    let keep: Vec<bool> = (0..mesh.triangles.len())
-        .map(|t| {
-            let [a, b, c] = mesh.triangles[t];
-            if a == b || b == c || a == c {
-                repeated += 1;
-                return false;
-            }
-            let [pa, pb, pc] = mesh.corners(t);
-            let longest = pa.distance(pb).max(pb.distance(pc)).max(pc.distance(pa));
-            // Twice the area over the longest side is the smallest height.
-            if (pb - pa).cross(pc - pa).length() <= tol * longest {
-                thin += 1;
-                return false;
-            }
-            let mut key = [a, b, c];
-            key.sort_unstable();
-            if seen.insert(key, t).is_some() {
-                duplicate += 1;
-                return false;
-            }
-            true
-        })
-        .collect();
+    let mut keep = vec![true; mesh.triangles.len()];
+    let mut sorted: Vec<([u32; 3], u32)> = Vec::with_capacity(mesh.triangles.len());
+    for (t, kept) in keep.iter_mut().enumerate() {
+        let [a, b, c] = mesh.triangles[t];
+        if a == b || b == c || a == c {
+            repeated += 1;
+            *kept = false;
+            continue;
+        }
+        let [pa, pb, pc] = mesh.corners(t);
+        let longest = pa.distance(pb).max(pb.distance(pc)).max(pc.distance(pa));
+        // Twice the area over the longest side is the smallest height.
+        if (pb - pa).cross(pc - pa).length() <= tol * longest {
+            thin += 1;
+            *kept = false;
+            continue;
+        }
+        let mut key = [a, b, c];
+        key.sort_unstable();
+        sorted.push((key, t as u32));
+    }
+    sorted.sort_unstable();
+    let mut fins = Vec::new();
+    for run in runs(&sorted, |e| e.0).filter(|r| r.len() > 1) {
+        let first = mesh.triangles[run[0].1 as usize];
+        let same = |t: [u32; 3]| (0..3).any(|r| [t[r], t[(r + 1) % 3], t[(r + 2) % 3]] == first);
+        let reversed = run[1..]
+            .iter()
+            .any(|&(_, t)| !same(mesh.triangles[t as usize]));
+        if reversed {
+            let [a, b, c] = mesh.corners(run[0].1 as usize);
+            fins.push((a + b + c) / 3.0);
+        } else {
+            duplicate += run.len() - 1;
+        }
+        for &(_, t) in &run[usize::from(!reversed)..] {
+            keep[t as usize] = false;
+        }
+    }
     retain_faces(mesh, &keep);
     if repeated + thin > 0 {
         warnings.push(Warning::new(format!(
@@ -234,6 +251,14 @@ fn drop_degenerate(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
     if duplicate > 0 {
         warnings.push(Warning::new(format!(
             "dropped {duplicate} duplicate faces (the same three vertices as another face)"
+        )));
+    }
+    if !fins.is_empty() {
+        warnings.push(Warning::new(format!(
+            "repaired {} non-manifold edges by removing folded faces (a face and its reverse, \
+             a fin of no thickness) at {}",
+            fins.len(),
+            list_places(&fins)
         )));
     }
 }
@@ -382,46 +407,66 @@ fn corner(mesh: &Mesh, f: u32, v: u32) -> u32 {
 }
 
 /// Pairs the faces on a non-manifold edge: sorted by angle around the edge, each face is
-/// paired with its next neighbour when they run along the edge in opposite directions.
+/// paired with its next neighbour when they run along the edge in opposite directions. Of the
+/// two ways to start, the one whose pairs enclose solid (each pair's wedge lies behind the
+/// faces' normals) wins, so two solids touching along an edge come apart as two solids.
 /// Returns the pairs and the faces left over.
 fn pair_around_edge(mesh: &Mesh, run: &[EdgeFace]) -> Pairing {
     let (a, b) = run[0].0;
     let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
-    let axis = (pb - pa).normalize_or_zero();
+    let axis = (pb - pa).try_normalize().unwrap_or(DVec3::X);
     let u = axis.any_orthonormal_vector();
     let v = axis.cross(u);
-    let mut around: Vec<(f64, u32, bool)> = run
+    struct Around {
+        angle: f64,
+        face: u32,
+        forward: bool,
+        /// The face's normal points away from the wedge that follows it (counter-clockwise).
+        solid_after: bool,
+    }
+    let mut around: Vec<Around> = run
         .iter()
         .map(|&(_, f, k)| {
             let t = mesh.triangles[f as usize];
             let third = t[(k as usize + 2) % 3];
             let w = mesh.positions[third as usize] - pa;
-            let forward = t[k as usize] == a;
-            (w.dot(v).atan2(w.dot(u)), f, forward)
+            let [p0, p1, p2] = mesh.corners(f as usize);
+            let normal = (p1 - p0).cross(p2 - p0);
+            Around {
+                angle: w.dot(v).atan2(w.dot(u)),
+                face: f,
+                forward: t[k as usize] == a,
+                solid_after: normal.dot(axis.cross(w)) < 0.0,
+            }
         })
         .collect();
-    around.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    around.sort_by(|x, y| x.angle.total_cmp(&y.angle).then(x.face.cmp(&y.face)));
     let n = around.len();
-    // Try both ways of starting the circular pairing and keep the one that pairs more.
-    let mut best: Option<Pairing> = None;
+    let mut best: Option<(usize, Pairing)> = None;
     for start in 0..2.min(n) {
         let mut used = vec![false; n];
         let mut pairs = Vec::new();
+        let mut solid = 0;
         for step in 0..n {
             let i = (start + step) % n;
             let j = (i + 1) % n;
-            if !used[i] && !used[j] && i != j && around[i].2 != around[j].2 {
+            if !used[i] && !used[j] && i != j && around[i].forward != around[j].forward {
                 used[i] = true;
                 used[j] = true;
-                pairs.push((around[i].1, around[j].1));
+                pairs.push((around[i].face, around[j].face));
+                solid += usize::from(around[i].solid_after);
             }
         }
-        let left: Vec<u32> = (0..n).filter(|&i| !used[i]).map(|i| around[i].1).collect();
-        if best.as_ref().is_none_or(|b| pairs.len() > b.0.len()) {
-            best = Some((pairs, left));
+        let left: Vec<u32> = (0..n)
+            .filter(|&i| !used[i])
+            .map(|i| around[i].face)
+            .collect();
+        let score = 2 * pairs.len() + usize::from(solid * 2 > pairs.len());
+        if best.as_ref().is_none_or(|b| score > b.0) {
+            best = Some((score, (pairs, left)));
         }
     }
-    best.unwrap_or_default()
+    best.map(|b| b.1).unwrap_or_default()
 }
 
 /// Gives each set of corners of a vertex its own vertex (the first keeps the old index).

@@ -71,7 +71,7 @@ pub fn load_obj(path: &Path) -> Result<(Mesh, Vec<Warning>)> {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "model".into());
     let mut mesh = assemble(&models, &found, &stem);
-    if !tobj_materials.is_empty() || mesh.face_material.is_some() {
+    if !tobj_materials.is_empty() || !found.usemtl.is_empty() {
         attach_materials(
             &mut mesh,
             &tobj_materials,
