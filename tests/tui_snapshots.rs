@@ -57,7 +57,8 @@ fn teddy() -> knit3d::project::Project {
 }
 
 // The teddy's screens follow the pipeline: when a stage changes the teddy's pattern on
-// purpose, review and accept these snapshots (`cargo insta review`).
+// purpose, review and accept these two snapshots (`cargo insta review`, or without cargo-insta:
+// `INSTA_UPDATE=always cargo test --test tui_snapshots teddy` and read the diff in git).
 #[test]
 fn teddy_80x24() {
     let mut a = app(teddy(), Colours::Palette256, (80, 24));
