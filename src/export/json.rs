@@ -39,7 +39,7 @@ struct StartJson {
     base: u32,
     /// The chain's centre line (model coordinates); only for a chain start.
     #[serde(skip_serializing_if = "Option::is_none")]
-    path: Option<Vec<[f32; 3]>>,
+    path: Option<Vec<[f64; 3]>>,
 }
 
 #[derive(Serialize)]
@@ -53,7 +53,7 @@ struct StitchJson {
     into: u32,
     makes: u32,
     color: u16,
-    pos: [f32; 3],
+    pos: [f64; 3],
 }
 
 #[derive(Serialize)]
@@ -82,8 +82,9 @@ pub fn kind_name(kind: StitchKind) -> &'static str {
     }
 }
 
-/// A millimetre position in the model's own coordinates.
-fn to_model(p: [f32; 3], unit_mm: f64) -> [f32; 3] {
+/// A millimetre position in the model's own coordinates, to f32 precision (written as the
+/// shortest decimal that reads back to the same f32, not the f32's long f64 expansion).
+fn to_model(p: [f32; 3], unit_mm: f64) -> [f64; 3] {
     // A zero or non-finite scale cannot come from `generate`; keep millimetres rather than
     // writing infinities.
     let unit = if unit_mm.is_finite() && unit_mm > 0.0 {
@@ -91,7 +92,10 @@ fn to_model(p: [f32; 3], unit_mm: f64) -> [f32; 3] {
     } else {
         1.0
     };
-    p.map(|v| (v as f64 / unit) as f32)
+    p.map(|v| {
+        let f = (v as f64 / unit) as f32;
+        f.to_string().parse::<f64>().unwrap_or(f as f64)
+    })
 }
 
 /// The project as `knit3d-pattern` v1 JSON text (pretty-printed, ending with a newline).
@@ -162,7 +166,82 @@ pub fn to_json(project: &Project) -> String {
         yarn,
         totals,
     };
-    let mut text = serde_json::to_string_pretty(&doc).expect("plain data always serialises");
+    let value = serde_json::to_value(&doc).expect("plain data always serialises");
+    let mut text = String::new();
+    pretty(&value, 0, &mut text);
     text.push('\n');
     text
+}
+
+/// Pretty JSON with every "leaf" (a stitch, a position, a colour: anything holding no object
+/// or array of objects) on one line, so a project of thousands of stitches stays readable.
+/// serde_json's own pretty printer puts every number of every `pos` on a line of its own.
+fn pretty(v: &serde_json::Value, depth: usize, out: &mut String) {
+    use serde_json::Value;
+    let flat = |v: &Value| match v {
+        Value::Array(a) => a.iter().all(|x| !x.is_object() && !x.is_array()),
+        Value::Object(m) => m.values().all(|x| match x {
+            Value::Array(a) => a.iter().all(|y| !y.is_object() && !y.is_array()),
+            Value::Object(_) => false,
+            _ => true,
+        }),
+        _ => true,
+    };
+    if flat(v) {
+        // serde_json's compact form, with a space after ':' and ','.
+        let compact = serde_json::to_string(v).expect("a JSON value always serialises");
+        out.push_str(&spaced(&compact));
+        return;
+    }
+    let pad = "  ".repeat(depth + 1);
+    match v {
+        Value::Array(a) => {
+            out.push_str("[\n");
+            for (i, x) in a.iter().enumerate() {
+                out.push_str(&pad);
+                pretty(x, depth + 1, out);
+                out.push_str(if i + 1 < a.len() { ",\n" } else { "\n" });
+            }
+            out.push_str(&"  ".repeat(depth));
+            out.push(']');
+        }
+        Value::Object(m) => {
+            out.push_str("{\n");
+            for (i, (k, x)) in m.iter().enumerate() {
+                out.push_str(&pad);
+                out.push_str(&serde_json::to_string(k).expect("a key always serialises"));
+                out.push_str(": ");
+                pretty(x, depth + 1, out);
+                out.push_str(if i + 1 < m.len() { ",\n" } else { "\n" });
+            }
+            out.push_str(&"  ".repeat(depth));
+            out.push('}');
+        }
+        _ => unreachable!("scalars are flat"),
+    }
+}
+
+/// Adds a space after every `:` and `,` outside strings of compact JSON.
+fn spaced(compact: &str) -> String {
+    let mut out = String::with_capacity(compact.len() * 5 / 4);
+    let mut in_string = false;
+    let mut escaped = false;
+    for c in compact.chars() {
+        out.push(c);
+        if in_string {
+            match c {
+                _ if escaped => escaped = false,
+                '\\' => escaped = true,
+                '"' => in_string = false,
+                _ => {}
+            }
+        } else {
+            match c {
+                '"' => in_string = true,
+                ':' | ',' => out.push(' '),
+                _ => {}
+            }
+        }
+    }
+    out
 }

@@ -492,10 +492,13 @@ pub fn written_pattern(project: &Project, terms: Terms, format: TextFormat) -> S
             "Finish stuffing. Fasten off, leaving a 20 cm tail; weave it through the front loops of the last round, pull tight to close the hole, and hide the end inside.".to_string()
         } else if closing {
             "Finish stuffing. Fasten off, leaving a long tail (about 40 cm) for sewing.".to_string()
-        } else if widest + 1 >= last && counts.len() <= 6 {
-            "Fasten off, leaving a long tail (about 40 cm) for sewing. Do not stuff (or stuff only lightly, when sewing on).".to_string()
         } else {
-            "Fasten off, leaving a long tail (about 40 cm) for sewing. Stuff firmly when you sew it on.".to_string()
+            let stuffing = match depth_ratio(p) {
+                d if d < 0.3 => "Do not stuff: it stays flat.",
+                d if d < 0.6 => "Stuff it lightly as you sew it on.",
+                _ => "Stuff it firmly as you sew it on.",
+            };
+            format!("Fasten off, leaving a long tail (about 40 cm) for sewing. {stuffing}")
         };
         doc.step(None, &finish);
         doc.end_steps();
@@ -533,6 +536,43 @@ pub fn written_pattern(project: &Project, terms: Terms, format: TextFormat) -> S
         out.pop();
     }
     out
+}
+
+/// How deep an open piece is for its opening: the distance from its centre (round 1) to the
+/// middle of its last round, over the last round's diameter. A flat ear is ~0.2, a half ball
+/// 0.5, a limb more than 1.
+fn depth_ratio(p: &PatchPattern) -> f64 {
+    let centroid = |r: &crate::pattern::Round| {
+        let n = r.stitches.len().max(1) as f64;
+        let mut c = [0.0f64; 3];
+        for s in &r.stitches {
+            for (ck, sk) in c.iter_mut().zip(s.pos) {
+                *ck += sk as f64 / n;
+            }
+        }
+        c
+    };
+    let (Some(first), Some(last)) = (p.rounds.first(), p.rounds.last()) else {
+        return 0.0;
+    };
+    let (a, b) = (centroid(first), centroid(last));
+    let depth = (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
+    let radius = last
+        .stitches
+        .iter()
+        .map(|s| {
+            (0..3)
+                .map(|k| (s.pos[k] as f64 - b[k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum::<f64>()
+        / last.stitches.len().max(1) as f64;
+    if radius > 0.0 {
+        depth / (2.0 * radius)
+    } else {
+        0.0
+    }
 }
 
 /// `1 h 20 min`, `45 min`.
