@@ -1,0 +1,105 @@
+//! The whole pipeline on every model we have: our own examples and the shared real models.
+//! Every round of every patch must be workable (DESIGN.md §3).
+
+use std::path::{Path, PathBuf};
+
+use knit3d::pattern::check_workable;
+use knit3d::pipeline::{self, Input};
+use knit3d::project::Project;
+use knit3d::settings::Settings;
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+fn generate(model: &str, seams: Option<&str>) -> Project {
+    let model = repo(model);
+    let seams = seams.map(repo);
+    let input = Input {
+        model: &model,
+        seams: seams.as_deref(),
+        settings: Settings::default(),
+    };
+    let (project, rows) = pipeline::generate(&input, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        !project.patches.is_empty(),
+        "{}: no patch was knitted",
+        model.display()
+    );
+    for pattern in &project.patches {
+        check_workable(pattern)
+            .unwrap_or_else(|e| panic!("{}: patch {}: {e}", model.display(), pattern.name));
+    }
+    assert_eq!(
+        rows.iter().filter(|r| r.knitted.is_some()).count(),
+        project.patches.len()
+    );
+    project
+}
+
+fn names(project: &Project) -> Vec<&str> {
+    let mut n: Vec<&str> = project.patches.iter().map(|p| p.name.as_str()).collect();
+    n.sort();
+    n
+}
+
+#[test]
+fn teddy() {
+    let p = generate("patterns/teddy.obj", Some("patterns/teddy.seams.ron"));
+    assert_eq!(p.patches.len(), 9, "{:?}", names(&p));
+}
+
+#[test]
+fn ball() {
+    generate("patterns/ball.obj", Some("patterns/ball.seams.ron"));
+}
+
+#[test]
+fn spot() {
+    let p = generate(
+        "../shared/models/spot/spot_textured.obj",
+        Some("tests/fixtures/spot.seams.ron"),
+    );
+    assert!(p.patches.len() >= 10, "{:?}", names(&p));
+}
+
+#[test]
+fn bunny() {
+    let p = generate(
+        "../shared/models/stanford-bunny/stanford-bunny.obj",
+        Some("tests/fixtures/bunny.seams.ron"),
+    );
+    assert!(p.patches.len() >= 4, "{:?}", names(&p));
+}
+
+#[test]
+fn teapot() {
+    let p = generate(
+        "../shared/models/teapot/teapot.obj",
+        Some("tests/fixtures/teapot.seams.ron"),
+    );
+    assert!(p.patches.len() >= 4, "{:?}", names(&p));
+}
+
+#[test]
+fn a_project_survives_saving_and_loading() {
+    let p = generate("patterns/ball.obj", Some("patterns/ball.seams.ron"));
+    let text = p.to_ron();
+    let back = Project::from_ron(&text, Path::new("ball.knit.ron")).unwrap();
+    assert_eq!(back, p);
+}
+
+#[test]
+fn damaged_and_newer_projects_are_refused_clearly() {
+    let p = generate("patterns/ball.obj", Some("patterns/ball.seams.ron"));
+    let text = p.to_ron();
+    let path = Path::new("ball.knit.ron");
+    let cut = Project::from_ron(&text[..text.len() / 2], path).unwrap_err();
+    assert_eq!(cut.exit_code(), 2);
+    assert!(cut.to_string().starts_with("ball.knit.ron:"), "{cut}");
+    let newer = text.replacen("version: 1", "version: 99", 1);
+    let e = Project::from_ron(&newer, path).unwrap_err().to_string();
+    assert!(e.contains("newer"), "{e}");
+    let e = Project::from_ron("\u{0}\u{1}junk", path).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+}
