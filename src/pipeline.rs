@@ -150,6 +150,11 @@ pub fn generate(
             warnings.extend(contours.warnings.iter().cloned());
             let clock = Instant::now();
             let stitch_mesh = stitch::stitch(&contours, &input.settings);
+            // The stitch stage does not know which patch it is working on.
+            warnings.extend(stitch_mesh.warnings.iter().map(|w| Warning {
+                patch: Some(patch.name.clone()),
+                ..w.clone()
+            }));
             let pattern = pattern::build(&stitch_mesh, &patch.name);
             meshing += clock.elapsed().as_secs_f64();
             row.knitted = Some(PatchCounts::of(&pattern));

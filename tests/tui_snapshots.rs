@@ -69,7 +69,12 @@ fn teddy_80x24() {
 #[test]
 fn teddy_120x40_body() {
     let mut a = app(teddy(), Colours::True, (120, 40));
-    let body = a.project.patches.iter().position(|p| p.name == "body").unwrap();
+    let body = a
+        .project
+        .patches
+        .iter()
+        .position(|p| p.name == "body")
+        .unwrap();
     while a.patch != body {
         a.update(Action::NextPatch);
     }
