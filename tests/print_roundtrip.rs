@@ -1,7 +1,7 @@
 //! The written form is exact: every printed round, parsed back, expands to the very stitches of
 //! the project — kinds, order, counts, colour changes — for every patch, in US and UK terms,
 //! in text and Markdown: on synthetic projects with known answers, and on the example models
-//! (the teddy, the ball) taken through the real stages (segment, wrap, stitch, pattern, colour).
+//! (the teddy, the ball in `patterns/`) taken through `pipeline::generate`.
 //!
 //! Set `KNIT3D_WRITE_PROJECTS=DIR` to keep the example projects made here (to print or export
 //! them by hand).
@@ -9,9 +9,9 @@
 use knit3d::export::written::{ParsedPiece, display_name, parse_written_pattern};
 use knit3d::export::{TextFormat, samples, written_pattern};
 use knit3d::pattern::{StitchKind, Terms};
-use knit3d::project::{self, ModelInfo, Project, Seam};
+use knit3d::pipeline;
+use knit3d::project::Project;
 use knit3d::settings::Settings;
-use knit3d::{colour, examples, mesh::Mesh, pattern, seams, segment, stitch, wrap};
 
 /// Checks one project's printed pattern against its stitches; returns the rounds checked.
 fn check_round_trip(project: &Project) -> usize {
@@ -98,51 +98,18 @@ fn a_stripe_of_changes_round_trips() {
     check_round_trip(&project);
 }
 
-fn project_of(name: &str, mut mesh: Mesh, seam_text: &str) -> Project {
-    let settings = Settings::default();
-    let (lo, hi) = mesh.bounds();
-    let mm = 150.0 / (hi - lo).max_element();
-    mesh.scale(mm);
-    let seam_file = seams::parse(seam_text, std::path::Path::new("model.seams.ron"))
-        .unwrap()
-        .scaled(mm);
-    let patches = segment::segment(&mesh, Some(&seam_file)).unwrap();
-    let mut patterns: Vec<_> = patches
-        .patches
-        .iter()
-        .filter(|p| p.topology.is_workable())
-        .map(|p| {
-            let contours = wrap::wrap(p, &settings);
-            pattern::build(&stitch::stitch(&contours, &settings), &p.name)
-        })
-        .collect();
-    let (palette, warnings) = colour::paint(&mesh, &mut patterns, &[], &settings);
-    let project = Project {
-        format: project::FORMAT.into(),
-        version: project::VERSION,
-        settings,
-        model: ModelInfo {
-            path: format!("{name}.obj"),
-            sha256: String::new(),
-            vertices: mesh.positions.len(),
-            faces: mesh.triangles.len(),
-            seams: Some(format!("{name}.seams.ron")),
-        },
-        model_unit_mm: mm,
-        patches: patterns,
-        seams: patches
-            .seams
-            .iter()
-            .map(|j| Seam {
-                patches: j.patches.map(|i| patches.patches[i].name.clone()),
-                curve: j.curve.iter().map(|p| p.as_vec3().to_array()).collect(),
-            })
-            .collect(),
-        palette,
-        warnings,
-        timings: Vec::new(),
-        stuffed: None,
+/// The committed example model `patterns/NAME.obj` with its seam file, through
+/// `pipeline::generate` (every real stage, as `knit3d generate` runs them).
+fn project_of(name: &str) -> Project {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("patterns");
+    let model = dir.join(format!("{name}.obj"));
+    let seams = dir.join(format!("{name}.seams.ron"));
+    let input = pipeline::Input {
+        model: &model,
+        seams: Some(&seams),
+        settings: Settings::default(),
     };
+    let (project, _) = pipeline::generate(&input, &mut |_| {}).unwrap();
     if let Some(dir) = std::env::var_os("KNIT3D_WRITE_PROJECTS") {
         project
             .save(&std::path::Path::new(&dir).join(format!("{name}.knit.ron")))
@@ -153,7 +120,7 @@ fn project_of(name: &str, mut mesh: Mesh, seam_text: &str) -> Project {
 
 #[test]
 fn the_teddy_round_trips_and_reads_like_a_pattern() {
-    let project = project_of("teddy", examples::teddy(), &examples::teddy_seams());
+    let project = project_of("teddy");
     assert!(project.patches.len() >= 9);
     let rounds: usize = project.patches.iter().map(|p| p.rounds.len()).sum();
     assert_eq!(check_round_trip(&project), 4 * rounds);
@@ -172,7 +139,7 @@ fn the_teddy_round_trips_and_reads_like_a_pattern() {
 
 #[test]
 fn the_ball_round_trips() {
-    let project = project_of("ball", examples::ball(), &examples::ball_seams());
+    let project = project_of("ball");
     let rounds: usize = project.patches.iter().map(|p| p.rounds.len()).sum();
     assert_eq!(check_round_trip(&project), 4 * rounds);
 }
