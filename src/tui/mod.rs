@@ -93,9 +93,18 @@ pub fn open(path: &Path, options: Options) -> Result<()> {
     // A dropped SSH connection (SIGHUP) or a polite kill (SIGTERM): leave cleanly. Progress is
     // already saved after every action; the loop checks this flag between events.
     let stop = Arc::new(AtomicBool::new(false));
-    for signal in [signal_hook::consts::SIGHUP, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(signal, Arc::clone(&stop)).map_err(|e| Error::io(path, e))?;
+    signal_hook::flag::register(signal_hook::consts::SIGTERM, Arc::clone(&stop))
+        .map_err(|e| Error::io(path, e))?;
+    // A dropped connection closes the terminal under us, and crossterm's poll then spins on the
+    // dead tty without ever returning, so a flag would never be read. Progress is saved after
+    // every action (atomically), so leaving at once loses nothing.
+    // SAFETY: the handler only calls `_exit`, which is async-signal-safe.
+    unsafe {
+        signal_hook::low_level::register(signal_hook::consts::SIGHUP, || {
+            signal_hook::low_level::exit(129)
+        })
     }
+    .map_err(|e| Error::io(path, e))?;
 
     let mut terminal = ratatui::try_init().map_err(|e| Error::io("the terminal", e))?;
     // ratatui's panic hook restores raw mode and the screen; add mouse capture to what is undone.
