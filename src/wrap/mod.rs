@@ -304,7 +304,14 @@ impl<'a> Wrapper<'a> {
                 if self.stamp[v as usize] == round {
                     continue;
                 }
-                let (dist, j) = tree.distance(s.positions[v as usize], Some(k as u32));
+                // Behind the contour only a rough value is needed (it places a crossing only
+                // on a mesh coarser than a row); ahead of it, exact from a row on.
+                let threshold = if self.covered[v as usize] {
+                    f64::INFINITY
+                } else {
+                    h
+                };
+                let (dist, j) = tree.distance_below(s.positions[v as usize], k as u32, threshold);
                 self.stamp[v as usize] = round;
                 self.hint[v as usize] = j;
                 if self.covered[v as usize] {
@@ -329,7 +336,7 @@ impl<'a> Wrapper<'a> {
                 if self.covered[ui] || self.stamp[ui] == round {
                     continue;
                 }
-                let (dist, j) = tree.distance(s.positions[ui], Some(hint));
+                let (dist, j) = tree.distance_below(s.positions[ui], hint, h);
                 self.stamp[ui] = round;
                 self.d[ui] = dist;
                 self.hint[ui] = j;
@@ -394,7 +401,7 @@ impl<'a> Wrapper<'a> {
                     }
                     t = (t0 * f1 - t1 * f0) / (f1 - f0);
                     let f = tree.distance(po.lerp(pi, t), hint).0 - h;
-                    if f.abs() < 1e-7 * h {
+                    if f.abs() < 1e-4 * h {
                         break;
                     }
                     if f < 0.0 {

@@ -60,6 +60,43 @@ impl<'a> PolylineDistance<'a> {
         (d2.sqrt(), best.1)
     }
 
+    /// Like [`Self::distance`], but exact only when the distance is at least `threshold`:
+    /// below it, any upper bound under `threshold` is returned. It walks along the polyline
+    /// from `hint` to a local minimum first, which is all a point well inside the band needs
+    /// (its row is decided: it is nearer than `threshold`), and searches the tree only for the
+    /// points near or beyond the threshold.
+    pub fn distance_below(&self, q: DVec3, hint: u32, threshold: f64) -> (f64, u32) {
+        let n = self.points.len();
+        if n < 2 {
+            return self.distance(q, Some(hint));
+        }
+        let seg = |i: usize| segment_distance_squared(q, self.points[i], self.points[(i + 1) % n]);
+        let mut i = hint as usize % n;
+        let mut best = seg(i);
+        for _ in 0..64 {
+            let (l, r) = ((i + n - 1) % n, (i + 1) % n);
+            let (dl, dr) = (seg(l), seg(r));
+            if dl < best && dl <= dr {
+                (i, best) = (l, dl);
+            } else if dr < best {
+                (i, best) = (r, dr);
+            } else {
+                break;
+            }
+        }
+        if best < threshold * threshold {
+            return (best.sqrt(), i as u32);
+        }
+        // Start the tree search from the nearer end of the segment found.
+        let (a, b) = (i, (i + 1) % n);
+        let start = if self.points[a].distance_squared(q) <= self.points[b].distance_squared(q) {
+            a
+        } else {
+            b
+        };
+        self.distance(q, Some(start as u32))
+    }
+
     fn search(&self, q: DVec3, lo: usize, hi: usize, best: &mut (f64, u32)) {
         if hi - lo <= LEAF {
             for &i in &self.order[lo..hi] {
@@ -159,6 +196,12 @@ mod tests {
                 .sqrt();
             let (d, _) = tree.distance(q, Some((k * 7 % n) as u32));
             assert!((d - brute).abs() < 1e-3, "{d} vs {brute}");
+            let (below, _) = tree.distance_below(q, (k * 7 % n) as u32, 4.0);
+            if brute >= 4.0 {
+                assert!((below - brute).abs() < 1e-3, "{below} vs {brute}");
+            } else {
+                assert!(below < 4.0 && below >= brute - 1e-9, "{below} vs {brute}");
+            }
         }
     }
 }

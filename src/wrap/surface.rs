@@ -53,49 +53,42 @@ impl Surface {
             })
             .collect();
         let mut boundary: Vec<u32> = boundary.iter().copied().filter(|&v| v < n).collect();
-        if max_len.is_finite() && max_len > 0.0 {
-            refine(&mut positions, &mut triangles, &mut boundary, max_len);
+        let max_sq = if max_len.is_finite() && max_len > 0.0 {
+            max_len * max_len
+        } else {
+            f64::INFINITY
+        };
+        // Each pass halves the longest edge; 40 passes cover any ratio of sizes a float holds.
+        let mut adjacency = Adjacency::new(positions.len(), &triangles);
+        for _ in 0..40 {
+            if !refine(
+                &mut positions,
+                &mut triangles,
+                &mut boundary,
+                &adjacency,
+                max_sq,
+            ) {
+                break;
+            }
+            adjacency = Adjacency::new(positions.len(), &triangles);
         }
+        let Adjacency {
+            nbr_start,
+            nbr,
+            nbr_edge,
+            edge_count,
+        } = adjacency;
 
         let nv = positions.len();
-        // Directed edges both ways, sorted: the CSR adjacency, and the undirected edge ids.
-        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(triangles.len() * 6);
-        for t in &triangles {
-            for i in 0..3 {
-                let (a, b) = (t[i], t[(i + 1) % 3]);
-                pairs.push((a, b));
-                pairs.push((b, a));
-            }
-        }
-        pairs.sort_unstable();
-        pairs.dedup();
-        let mut nbr_start = vec![0u32; nv + 1];
-        for &(a, _) in &pairs {
-            nbr_start[a as usize + 1] += 1;
-        }
-        for i in 0..nv {
-            nbr_start[i + 1] += nbr_start[i];
-        }
-        let nbr: Vec<u32> = pairs.iter().map(|&(_, b)| b).collect();
-        let mut nbr_edge = vec![u32::MAX; nbr.len()];
-        let mut edge_count = 0u32;
         let mut max_edge: f64 = 0.0;
         for a in 0..nv {
-            for k in nbr_start[a] as usize..nbr_start[a + 1] as usize {
-                let b = nbr[k] as usize;
-                if a < b {
-                    nbr_edge[k] = edge_count;
-                    // The reverse entry: b's list is sorted, find a in it.
-                    let lo = nbr_start[b] as usize;
-                    let hi = nbr_start[b + 1] as usize;
-                    if let Ok(j) = nbr[lo..hi].binary_search(&(a as u32)) {
-                        nbr_edge[lo + j] = edge_count;
-                    }
-                    edge_count += 1;
-                    max_edge = max_edge.max(positions[a].distance(positions[b]));
+            for &b in &nbr[nbr_start[a] as usize..nbr_start[a + 1] as usize] {
+                if (a as u32) < b {
+                    max_edge = max_edge.max(positions[a].distance_squared(positions[b as usize]));
                 }
             }
         }
+        let max_edge = max_edge.sqrt();
 
         let mut tri_start = vec![0u32; nv + 1];
         for t in &triangles {
@@ -147,109 +140,185 @@ impl Surface {
         let lo = self.nbr_start[a as usize] as usize;
         let hi = self.nbr_start[a as usize + 1] as usize;
         self.nbr[lo..hi]
-            .iter()
-            .position(|&x| x == b)
+            .binary_search(&b)
+            .ok()
             .map(|k| self.nbr_edge[lo + k])
     }
 }
 
-fn ordered(a: u32, b: u32) -> (u32, u32) {
-    if a < b { (a, b) } else { (b, a) }
+/// Vertex adjacency in CSR form with every undirected edge numbered, built by counting (no
+/// global sort: the neighbour lists are short).
+struct Adjacency {
+    nbr_start: Vec<u32>,
+    nbr: Vec<u32>,
+    nbr_edge: Vec<u32>,
+    edge_count: u32,
 }
 
-/// Splits every edge longer than `max_len` at its midpoint, pass after pass, keeping the mesh
+impl Adjacency {
+    fn new(nv: usize, triangles: &[[u32; 3]]) -> Adjacency {
+        // Every triangle gives each corner two neighbours (with repeats across triangles).
+        let mut start = vec![0u32; nv + 1];
+        for t in triangles {
+            for &v in t {
+                start[v as usize + 1] += 2;
+            }
+        }
+        for i in 0..nv {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut raw = vec![0u32; start[nv] as usize];
+        for t in triangles {
+            for i in 0..3 {
+                let (a, b, c) = (t[i], t[(i + 1) % 3], t[(i + 2) % 3]);
+                raw[fill[a as usize] as usize] = b;
+                raw[fill[a as usize] as usize + 1] = c;
+                fill[a as usize] += 2;
+            }
+        }
+        // Sort and dedup each short list, compacting.
+        let mut nbr_start = vec![0u32; nv + 1];
+        let mut nbr = Vec::with_capacity(raw.len() / 2 + nv);
+        for v in 0..nv {
+            let list = &mut raw[start[v] as usize..start[v + 1] as usize];
+            list.sort_unstable();
+            let mut last = u32::MAX;
+            for &u in list.iter() {
+                if u != last {
+                    nbr.push(u);
+                    last = u;
+                }
+            }
+            nbr_start[v + 1] = nbr.len() as u32;
+        }
+        let mut nbr_edge = vec![u32::MAX; nbr.len()];
+        let mut edge_count = 0u32;
+        for a in 0..nv {
+            for k in nbr_start[a] as usize..nbr_start[a + 1] as usize {
+                let b = nbr[k] as usize;
+                if a < b {
+                    nbr_edge[k] = edge_count;
+                    let lo = nbr_start[b] as usize;
+                    let hi = nbr_start[b + 1] as usize;
+                    if let Ok(j) = nbr[lo..hi].binary_search(&(a as u32)) {
+                        nbr_edge[lo + j] = edge_count;
+                    }
+                    edge_count += 1;
+                }
+            }
+        }
+        Adjacency {
+            nbr_start,
+            nbr,
+            nbr_edge,
+            edge_count,
+        }
+    }
+
+    fn edge(&self, a: u32, b: u32) -> Option<u32> {
+        let lo = self.nbr_start[a as usize] as usize;
+        let hi = self.nbr_start[a as usize + 1] as usize;
+        self.nbr[lo..hi]
+            .binary_search(&b)
+            .ok()
+            .map(|k| self.nbr_edge[lo + k])
+    }
+}
+
+/// One pass: splits every edge longer than `sqrt(max_sq)` at its midpoint, keeping the mesh
 /// conforming (a triangle with one, two or three split edges becomes two, three or four) and
 /// the winding of every triangle. The boundary loop gets the midpoints of its split edges.
+/// Returns whether anything was split.
 fn refine(
     positions: &mut Vec<DVec3>,
     triangles: &mut Vec<[u32; 3]>,
     boundary: &mut Vec<u32>,
-    max_len: f64,
-) {
-    let max_sq = max_len * max_len;
-    // Each pass halves the longest edge; 40 passes cover any ratio of sizes a float can hold.
-    for _ in 0..40 {
-        let mut split: Vec<(u32, u32)> = Vec::new();
-        for t in triangles.iter() {
-            for i in 0..3 {
-                let (a, b) = (t[i], t[(i + 1) % 3]);
-                if positions[a as usize].distance_squared(positions[b as usize]) > max_sq {
-                    split.push(ordered(a, b));
-                }
+    adj: &Adjacency,
+    max_sq: f64,
+) -> bool {
+    let nv = positions.len();
+    let mut mid = vec![u32::MAX; adj.edge_count as usize];
+    let mut splits = 0usize;
+    for a in 0..nv {
+        for k in adj.nbr_start[a] as usize..adj.nbr_start[a + 1] as usize {
+            let b = adj.nbr[k] as usize;
+            if a < b && positions[a].distance_squared(positions[b]) > max_sq {
+                splits += 1;
             }
-        }
-        if split.is_empty() {
-            return;
-        }
-        split.sort_unstable();
-        split.dedup();
-        if triangles.len() + 3 * split.len() > MAX_TRIANGLES {
-            return;
-        }
-        let base = positions.len() as u32;
-        for &(a, b) in &split {
-            positions.push(0.5 * (positions[a as usize] + positions[b as usize]));
-        }
-        let mid = |a: u32, b: u32| -> Option<u32> {
-            split
-                .binary_search(&ordered(a, b))
-                .ok()
-                .map(|i| base + i as u32)
-        };
-        let mut out: Vec<[u32; 3]> = Vec::with_capacity(triangles.len() + 3 * split.len());
-        for &v in triangles.iter() {
-            let m = [mid(v[0], v[1]), mid(v[1], v[2]), mid(v[2], v[0])];
-            match m.iter().filter(|x| x.is_some()).count() {
-                0 => out.push(v),
-                1 => {
-                    let i = m.iter().position(|x| x.is_some()).unwrap_or(0);
-                    let r = [v[i], v[(i + 1) % 3], v[(i + 2) % 3]];
-                    let m01 = m[i].unwrap_or(r[0]);
-                    out.push([r[0], m01, r[2]]);
-                    out.push([m01, r[1], r[2]]);
-                }
-                2 => {
-                    // Rotate so the unsplit edge is (r2, r0).
-                    let i = m.iter().position(|x| x.is_none()).unwrap_or(0);
-                    let r = [v[(i + 1) % 3], v[(i + 2) % 3], v[i]];
-                    let m01 = m[(i + 1) % 3].unwrap_or(r[0]);
-                    let m12 = m[(i + 2) % 3].unwrap_or(r[1]);
-                    out.push([m01, r[1], m12]);
-                    let p = |x: u32| positions[x as usize];
-                    if p(r[0]).distance_squared(p(m12)) < p(m01).distance_squared(p(r[2])) {
-                        out.push([r[0], m01, m12]);
-                        out.push([r[0], m12, r[2]]);
-                    } else {
-                        out.push([r[0], m01, r[2]]);
-                        out.push([m01, m12, r[2]]);
-                    }
-                }
-                _ => {
-                    let (m01, m12, m20) = (
-                        m[0].unwrap_or(v[0]),
-                        m[1].unwrap_or(v[1]),
-                        m[2].unwrap_or(v[2]),
-                    );
-                    out.push([v[0], m01, m20]);
-                    out.push([m01, v[1], m12]);
-                    out.push([m20, m12, v[2]]);
-                    out.push([m01, m12, m20]);
-                }
-            }
-        }
-        *triangles = out;
-        if boundary.len() >= 2 {
-            let mut refined = Vec::with_capacity(boundary.len() * 2);
-            for i in 0..boundary.len() {
-                let (a, b) = (boundary[i], boundary[(i + 1) % boundary.len()]);
-                refined.push(a);
-                if let Some(m) = mid(a, b) {
-                    refined.push(m);
-                }
-            }
-            *boundary = refined;
         }
     }
+    if splits == 0 || triangles.len() + 3 * splits > MAX_TRIANGLES {
+        return false;
+    }
+    for a in 0..nv {
+        for k in adj.nbr_start[a] as usize..adj.nbr_start[a + 1] as usize {
+            let b = adj.nbr[k] as usize;
+            if a < b && positions[a].distance_squared(positions[b]) > max_sq {
+                mid[adj.nbr_edge[k] as usize] = positions.len() as u32;
+                positions.push(0.5 * (positions[a] + positions[b]));
+            }
+        }
+    }
+    let mid_of = |a: u32, b: u32| -> Option<u32> {
+        adj.edge(a, b)
+            .map(|e| mid[e as usize])
+            .filter(|&m| m != u32::MAX)
+    };
+    let mut out: Vec<[u32; 3]> = Vec::with_capacity(triangles.len() + 3 * splits);
+    for &v in triangles.iter() {
+        let m = [mid_of(v[0], v[1]), mid_of(v[1], v[2]), mid_of(v[2], v[0])];
+        match m.iter().filter(|x| x.is_some()).count() {
+            0 => out.push(v),
+            1 => {
+                let i = m.iter().position(|x| x.is_some()).unwrap_or(0);
+                let r = [v[i], v[(i + 1) % 3], v[(i + 2) % 3]];
+                let m01 = m[i].unwrap_or(r[0]);
+                out.push([r[0], m01, r[2]]);
+                out.push([m01, r[1], r[2]]);
+            }
+            2 => {
+                // Rotate so the unsplit edge is (r2, r0).
+                let i = m.iter().position(|x| x.is_none()).unwrap_or(0);
+                let r = [v[(i + 1) % 3], v[(i + 2) % 3], v[i]];
+                let m01 = m[(i + 1) % 3].unwrap_or(r[0]);
+                let m12 = m[(i + 2) % 3].unwrap_or(r[1]);
+                out.push([m01, r[1], m12]);
+                let p = |x: u32| positions[x as usize];
+                if p(r[0]).distance_squared(p(m12)) < p(m01).distance_squared(p(r[2])) {
+                    out.push([r[0], m01, m12]);
+                    out.push([r[0], m12, r[2]]);
+                } else {
+                    out.push([r[0], m01, r[2]]);
+                    out.push([m01, m12, r[2]]);
+                }
+            }
+            _ => {
+                let (m01, m12, m20) = (
+                    m[0].unwrap_or(v[0]),
+                    m[1].unwrap_or(v[1]),
+                    m[2].unwrap_or(v[2]),
+                );
+                out.push([v[0], m01, m20]);
+                out.push([m01, v[1], m12]);
+                out.push([m20, m12, v[2]]);
+                out.push([m01, m12, m20]);
+            }
+        }
+    }
+    *triangles = out;
+    if boundary.len() >= 2 {
+        let mut refined = Vec::with_capacity(boundary.len() * 2);
+        for i in 0..boundary.len() {
+            let (a, b) = (boundary[i], boundary[(i + 1) % boundary.len()]);
+            refined.push(a);
+            if let Some(m) = mid_of(a, b) {
+                refined.push(m);
+            }
+        }
+        *boundary = refined;
+    }
+    true
 }
 
 #[cfg(test)]

@@ -1,0 +1,78 @@
+//! Wrapping speed: a 150 mm hemisphere (5 mm rows) at three mesh resolutions, each next with
+//! about twice the vertices, and the patches of Spot and the Bunny (from `../shared/models`) at
+//! 150 mm when they load and segment.
+
+#[path = "../tests/wrap_support/shapes.rs"]
+mod shapes;
+
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use knit3d::segment::Patch;
+use knit3d::settings::Settings;
+use knit3d::wrap::wrap;
+
+/// The workable patches of a shared model scaled to 150 mm, or none if it cannot be read or
+/// cut (a stage still missing, a model absent).
+fn model_patches(relative: &str) -> Vec<Patch> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/models")
+        .join(relative);
+    let run = || -> Option<Vec<Patch>> {
+        let (mut mesh, _) = std::panic::catch_unwind(|| knit3d::mesh::load_obj(&path))
+            .ok()?
+            .ok()?;
+        let (lo, hi) = mesh.bounds();
+        mesh.scale(150.0 / (hi - lo).max_element());
+        let patches = std::panic::catch_unwind(|| knit3d::segment::segment(&mesh, None))
+            .ok()?
+            .ok()?;
+        Some(
+            patches
+                .patches
+                .into_iter()
+                .filter(|p| p.topology.is_workable())
+                .collect(),
+        )
+    };
+    run().unwrap_or_default()
+}
+
+fn bench(c: &mut Criterion) {
+    let settings = Settings::default();
+    let mut group = c.benchmark_group("wrap");
+    group.sample_size(20);
+    for edge in [2.0, 1.41, 1.0] {
+        let patch = shapes::hemisphere(75.0, edge);
+        let name = format!("hemisphere 150 mm, {} vertices", patch.positions.len());
+        group.bench_function(name, |b| {
+            b.iter(|| wrap(std::hint::black_box(&patch), &settings))
+        });
+    }
+    for (name, file) in [
+        ("spot", "spot/spot.obj"),
+        ("bunny", "stanford-bunny/stanford-bunny.obj"),
+    ] {
+        let patches = model_patches(file);
+        if patches.is_empty() {
+            eprintln!("wrap bench: skipping {name} (it does not load and segment yet)");
+            continue;
+        }
+        let vertices: usize = patches.iter().map(|p| p.positions.len()).sum();
+        let label = format!(
+            "{name} 150 mm, {} patches, {vertices} vertices",
+            patches.len()
+        );
+        group.bench_function(label, |b| {
+            b.iter(|| {
+                for p in &patches {
+                    std::hint::black_box(wrap(p, &settings));
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
