@@ -19,6 +19,7 @@ pub mod panel;
 pub mod progress;
 pub mod sample;
 pub mod style;
+pub mod toy3d;
 pub mod ui;
 
 pub use crate::pattern::Terms;
