@@ -59,7 +59,7 @@ struct ExportArgs {
     /// patch and chart).
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Crochet terms of the written pattern (md).
+    /// Crochet terms of the written pattern (md) and the chart legends (svg).
     #[arg(long, value_enum, default_value_t = TermsArg::Us)]
     terms: TermsArg,
 }
@@ -286,7 +286,7 @@ fn export(args: ExportArgs) -> Result<()> {
     let project = knit3d::project::Project::load(&args.project)?;
     let format = match args.format {
         ExportFormatArg::Json => Export::Json,
-        ExportFormatArg::Svg => Export::Svg,
+        ExportFormatArg::Svg => Export::Svg(args.terms.into()),
         ExportFormatArg::Md => Export::Markdown(args.terms.into()),
         ExportFormatArg::Obj => Export::Obj,
     };

@@ -59,14 +59,14 @@ fn charts_have_one_symbol_per_stitch() {
 fn svg_to_a_directory_writes_two_charts_per_patch() {
     let dir = temp_dir("svg");
     let project = samples::ball();
-    let written = export(&project, Export::Svg, Some(&dir.join("charts"))).unwrap();
+    let written = export(&project, Export::Svg(Terms::Us), Some(&dir.join("charts"))).unwrap();
     assert_eq!(written.len(), 4);
     for f in &written {
         symbols(&std::fs::read_to_string(f).unwrap());
     }
     assert!(dir.join("charts/ear-rounds.svg").exists());
     let one = dir.join("all.svg");
-    export(&project, Export::Svg, Some(&one)).unwrap();
+    export(&project, Export::Svg(Terms::Us), Some(&one)).unwrap();
     assert!(symbols(&std::fs::read_to_string(one).unwrap()) > 0);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -137,6 +137,41 @@ fn the_faces_are_between_a_round_and_the_round_below() {
                 .sqrt();
             assert!(d < 2.0 * 5.0 * 1.6, "corner {d} mm from its stitch");
         }
+    }
+}
+
+#[test]
+fn odd_projects_export_without_panicking() {
+    // A patch with no rounds, a round with no stitches, a colour beyond the palette, an odd
+    // chain, no palette at all.
+    let mut project = samples::ball();
+    project.patches[0].rounds[3].stitches[0].colour = 7;
+    project.patches.push(knit3d::pattern::PatchPattern {
+        name: "empty".into(),
+        start: knit3d::pattern::Start::Chain {
+            base: 7,
+            path: Vec::new(),
+        },
+        rounds: vec![knit3d::pattern::Round::default()],
+    });
+    project.patches.push(knit3d::pattern::PatchPattern {
+        name: "".into(),
+        start: knit3d::pattern::Start::MagicRing,
+        rounds: Vec::new(),
+    });
+    let mut bare = samples::oval();
+    bare.palette.clear();
+    bare.patches.clear();
+    for p in [&project, &bare] {
+        for terms in [Terms::Us, Terms::Uk] {
+            for format in [TextFormat::Text, TextFormat::Markdown] {
+                let _ = written_pattern(p, terms, format);
+            }
+            symbols(&svg::chart_sheet(p, terms));
+        }
+        serde_json::from_str::<serde_json::Value>(&knit3d::export::json::to_json(p)).unwrap();
+        let _ = obj::to_obj(p, Some("x.mtl"));
+        let _ = obj::mtl(p);
     }
 }
 

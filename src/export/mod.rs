@@ -29,7 +29,7 @@ pub enum Export {
     Json,
     /// Charts: to a file or stdout, one sheet of every chart; to a directory (an existing one,
     /// or a path without `.svg`), `PATCH-rows.svg` and `PATCH-rounds.svg` per patch.
-    Svg,
+    Svg(Terms),
     /// The written pattern as Markdown.
     Markdown(Terms),
     /// The stitch mesh; to a file, with its `.mtl` beside it.
@@ -75,33 +75,30 @@ pub fn export(project: &Project, format: Export, output: Option<&Path>) -> Resul
             }
             None => single(obj::to_obj(project, None)),
         },
-        Export::Svg => {
-            let terms = Terms::Us;
-            match output {
-                Some(dir)
-                    if dir.is_dir()
-                        || !dir
-                            .extension()
-                            .is_some_and(|e| e.eq_ignore_ascii_case("svg")) =>
-                {
-                    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-                    let mut written = Vec::new();
-                    for p in &project.patches {
-                        let stem = file_stem(&p.name);
-                        for (suffix, text) in [
-                            ("rows", svg::rows_chart(p, &project.palette, terms)),
-                            ("rounds", svg::rounds_chart(p, &project.palette, terms)),
-                        ] {
-                            let path = dir.join(format!("{stem}-{suffix}.svg"));
-                            write_atomically(&path, text.as_bytes())?;
-                            written.push(path);
-                        }
+        Export::Svg(terms) => match output {
+            Some(dir)
+                if dir.is_dir()
+                    || !dir
+                        .extension()
+                        .is_some_and(|e| e.eq_ignore_ascii_case("svg")) =>
+            {
+                std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+                let mut written = Vec::new();
+                for p in &project.patches {
+                    let stem = file_stem(&p.name);
+                    for (suffix, text) in [
+                        ("rows", svg::rows_chart(p, &project.palette, terms)),
+                        ("rounds", svg::rounds_chart(p, &project.palette, terms)),
+                    ] {
+                        let path = dir.join(format!("{stem}-{suffix}.svg"));
+                        write_atomically(&path, text.as_bytes())?;
+                        written.push(path);
                     }
-                    Ok(written)
                 }
-                _ => single(svg::chart_sheet(project, terms)),
+                Ok(written)
             }
-        }
+            _ => single(svg::chart_sheet(project, terms)),
+        },
     }
 }
 
