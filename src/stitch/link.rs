@@ -39,10 +39,15 @@ pub(crate) fn correspondence(raw: &[f64], n: usize) -> Vec<f64> {
     t
 }
 
-/// Fractional index on a resampled round (points and the midpoints after them) nearest to
-/// `p`: the nearest half-sample, refined on its two neighbouring half-segments.
-pub(crate) fn nearest_index(points: &[DVec3], mids: &[DVec3], p: DVec3) -> f64 {
+/// For every point of a round, the fractional index on the round below (resampled into
+/// `points` and the `mids` after them) nearest to it.
+///
+/// Neighbouring points have neighbouring nearest points, so each search first looks within a
+/// window around where the previous one ended; it falls back to the whole round when the best
+/// there lies on the window's edge or is much further than the previous match (a fold).
+pub(crate) fn nearest_indices(round: &[DVec3], points: &[DVec3], mids: &[DVec3]) -> Vec<f64> {
     let n = points.len();
+    let m = round.len();
     let half = |k: usize| -> DVec3 {
         let k = k % (2 * n);
         if k.is_multiple_of(2) {
@@ -51,14 +56,45 @@ pub(crate) fn nearest_index(points: &[DVec3], mids: &[DVec3], p: DVec3) -> f64 {
             mids[k / 2]
         }
     };
-    let mut best = (f64::INFINITY, 0usize);
-    for k in 0..2 * n {
-        let d = half(k).distance_squared(p);
-        if d < best.0 {
-            best = (d, k);
+    let reach = (n / 8).max(6) as isize;
+    let mut out = Vec::with_capacity(m);
+    let mut prev: Option<(f64, f64)> = None;
+    for &p in round {
+        let mut found = None;
+        if let Some((t, d2)) = prev {
+            let centre = (2.0 * (t + n as f64 / m as f64)).round() as isize;
+            let mut best = (f64::INFINITY, 0isize);
+            for k in centre - reach..=centre + reach {
+                let d = half(k.rem_euclid(2 * n as isize) as usize).distance_squared(p);
+                if d < best.0 {
+                    best = (d, k);
+                }
+            }
+            let interior = best.1 > centre - reach && best.1 < centre + reach;
+            if interior && best.0 <= 4.0 * d2.max(1e-12) + 1e-9 {
+                found = Some(best.1.rem_euclid(2 * n as isize) as usize);
+            }
         }
+        let k = found.unwrap_or_else(|| {
+            let mut best = (f64::INFINITY, 0usize);
+            for k in 0..2 * n {
+                let d = half(k).distance_squared(p);
+                if d < best.0 {
+                    best = (d, k);
+                }
+            }
+            best.1
+        });
+        let (t, d2) = refine_on_segments(&half, n, k, p);
+        out.push(t);
+        prev = Some((t, d2));
     }
-    let k = best.1;
+    out
+}
+
+/// The nearest point to `p` on the two half-segments either side of half-sample `k`: its
+/// fractional index and squared distance.
+fn refine_on_segments(half: &dyn Fn(usize) -> DVec3, n: usize, k: usize, p: DVec3) -> (f64, f64) {
     let mut result = (f64::INFINITY, k as f64 / 2.0);
     for (a, b) in [(k + 2 * n - 1, k), (k, k + 1)] {
         let (pa, pb) = (half(a), half(b));
@@ -74,7 +110,7 @@ pub(crate) fn nearest_index(points: &[DVec3], mids: &[DVec3], p: DVec3) -> f64 {
             result = (d, ((a as f64 + s) / 2.0).rem_euclid(n as f64));
         }
     }
-    result.1
+    (result.1, result.0)
 }
 
 /// The inverse of a monotone map `t` (`t[0] = 0`, `t[m] = n`): for every `i` in `0..=n`, the
@@ -472,6 +508,43 @@ mod tests {
             let into: u32 = cells.iter().map(|c| c.kind.into()).sum();
             let makes: u32 = cells.iter().map(|c| c.kind.makes()).sum();
             assert_eq!((into as usize, makes as usize), (n, m));
+        }
+    }
+
+    #[test]
+    fn windowed_nearest_agrees_with_the_whole_search() {
+        let ring = |r: f64, n: usize, wobble: f64| -> Vec<DVec3> {
+            (0..n)
+                .map(|i| {
+                    let a = std::f64::consts::TAU * i as f64 / n as f64;
+                    let r = r + wobble * (5.0 * a).sin();
+                    DVec3::new(r * a.cos(), 0.0, r * a.sin())
+                })
+                .collect()
+        };
+        let below = ring(30.0, 40, 2.0);
+        let mids = ring(30.0, 80, 2.0)
+            .into_iter()
+            .skip(1)
+            .step_by(2)
+            .collect::<Vec<_>>();
+        let round = ring(35.0, 47, 3.0);
+        let fast = nearest_indices(&round, &below, &mids);
+        for (p, t) in round.iter().zip(fast) {
+            let brute = (0..400)
+                .map(|k| k as f64 / 10.0)
+                .min_by(|a, b| {
+                    let at = |x: f64| {
+                        let k = (x.floor() as usize) % 40;
+                        below[k]
+                            .lerp(mids[k], 2.0 * x.fract().min(0.5))
+                            .lerp(below[(k + 1) % 40], (2.0 * x.fract() - 1.0).max(0.0))
+                    };
+                    at(*a).distance(*p).total_cmp(&at(*b).distance(*p))
+                })
+                .unwrap();
+            let d = (t - brute).abs().min(40.0 - (t - brute).abs());
+            assert!(d < 0.2, "{t} vs {brute}");
         }
     }
 

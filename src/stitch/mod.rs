@@ -309,10 +309,7 @@ pub fn stitch(contours: &Contours, settings: &Settings) -> StitchMesh {
         let below = &rounds[r - 1];
         let s0 = c.project(below.points[0]);
         let (points, mids) = c.resample(s0, counts[r]);
-        let raw: Vec<f64> = points
-            .iter()
-            .map(|&p| link::nearest_index(&below.points, &below.mids, p))
-            .collect();
+        let raw = link::nearest_indices(&points, &below.points, &below.mids);
         let t = link::correspondence(&raw, below.count());
         let shaped = shaped_tops(below);
         let cells = link::link(&t, below.count(), phase(r), &shaped);

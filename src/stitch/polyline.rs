@@ -131,7 +131,7 @@ impl Closed {
 /// Whether loop `b` runs the same way round as loop `a` (for loops nested on one surface):
 /// walking along `a`, the nearest points on `b` should move forwards on the whole.
 pub(crate) fn same_direction(a: &Closed, b: &Closed) -> bool {
-    let samples = 24;
+    let samples = 12;
     let lb = b.length();
     let mut total = 0.0;
     let mut prev = b.project(a.at(0.0));
