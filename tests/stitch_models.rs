@@ -89,7 +89,14 @@ fn check(name: &str, all: &[(StitchMesh, PatchPattern)], settings: &Settings) {
         let (mut stacked, mut shaped) = (0, 0);
         for k in 2..p.rounds.len() {
             let below = shaping(k - 1);
-            for s in shaping(k) {
+            let here = shaping(k);
+            // Where most stitches shape (a round that doubles), stacking cannot be avoided.
+            if 3 * here.len() > p.rounds[k].stitches.len()
+                || 3 * below.len() > p.rounds[k - 1].stitches.len()
+            {
+                continue;
+            }
+            for s in here {
                 shaped += 1;
                 let d = below
                     .iter()
@@ -109,6 +116,9 @@ fn check(name: &str, all: &[(StitchMesh, PatchPattern)], settings: &Settings) {
             decs,
             mesh.warnings.len()
         );
+        for w in &mesh.warnings {
+            eprintln!("    round {:?}: {}", w.round, w.message);
+        }
         // Random placement would stack about a sixth; staggering keeps well under that.
         if shaped >= 50 {
             assert!(
@@ -162,5 +172,32 @@ fn other_gauges_and_seeds_are_workable_too() {
         for (_, p) in &all {
             check_workable(p).unwrap_or_else(|e| panic!("{w}×{h}, {}: {e}", p.name));
         }
+    }
+}
+
+fn shared_model(rel: &str, seams_fixture: &str) -> (Mesh, String) {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mesh = knit3d::mesh::load_obj(&root.join("../shared/models").join(rel))
+        .unwrap()
+        .0;
+    let seams = std::fs::read_to_string(root.join("tests/fixtures").join(seams_fixture)).unwrap();
+    (mesh, seams)
+}
+
+#[test]
+fn spot_the_bunny_and_the_teapot_are_workable_everywhere() {
+    let settings = Settings::default();
+    for (name, rel, seams) in [
+        ("spot", "spot/spot.obj", "spot.seams.ron"),
+        (
+            "bunny",
+            "stanford-bunny/stanford-bunny.obj",
+            "bunny.seams.ron",
+        ),
+        ("teapot", "teapot/teapot.obj", "teapot.seams.ron"),
+    ] {
+        let (mesh, seams) = shared_model(rel, seams);
+        let all = patterns(mesh, &seams, &settings);
+        check(name, &all, &settings);
     }
 }

@@ -389,7 +389,8 @@ fn degenerate_contours_still_give_a_pattern() {
     let (_, p) = run(&far);
     let c = counts(&p);
     assert!(c[0] as usize <= stitch::MAX_RING && c.len() > 1, "{c:?}");
-    // A big jump between neighbouring contours is worked as a doubling, with a warning.
+    // A big jump between neighbouring contours: the inner round takes more stitches and the
+    // outer fewer, each by about the same ratio, with a warning for each.
     let jump = contours(
         vec![
             circle(60.0, 0.0, 90, 0.0, true),
@@ -398,8 +399,8 @@ fn degenerate_contours_still_give_a_pattern() {
         Centre::Point(DVec3::ZERO),
     );
     let (mesh, p) = run(&jump);
-    assert_eq!(counts(&p), [6, 12]);
-    assert_eq!(mesh.warnings.len(), 1);
+    assert_eq!(counts(&p), [12, 24]);
+    assert_eq!(mesh.warnings.len(), 2);
     // A default stitch mesh is a ring of six.
     let p = pattern::build(&StitchMesh::default(), "empty");
     check_workable(&p).unwrap();

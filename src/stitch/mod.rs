@@ -176,7 +176,9 @@ pub fn stitch(contours: &Contours, settings: &Settings) -> StitchMesh {
 
     let mut rounds: Vec<StitchRound> = Vec::with_capacity(loops.len() + 1);
     let start = if let Some(chain) = chain {
-        let first_count = loops.first().map(|(_, c)| desired(c));
+        let first_count = balanced(&loops.iter().map(|(_, c)| desired(c)).collect::<Vec<_>>())
+            .first()
+            .copied();
         // Chain stitches along the path; enough loops that round 1 at most doubles them and
         // at most halves them.
         let along = (chain.length() / w).round().max(1.0) as usize;
@@ -241,22 +243,24 @@ pub fn stitch(contours: &Contours, settings: &Settings) -> StitchMesh {
     }
 
     // 3. Counts, from the centre outward, each within half and double of the one below.
+    let want = balanced(&loops.iter().map(|(_, c)| desired(c)).collect::<Vec<_>>());
     let mut counts: Vec<usize> = Vec::with_capacity(loops.len());
     for (r, (_, c)) in loops.iter().enumerate() {
-        let want = desired(c);
         let (lo, hi) = match (r, &start) {
-            (0, StitchStart::MagicRing { .. }) => (MIN_RING, MAX_ROUND),
+            (0, StitchStart::MagicRing { .. }) => (MIN_RING, MAX_RING.max(desired(c))),
             (0, s) => (s.base().div_ceil(2), 2 * s.base()),
             _ => (counts[r - 1].div_ceil(2), 2 * counts[r - 1]),
         };
         let lo = lo.max(MIN_ROUND);
-        let n = want.clamp(lo, hi.max(lo));
-        if n != want && !(r == 0 && n == MIN_RING) {
+        let n = want[r].clamp(lo, hi.max(lo));
+        let wanted = desired(c);
+        // Warn where a round's stitches are made more than a tenth wider or narrower.
+        if n.abs_diff(wanted) * 10 > wanted && !(r == 0 && n == MIN_RING) {
             warnings.push(Warning {
                 patch: None,
                 round: Some(r as u32 + 1),
                 message: format!(
-                    "the contour wants {want} stitches but the round below allows {lo}–{hi}: worked with {n} (add a seam or change the stitch size)"
+                    "the contour wants {wanted} stitches but is worked with {n}, so that it and the rounds either side can be worked into each other (add a seam or change the stitch size)"
                 ),
             });
         }
@@ -345,6 +349,24 @@ pub fn stitch(contours: &Contours, settings: &Settings) -> StitchMesh {
         rounds,
         warnings,
     }
+}
+
+/// Stitch counts where neighbouring contours' lengths jump by more than double (or half),
+/// which no round of sc, inc and dec can bridge: the round on the short side gets more
+/// stitches (or, for halving, fewer) by the geometric mean of the jump, so that the outer one
+/// is adjusted by the same ratio later instead of taking all of it.
+fn balanced(want: &[usize]) -> Vec<usize> {
+    let mut out = want.to_vec();
+    for k in (0..out.len().saturating_sub(1)).rev() {
+        let (inner, outer) = (out[k] as f64, out[k + 1] as f64);
+        // A little over double is left to the forward clamp (6 → 13 is worked 6 → 12).
+        if outer > 2.2 * inner {
+            out[k] = (inner * outer / 2.0).sqrt().ceil() as usize;
+        } else if 2.2 * outer < inner {
+            out[k] = ((2.0 * inner * outer).sqrt().floor() as usize).max(MIN_ROUND);
+        }
+    }
+    out
 }
 
 /// Round 1 worked into a foundation chain's loops (`base`: along the chain and back). The
