@@ -5,7 +5,8 @@ use ratatui::style::{Modifier, Style, Stylize};
 use ratatui::text::{Line, Span};
 
 use super::App;
-use crate::pattern::round_instructions;
+use crate::pattern::PatchPattern;
+use crate::pattern::written::{colour_name, round_instructions_coloured};
 
 /// Yarn and time, for the whole toy and for what is left.
 #[derive(Clone, Debug, PartialEq)]
@@ -72,26 +73,44 @@ pub fn written_lines(app: &App) -> Vec<Line<'static>> {
     };
     let (r, _) = app.cursor();
     let mut lines = Vec::new();
-    if let Some(round) = pattern.rounds.get(r) {
+    if pattern.rounds.get(r).is_some() {
         lines.push(Line::from(vec![
             Span::styled(
                 format!("Rnd {}: ", r + 1),
                 Style::new().add_modifier(Modifier::BOLD),
             ),
-            Span::raw(round_instructions(round, app.terms)),
+            Span::raw(written(app, pattern, r)),
         ]));
     }
-    if let Some(next) = pattern.rounds.get(r + 1) {
+    if pattern.rounds.get(r + 1).is_some() {
         lines.push(
             Line::from(format!(
                 "next  Rnd {}: {}",
                 r + 2,
-                round_instructions(next, app.terms)
+                written(app, pattern, r + 1)
             ))
             .dim(),
         );
     }
     lines
+}
+
+/// Round `r` written out with its colour changes (`change to beige`); round 1 names its yarn.
+fn written(app: &App, pattern: &PatchPattern, r: usize) -> String {
+    let names: Vec<String> = app.project.palette.iter().map(|y| y.name.clone()).collect();
+    let round = &pattern.rounds[r];
+    let before = pattern.rounds[..r]
+        .iter()
+        .rev()
+        .find_map(|round| round.stitches.last())
+        .map(|s| s.colour);
+    let text = round_instructions_coloured(round, app.terms, &names, before);
+    match (before, round.stitches.first()) {
+        (None, Some(first)) if names.len() > 1 => {
+            format!("with {}: {text}", colour_name(&names, first.colour))
+        }
+        _ => text,
+    }
 }
 
 /// The whole panel's text.

@@ -61,7 +61,7 @@ pub fn layout_at(app: &App, area: Rect) -> Areas {
         a.panel = middle;
     } else {
         [a.chart_block, a.strip] =
-            Layout::vertical([Constraint::Min(0), Constraint::Length(2)]).areas(middle);
+            Layout::vertical([Constraint::Min(0), Constraint::Length(3)]).areas(middle);
     }
     a.chart = Block::bordered().inner(a.chart_block);
     a
@@ -172,10 +172,15 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     }
     let totals = panel::totals(app);
     if !a.strip.is_empty() {
+        // The written round (wrapped onto two lines if long), then yarn and time.
+        let [written, summary] =
+            Layout::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(a.strip);
         let mut lines = panel::written_lines(app);
         lines.truncate(1);
-        lines.push(panel::summary(app, &totals));
-        Paragraph::new(lines).render(a.strip, buf);
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .render(written, buf);
+        panel::summary(app, &totals).render(summary, buf);
     }
     if !a.panel.is_empty() {
         Paragraph::new(panel::lines(app, &totals))
