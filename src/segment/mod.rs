@@ -5,6 +5,14 @@
 //! the outer one and every other hole is filled with a fan around a new centre vertex (the
 //! crocheter makes a bowl and sews the limbs on afterwards). A closed patch or one of higher
 //! genus is reported with a warning and left out.
+//!
+//! How: the mesh is copied into a [`cut::CutMesh`] and every seam is cut into it in turn, as
+//! the zero set of a plane restricted to some of its pieces (`Plane`: the pieces within the
+//! radius; `Line`: for each pair of consecutive points, the path between them on the plane
+//! through both that contains their averaged normal). Triangles are split on the zero set,
+//! so the cut is exact. Then [`build`] takes the pieces left connected across uncut edges,
+//! splits each vertex into one copy per fan of triangles between cuts, and walks the
+//! boundaries.
 
 mod build;
 mod cut;
@@ -71,12 +79,14 @@ pub struct Patch {
     pub faces: usize,
 }
 
-/// Where two patches meet: the crocheter sews them together along this curve.
+/// Where two patches meet: the crocheter sews them together along this curve. There is one
+/// join per stretch of boundary two patches share (usually one whole loop per pair).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SeamJoin {
-    /// The two patches, by index into [`Patches::patches`].
+    /// The two patches, by index into [`Patches::patches`], the lower first.
     pub patches: [usize; 2],
-    /// The shared boundary, as a polyline in mesh units.
+    /// The shared boundary, as a polyline in mesh units, running along the first patch's
+    /// boundary; a whole shared loop is closed (its first point repeated at the end).
     pub curve: Vec<DVec3>,
 }
 
