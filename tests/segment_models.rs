@@ -67,13 +67,13 @@ fn holes(holes: usize) -> Topology {
 }
 
 #[test]
-fn spot_splits_into_head_ears_horns_body_legs_and_tail() {
+fn spot_splits_into_head_ears_horns_muzzle_body_legs_and_tail() {
     let p = cut(load("spot/spot.obj"), fixture("spot.seams.ron"));
     check(
         &p,
         &[
             ("body", holes(5)),
-            ("head", holes(4)),
+            ("head", holes(5)),
             ("right ear", DISK),
             ("left ear", DISK),
             ("right horn", DISK),
@@ -83,16 +83,16 @@ fn spot_splits_into_head_ears_horns_body_legs_and_tail() {
             ("back right leg", DISK),
             ("back left leg", DISK),
             ("tail", DISK),
+            ("muzzle", DISK),
         ],
     );
     // Every limb is sewn onto the body or the head, along one closed seam.
-    assert_eq!(p.seams.len(), 10);
+    assert_eq!(p.seams.len(), 11);
     for (i, patch) in p.patches.iter().enumerate().skip(2) {
-        let onto = if patch.name.contains("ear") || patch.name.contains("horn") {
-            1
-        } else {
-            0
-        };
+        let on_head = ["ear", "horn", "muzzle"]
+            .iter()
+            .any(|n| patch.name.contains(*n));
+        let onto = usize::from(on_head);
         assert_eq!(patch.boundaries[0].neighbour, Some(onto), "{}", patch.name);
         assert!(p.seams.iter().any(|s| s.patches == [onto, i]));
     }
