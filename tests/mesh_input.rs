@@ -306,3 +306,24 @@ fn spot_textured_has_its_texture_and_uvs() {
     let light = uv.iter().filter(|c| sample(c[0]) > 3 * 170).count();
     assert!(light * 2 > uv.len(), "{light} of {}", uv.len());
 }
+
+#[test]
+fn windows_habits_are_understood() {
+    let dir = temp_dir("windows");
+    write(&dir, "a.mtl", "newmtl one\nKd 1 0 0\n");
+    write(
+        &dir,
+        "b.mtl",
+        "newmtl two\nmap_Kd C:\\Users\\me\\textures\\pic.png\n",
+    );
+    png(&dir.join("pic.png"));
+    // A byte-order mark, CRLF line ends, two MTL files on one line, a Windows texture path.
+    let text = "\u{feff}mtllib a.mtl b.mtl\r\nv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nv 1 1 0\r\n\
+                usemtl one\r\nf 1 2 3\r\nusemtl two\r\nf 2 4 3\r\n";
+    let (mesh, warnings) = load_obj(&write(&dir, "win.obj", text)).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(mesh.positions.len(), 4);
+    let names: Vec<&str> = mesh.materials.iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(names, ["one", "two"]);
+    assert!(mesh.materials[1].texture.is_some());
+}

@@ -70,14 +70,48 @@ fn bunny_has_five_holes() {
     assert!(volume(&mesh) > 0.0);
 }
 
+/// Suzanne: two quads folded over each other (lines 1170 and 1171 share a triangle, once each
+/// way) make a fin on a non-manifold edge; the fin goes and the edge is an ordinary one. The
+/// eyes touch the head at one vertex each: split. Head and eyes are three open surfaces.
 #[test]
 fn suzanne_is_repaired() {
     let (_, warnings, stats) = load("suzanne/suzanne.obj");
     assert_eq!(stats.non_manifold_edges, 0, "{stats:?}");
+    assert_eq!((stats.vertices, stats.faces), (506, 966));
+    assert_eq!(
+        (stats.components, stats.boundary_loops),
+        (3, 4),
+        "{stats:?}"
+    );
+    let text = format!("{warnings:?}");
     assert!(
-        warnings
+        text.contains("non-manifold edge") && text.contains("(-2.4941, 1.0772, 4.8669)"),
+        "{text}"
+    );
+    assert!(text.contains("2 non-manifold vertices"), "{text}");
+}
+
+/// The bunny as a triangle soup (every face with its own three vertices) welds back into
+/// exactly the loaded surface.
+#[test]
+fn bunny_soup_welds_back() {
+    let (bunny, _, stats) = load("stanford-bunny/stanford-bunny.obj");
+    let soup = Mesh {
+        positions: bunny
+            .triangles
             .iter()
-            .any(|w| w.message.contains("non-manifold edge")),
-        "{warnings:?}"
+            .flat_map(|t| t.map(|v| bunny.positions[v as usize]))
+            .collect(),
+        triangles: (0..bunny.triangles.len() as u32)
+            .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+            .collect(),
+        ..bunny.clone()
+    };
+    assert_eq!(soup.stats().boundary_edges, 3 * stats.faces);
+    let (welded, _) = knit3d::mesh::clean(soup).unwrap();
+    assert_eq!(welded.stats(), stats);
+    assert_eq!(
+        welded.triangles, bunny.triangles,
+        "same order, same orientation"
     );
 }

@@ -34,8 +34,10 @@ const MAX_TEXTURE_BYTES: u64 = 256 << 20;
 /// (also none left after cleaning).
 pub fn load_obj(path: &Path) -> Result<(Mesh, Vec<Warning>)> {
     let text = read_text(path, MAX_OBJ_BYTES, "OBJ")?;
+    // A byte-order mark would glue itself to the first keyword.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut warnings = Vec::new();
-    let found = scan(&text, path, &mut warnings)?;
+    let found = scan(text, path, &mut warnings)?;
     let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
 
     // MTL files are read here rather than by `tobj::load_mtl`, so that a missing or broken one
@@ -50,15 +52,29 @@ pub fn load_obj(path: &Path) -> Result<(Mesh, Vec<Warning>)> {
         ignore_lines: true,
     };
     let result = tobj::load_obj_buf(&mut text.as_bytes(), &options, |name| {
-        let mtl_path = dir.join(name);
-        let (materials, map) = read_mtl(&mtl_path, &mut mtl_warnings.borrow_mut())?;
-        let start = *loaded.borrow();
-        *loaded.borrow_mut() += materials.len();
-        mtl_dirs.borrow_mut().push((
-            start,
-            mtl_path.parent().unwrap_or(Path::new("")).to_path_buf(),
-        ));
-        Ok((materials, map))
+        // `mtllib a.mtl b.mtl` names several files; tobj passes the whole rest of the line
+        // (a file name may hold spaces), so fall back to the words when that is not a file.
+        let whole = dir.join(name);
+        let files: Vec<PathBuf> = match name.to_str() {
+            Some(words) if !whole.exists() && words.split_whitespace().count() > 1 => {
+                words.split_whitespace().map(|w| dir.join(w)).collect()
+            }
+            _ => vec![whole],
+        };
+        let mut all: Vec<tobj::Material> = Vec::new();
+        let mut map = HashMap::new();
+        for mtl_path in files {
+            let (materials, names) = read_mtl(&mtl_path, &mut mtl_warnings.borrow_mut())?;
+            let start = *loaded.borrow() + all.len();
+            mtl_dirs.borrow_mut().push((
+                start,
+                mtl_path.parent().unwrap_or(Path::new("")).to_path_buf(),
+            ));
+            map.extend(names.into_iter().map(|(n, i)| (n, i + all.len())));
+            all.extend(materials);
+        }
+        *loaded.borrow_mut() += all.len();
+        Ok((all, map.into_iter().collect()))
     });
     // The scan has checked every line tobj reads, so this is unexpected, but still no panic.
     let (models, materials) =
@@ -329,13 +345,20 @@ fn load_texture(
     material: &str,
     warnings: &mut Vec<Warning>,
 ) -> Option<Texture> {
+    // Windows exporters write backslashes and absolute paths: try the whole name, then the
+    // last word (after options), then its bare file name beside the MTL.
     let spec = spec.replace('\\', "/");
-    let whole = dir.join(&spec);
-    let file = if whole.is_file() {
-        whole
-    } else {
-        dir.join(spec.split_whitespace().last().unwrap_or(&spec))
-    };
+    let last = spec.split_whitespace().last().unwrap_or(&spec);
+    let bare = Path::new(last)
+        .file_name()
+        .map(Path::new)
+        .unwrap_or(Path::new(last));
+    let candidates = [dir.join(&spec), dir.join(last), dir.join(bare)];
+    let file = candidates
+        .iter()
+        .find(|c| c.is_file())
+        .unwrap_or(&candidates[1])
+        .clone();
     let decoded = image::ImageReader::open(&file)
         .map_err(|e| e.to_string())
         .and_then(|mut r| {

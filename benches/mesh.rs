@@ -1,0 +1,41 @@
+//! Loading the shared models: the Bunny at full scan resolution (35k vertices, 69k triangles,
+//! 2.4 MB of text), the unwelded Teapot and the textured Spot (with its 1024² PNG); and
+//! `clean` alone on the Bunny as a triangle soup (every face with its own vertices).
+
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use knit3d::mesh::{Mesh, clean, load_obj};
+
+fn bench(c: &mut Criterion) {
+    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
+    let mut group = c.benchmark_group("mesh");
+    group.sample_size(10);
+    for (name, file) in [
+        ("load bunny", "stanford-bunny/stanford-bunny.obj"),
+        ("load teapot", "teapot/teapot.obj"),
+        ("load spot_textured", "spot/spot_textured.obj"),
+    ] {
+        let path = models.join(file);
+        group.bench_function(name, |b| b.iter(|| load_obj(&path).unwrap()));
+    }
+    let (bunny, _) = load_obj(&models.join("stanford-bunny/stanford-bunny.obj")).unwrap();
+    let soup = Mesh {
+        positions: bunny
+            .triangles
+            .iter()
+            .flat_map(|t| t.map(|v| bunny.positions[v as usize]))
+            .collect(),
+        triangles: (0..bunny.triangles.len() as u32)
+            .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+            .collect(),
+        ..bunny.clone()
+    };
+    group.bench_function("clean bunny soup", |b| {
+        b.iter(|| clean(soup.clone()).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
