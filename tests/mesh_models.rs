@@ -71,7 +71,7 @@ fn bunny_has_five_holes() {
 }
 
 /// Suzanne: two quads folded over each other (lines 1170 and 1171 share a triangle, once each
-/// way) make a fin on a non-manifold edge; the fin goes and the edge is an ordinary one. The
+/// way) make a fin on a non-manifold edge (four faces, midpoint (-2.494, 1.088, 4.873)); the fin goes and the edge is an ordinary one. The
 /// eyes touch the head at one vertex each: split. Head and eyes are three open surfaces.
 #[test]
 fn suzanne_is_repaired() {
@@ -85,7 +85,7 @@ fn suzanne_is_repaired() {
     );
     let text = format!("{warnings:?}");
     assert!(
-        text.contains("non-manifold edge") && text.contains("(-2.4941, 1.0772, 4.8669)"),
+        text.contains("non-manifold edge") && text.contains("(-2.4941, 1.0876, 4.8734)"),
         "{text}"
     );
     assert!(text.contains("2 non-manifold vertices"), "{text}");

@@ -231,8 +231,7 @@ fn drop_degenerate(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
             .iter()
             .any(|&(_, t)| !same(mesh.triangles[t as usize]));
         if reversed {
-            let [a, b, c] = mesh.corners(run[0].1 as usize);
-            fins.push((a + b + c) / 3.0);
+            fins.push(run[0].1);
         } else {
             duplicate += run.len() - 1;
         }
@@ -240,6 +239,32 @@ fn drop_degenerate(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
             keep[t as usize] = false;
         }
     }
+    // Name each fin by the edge it made non-manifold (more than two faces), else its centre.
+    let fins: Vec<DVec3> = if fins.is_empty() {
+        Vec::new()
+    } else {
+        let kept: Vec<[u32; 3]> = (0..keep.len())
+            .filter(|&t| keep[t])
+            .map(|t| mesh.triangles[t])
+            .chain(fins.iter().map(|&t| mesh.triangles[t as usize]))
+            .collect();
+        let mut count: HashMap<(u32, u32), usize> = HashMap::new();
+        for e in edge_runs(&kept) {
+            *count.entry(e.0).or_default() += 1;
+        }
+        fins.iter()
+            .map(|&f| {
+                let t = mesh.triangles[f as usize];
+                (0..3)
+                    .map(|k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3])))
+                    .find(|e| count.get(e).is_some_and(|&n| n > 2))
+                    .map_or_else(
+                        || mesh.corners(f as usize).iter().sum::<DVec3>() / 3.0,
+                        |(a, b)| (mesh.positions[a as usize] + mesh.positions[b as usize]) / 2.0,
+                    )
+            })
+            .collect()
+    };
     retain_faces(mesh, &keep);
     if repeated + thin > 0 {
         warnings.push(Warning::new(format!(
