@@ -172,14 +172,19 @@ pub(crate) fn isotonic(v: &mut [f64]) {
 /// Chooses exactly `d` of `excess.len()` slots (d ≤ len) for shaping stitches: more where
 /// `excess` is larger, evenly spaced where it is flat. `phase` in `[0, 1)` shifts them along
 /// the round.
+#[cfg(test)]
 pub(crate) fn spread(excess: &[f64], d: usize, phase: f64) -> Vec<bool> {
+    diffuse(&amounts(excess, d), d, phase)
+}
+
+/// How much of a shaping stitch each slot should get (each at most 1, adding up to `d`).
+fn amounts(excess: &[f64], d: usize) -> Vec<f64> {
     let len = excess.len();
-    let mut chosen = vec![false; len];
     if d == 0 || len == 0 {
-        return chosen;
+        return vec![0.0; len];
     }
     if d >= len {
-        return vec![true; len];
+        return vec![1.0; len];
     }
     // Smooth over about half the spacing between shaping stitches so noise in the contours
     // does not move them about, keeping the large-scale variation (an oval's ends).
@@ -207,8 +212,20 @@ pub(crate) fn spread(excess: &[f64], d: usize, phase: f64) -> Vec<bool> {
             hi = mid;
         }
     }
-    let a: Vec<f64> = w.iter().map(|x| (hi * x).min(1.0)).collect();
-    let sum: f64 = a.iter().sum();
+    w.iter().map(|x| (hi * x).min(1.0)).collect()
+}
+
+/// Error diffusion of `a` (from [`amounts`]) into exactly `d` chosen slots.
+fn diffuse(a: &[f64], d: usize, phase: f64) -> Vec<bool> {
+    let len = a.len();
+    let mut chosen = vec![false; len];
+    if d == 0 || len == 0 {
+        return chosen;
+    }
+    if d >= len {
+        return vec![true; len];
+    }
+    let sum: f64 = a.iter().sum::<f64>().max(1e-300);
     // Error diffusion.
     let mut acc = phase.rem_euclid(1.0);
     let mut prev_floor = acc.floor();
@@ -253,7 +270,7 @@ pub(crate) struct Cell {
 /// one cell, in order.
 ///
 /// First a plan with only the `|m − n|` increases (or decreases) the counts need, spread by
-/// [`spread`]; then [`refine`] may add inc/dec pairs where the plan would slant the stitches
+/// [`amounts`] and [`diffuse`]; then [`refine`] may add inc/dec pairs where the plan would slant the stitches
 /// by more than about a stitch and a half (a bent tube: incs on the outside of the bend, decs
 /// on the inside), keeping to the plan everywhere else.
 pub(crate) fn link(t: &[f64], n: usize, phase: f64, shaped_below: &[bool]) -> Vec<Cell> {
@@ -274,8 +291,9 @@ pub(crate) fn link(t: &[f64], n: usize, phase: f64, shaped_below: &[bool]) -> Ve
     // stack into ridges (math_crochet's staggered increases).
     let cap = (n as f64 / (2 * d.max(1)) as f64).max(1.0);
     let mut best: Option<(f64, Vec<bool>)> = None;
+    let a = amounts(&excess, d);
     for c in 0..PHASES {
-        let plan = spread(&excess, d, phase + c as f64 / PHASES as f64);
+        let plan = diffuse(&a, d, phase + c as f64 / PHASES as f64);
         let score: f64 = plan
             .iter()
             .enumerate()
