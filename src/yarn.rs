@@ -181,15 +181,15 @@ pub fn estimate_patterns(
             name: p.name.clone(),
             stitches,
             colour_changes: changes,
-            yarn_m: length_m.iter().sum(),
-            minutes: units.iter().sum::<f64>() / spm,
+            yarn_m: total(length_m.iter().copied()),
+            minutes: total(units.iter().copied()) / spm,
             length_m,
         });
     }
 
     let colours: Vec<ColourYarn> = (0..n)
         .map(|c| {
-            let length_m: f64 = patches.iter().map(|p| p.length_m[c]).sum();
+            let length_m = total(patches.iter().map(|p| p.length_m[c]));
             let (name, rgb) = match palette.get(c) {
                 Some(y) => (y.name.clone(), y.rgb),
                 None => (format!("colour {}", c + 1), [128, 128, 128]),
@@ -207,9 +207,9 @@ pub fn estimate_patterns(
     let totals = YarnTotals {
         stitches: patches.iter().map(|p| p.stitches).sum(),
         colour_changes: patches.iter().map(|p| p.colour_changes).sum(),
-        yarn_m: colours.iter().map(|c| c.length_m).sum(),
+        yarn_m: total(colours.iter().map(|c| c.length_m)),
         skeins: colours.iter().map(|c| c.skeins).sum(),
-        minutes: patches.iter().map(|p| p.minutes).sum(),
+        minutes: total(patches.iter().map(|p| p.minutes)),
     };
     YarnEstimate {
         cm_per_stitch,
@@ -218,6 +218,11 @@ pub fn estimate_patterns(
         patches,
         totals,
     }
+}
+
+/// A sum that starts at +0.0 (std's float `sum` starts at -0.0, which prints as "-0.0").
+fn total(values: impl Iterator<Item = f64>) -> f64 {
+    values.fold(0.0, |a, b| a + b)
 }
 
 /// Skeins of `skein_m` metres that hold `length_m`: whole skeins, at least one for any yarn.

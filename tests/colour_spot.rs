@@ -1,6 +1,7 @@
 //! Spot, the textured cow: its paint becomes at least four yarns, dark on its spots and pink on
-//! its muzzle. Stitches are laid on the surface in test code (bands of 5 mm, ordered around the
-//! band) so this test does not depend on the wrap and stitch stages. Spot's texture (1024²):
+//! its muzzle. Once with stitches laid on the surface in test code (bands of 5 mm, ordered
+//! around the band), so the colour stage is checked on its own, and once through `generate`
+//! with Spot's seam file. Spot's texture (1024²):
 //! cream body, dark grey spots, grey hooves, light grey inner ears, brown horns, pink muzzle
 //! and udder, black eyes (smaller than a stitch at 150 mm, so they merge away).
 
@@ -9,7 +10,7 @@ use std::path::Path;
 
 use glam::{DVec2, DVec3};
 use knit3d::colour;
-use knit3d::mesh::{Material, Mesh, Texture};
+use knit3d::mesh::Mesh;
 use knit3d::pattern::{PatchPattern, Round, Start, Stitch, StitchKind};
 use knit3d::settings::Settings;
 
@@ -22,47 +23,9 @@ fn spot_path() -> std::path::PathBuf {
 
 /// Spot scaled so its longest side is 150 mm (as `generate` does by default).
 fn spot() -> Mesh {
-    let (models, materials) = tobj::load_obj(
-        spot_path(),
-        &tobj::LoadOptions {
-            triangulate: true,
-            single_index: true,
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let materials = materials.unwrap();
-    let m = &models[0].mesh;
-    let positions: Vec<DVec3> = m
-        .positions
-        .chunks(3)
-        .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
-        .collect();
-    let triangles: Vec<[u32; 3]> = m.indices.chunks(3).map(|t| [t[0], t[1], t[2]]).collect();
-    let uv = |i: u32| [m.texcoords[2 * i as usize], m.texcoords[2 * i as usize + 1]];
-    let corner_uv = triangles.iter().map(|t| t.map(uv)).collect();
-    let dir = spot_path().parent().unwrap().to_path_buf();
-    let image = image::open(dir.join(materials[0].diffuse_texture.as_ref().unwrap()))
-        .unwrap()
-        .to_rgb8();
-    let mut mesh = Mesh {
-        face_group: vec![0; triangles.len()],
-        groups: vec!["spot".into()],
-        face_material: Some(vec![0; triangles.len()]),
-        corner_uv: Some(corner_uv),
-        materials: vec![Material {
-            name: "spot".into(),
-            diffuse: [1.0; 3],
-            texture: Some(Texture {
-                width: image.width(),
-                height: image.height(),
-                rgb: image.into_raw(),
-            }),
-        }],
-        positions,
-        triangles,
-        ..Mesh::default()
-    };
+    let (mut mesh, warnings) = knit3d::mesh::load_obj(&spot_path()).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert!(mesh.materials.iter().any(|m| m.texture.is_some()));
     let (lo, hi) = mesh.bounds();
     mesh.scale(SIZE_MM / (hi - lo).max_element());
     mesh
@@ -145,14 +108,13 @@ fn point_at_pixel(mesh: &Mesh, x: f64, y: f64) -> DVec3 {
 }
 
 fn yarn_near<'a>(
-    pattern: &PatchPattern,
+    patterns: &[PatchPattern],
     palette: &'a [knit3d::project::Yarn],
     p: DVec3,
 ) -> &'a knit3d::project::Yarn {
-    let s = pattern
-        .rounds
+    let s = patterns
         .iter()
-        .flat_map(|r| &r.stitches)
+        .flat_map(|p| p.rounds.iter().flat_map(|r| &r.stitches))
         .min_by(|a, b| {
             let d = |s: &Stitch| glam::Vec3::from_array(s.pos).as_dvec3().distance(p);
             d(a).total_cmp(&d(b))
@@ -166,15 +128,14 @@ fn lightness(rgb: [u8; 3]) -> f64 {
     0.2126 * rgb[0] as f64 + 0.7152 * rgb[1] as f64 + 0.0722 * rgb[2] as f64
 }
 
-#[test]
-fn spot_gets_its_spots_and_muzzle_in_their_yarns() {
-    let mesh = spot();
-    let mut patterns = vec![stitches_on(&mesh)];
-    let (palette, warnings) = colour::paint(&mesh, &mut patterns, &[], &Settings::default());
-    assert!(warnings.is_empty(), "{warnings:?}");
-    let p = &patterns[0];
+/// The palette and the yarn under the spots, muzzle, udder, hooves and horns (found by their
+/// place in the texture).
+fn check_spot(mesh: &Mesh, patterns: &[PatchPattern], palette: &[knit3d::project::Yarn]) {
     let mut counts = vec![0usize; palette.len()];
-    for s in p.rounds.iter().flat_map(|r| &r.stitches) {
+    for s in patterns
+        .iter()
+        .flat_map(|p| p.rounds.iter().flat_map(|r| &r.stitches))
+    {
         counts[s.colour as usize] += 1;
     }
     for (y, n) in palette.iter().zip(&counts) {
@@ -182,7 +143,7 @@ fn spot_gets_its_spots_and_muzzle_in_their_yarns() {
     }
     assert!(palette.len() >= 4 && palette.len() <= 6, "{palette:?}");
     assert_eq!(palette[0].name, "cream", "the body is cream: {palette:?}");
-
+    let at = |x: f64, y: f64| yarn_near(patterns, palette, point_at_pixel(mesh, x, y));
     // The big spots, in texture pixels.
     for (x, y) in [
         (225.0, 250.0),
@@ -190,27 +151,65 @@ fn spot_gets_its_spots_and_muzzle_in_their_yarns() {
         (710.0, 805.0),
         (900.0, 745.0),
     ] {
-        let yarn = yarn_near(p, &palette, point_at_pixel(&mesh, x, y));
+        let yarn = at(x, y);
         assert!(lightness(yarn.rgb) < 90.0, "spot at ({x}, {y}) is {yarn:?}");
     }
     // The muzzle and the udder.
     for (x, y) in [(275.0, 830.0), (805.0, 515.0)] {
-        let yarn = yarn_near(p, &palette, point_at_pixel(&mesh, x, y));
+        let yarn = at(x, y);
         assert_eq!(yarn.name, "pink", "({x}, {y}) is {yarn:?}");
     }
     // The hooves: grey, lighter than the spots.
     for (x, y) in [(143.0, 58.0), (385.0, 82.0), (643.0, 48.0), (900.0, 60.0)] {
-        let yarn = yarn_near(p, &palette, point_at_pixel(&mesh, x, y));
+        let yarn = at(x, y);
         assert_eq!(yarn.name, "grey", "hoof at ({x}, {y}) is {yarn:?}");
     }
     // The horns.
     for (x, y) in [(158.0, 590.0), (392.0, 592.0)] {
-        let yarn = yarn_near(p, &palette, point_at_pixel(&mesh, x, y));
+        let yarn = at(x, y);
         assert!(
             yarn.name.contains("brown"),
             "horn at ({x}, {y}) is {yarn:?}"
         );
     }
+}
+
+#[test]
+fn spot_gets_its_spots_and_muzzle_in_their_yarns() {
+    let mesh = spot();
+    let mut patterns = vec![stitches_on(&mesh)];
+    let (palette, warnings) = colour::paint(&mesh, &mut patterns, &[], &Settings::default());
+    assert!(warnings.is_empty(), "{warnings:?}");
+    check_spot(&mesh, &patterns, &palette);
+}
+
+#[test]
+fn spot_generated_with_its_seams_has_its_yarns() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let seams = root.join("tests/fixtures/spot.seams.ron");
+    let input = knit3d::pipeline::Input {
+        model: &spot_path(),
+        seams: Some(&seams),
+        settings: Settings::default(),
+    };
+    let (project, _) = knit3d::pipeline::generate(&input, &mut |_| {}).unwrap();
+    // The mesh as the pipeline painted it: in millimetres.
+    let (mut mesh, _) = knit3d::mesh::load_obj(&spot_path()).unwrap();
+    mesh.scale(project.model_unit_mm);
+    check_spot(&mesh, &project.patches, &project.palette);
+    // Every stitch indexes the palette, and the yarn adds up.
+    assert!(
+        project
+            .patches
+            .iter()
+            .flat_map(|p| p.rounds.iter().flat_map(|r| &r.stitches))
+            .all(|s| (s.colour as usize) < project.palette.len())
+    );
+    let e = knit3d::yarn::estimate(&project);
+    let sum: f64 = e.colours.iter().map(|c| c.length_m).sum();
+    assert!((e.totals.yarn_m - sum).abs() < 1e-9);
+    assert_eq!(e.totals.stitches, project.stitch_count());
+    eprintln!("{}", knit3d::export::yarn_summary(&e));
 }
 
 #[test]

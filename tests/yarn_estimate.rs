@@ -210,6 +210,10 @@ fn colours_outside_the_palette_are_counted_not_lost() {
 fn an_empty_project_needs_no_yarn() {
     let e = yarn::estimate_patterns(&[], &palette(1), &Settings::default());
     assert_eq!(e.totals.stitches, 0);
-    assert_eq!(e.totals.yarn_m, 0.0);
+    assert_eq!(
+        e.totals.yarn_m.to_bits(),
+        0.0f64.to_bits(),
+        "+0.0, not -0.0"
+    );
     assert_eq!(e.colours[0].skeins, 0);
 }
