@@ -87,6 +87,8 @@ pub struct ColourChange {
 pub struct Sampler<'a> {
     mesh: &'a Mesh,
     index: SurfaceIndex,
+    /// The mesh face of each indexed triangle, when only some faces are indexed.
+    faces: Option<Vec<u32>>,
 }
 
 impl<'a> Sampler<'a> {
@@ -98,6 +100,36 @@ impl<'a> Sampler<'a> {
         Some(Sampler {
             mesh,
             index: SurfaceIndex::new(&mesh.positions, &mesh.triangles),
+            faces: None,
+        })
+    }
+
+    /// A sampler over only the mesh faces `faces` (a patch's own surface, so stitches where a
+    /// hole was filled take the colour around the hole, not that of the limb sewn on there).
+    /// `None` when the model has no paint or none of `faces` exists.
+    pub fn on_faces(mesh: &'a Mesh, faces: &[u32]) -> Option<Sampler<'a>> {
+        if !has_paint(mesh) {
+            return None;
+        }
+        let n = mesh.positions.len();
+        // Keep only faces whose corners exist, so index i of the SurfaceIndex is faces[i].
+        let faces: Vec<u32> = faces
+            .iter()
+            .copied()
+            .filter(|&f| {
+                mesh.triangles
+                    .get(f as usize)
+                    .is_some_and(|t| t.iter().all(|&v| (v as usize) < n))
+            })
+            .collect();
+        if faces.is_empty() {
+            return None;
+        }
+        let triangles: Vec<[u32; 3]> = faces.iter().map(|&f| mesh.triangles[f as usize]).collect();
+        Some(Sampler {
+            mesh,
+            index: SurfaceIndex::new(&mesh.positions, &triangles),
+            faces: Some(faces),
         })
     }
 
@@ -105,7 +137,11 @@ impl<'a> Sampler<'a> {
     /// there has no paint.
     pub fn colour_at(&self, p: DVec3) -> Option<[u8; 3]> {
         let hit = self.index.closest(p)?;
-        face_colour(self.mesh, hit.triangle as usize, hit.bary)
+        let face = match &self.faces {
+            Some(faces) => *faces.get(hit.triangle as usize)? as usize,
+            None => hit.triangle as usize,
+        };
+        face_colour(self.mesh, face, hit.bary)
     }
 }
 
@@ -274,9 +310,24 @@ fn nearest(lab: Lab3, centres: &[Lab3]) -> usize {
 ///
 /// The palette is ordered by stitches, most first, so yarn 0 is the main colour. A model
 /// without paint gets one cream yarn. Deterministic: the same input gives the same palette.
+/// Each stitch takes the colour of the nearest point of the whole mesh; [`paint_patches`]
+/// restricts that to each patch's own faces.
 pub fn paint(
     mesh: &Mesh,
     patterns: &mut [PatchPattern],
+    solid: &[(String, [u8; 3])],
+    settings: &Settings,
+) -> (Vec<Yarn>, Vec<Warning>) {
+    paint_patches(mesh, patterns, &[], solid, settings)
+}
+
+/// [`paint`], with `faces[i]` the mesh faces pattern `i` was made on (a patch's
+/// `source_face`s): its stitches take the colour of the nearest point on those faces only.
+/// A missing or empty entry means the whole mesh.
+pub fn paint_patches(
+    mesh: &Mesh,
+    patterns: &mut [PatchPattern],
+    faces: &[Vec<u32>],
     solid: &[(String, [u8; 3])],
     settings: &Settings,
 ) -> (Vec<Yarn>, Vec<Warning>) {
@@ -311,16 +362,22 @@ pub fn paint(
     };
 
     // Sample the surface under every painted stitch.
-    let sampler = Sampler::new(mesh);
+    let whole = Sampler::new(mesh);
     let samples: Vec<Vec<Option<[u8; 3]>>> = patterns
         .iter()
-        .map(|p| {
+        .enumerate()
+        .map(|(i, p)| {
             let painted = solid_of(&p.name).is_none();
+            let own = match faces.get(i) {
+                Some(f) if painted && !f.is_empty() => Sampler::on_faces(mesh, f),
+                _ => None,
+            };
+            let sampler = own.as_ref().or(whole.as_ref()).filter(|_| painted);
             p.rounds
                 .iter()
                 .flat_map(|r| &r.stitches)
                 .map(|s| {
-                    let sampler = sampler.as_ref().filter(|_| painted)?;
+                    let sampler = sampler?;
                     let pos = DVec3::new(s.pos[0] as f64, s.pos[1] as f64, s.pos[2] as f64);
                     sampler.colour_at(pos)
                 })
@@ -370,10 +427,16 @@ pub fn paint(
         centres.push(lab_of(DEFAULT_YARN));
     }
 
-    // Assign, then merge specks within each painted patch.
-    let mut assigned: Vec<Vec<u16>> = Vec::with_capacity(patterns.len());
-    for (p, s) in patterns.iter().zip(&samples) {
-        let mut colours: Vec<u16> = match solid_of(&p.name) {
+    // Assign, merge specks within each painted patch, drop yarns that only fill the borders
+    // between two others, and merge the specks that leaves.
+    let graphs: Vec<Option<Vec<Vec<usize>>>> = patterns
+        .iter()
+        .map(|p| solid_of(&p.name).is_none().then(|| neighbours(p)))
+        .collect();
+    let mut assigned: Vec<Vec<u16>> = patterns
+        .iter()
+        .zip(&samples)
+        .map(|(p, s)| match solid_of(&p.name) {
             Some(f) => vec![f as u16; s.len()],
             None => s
                 .iter()
@@ -382,11 +445,18 @@ pub fn paint(
                     None => fallback as u16,
                 })
                 .collect(),
-        };
-        if solid_of(&p.name).is_none() {
-            merge_specks(&mut colours, &neighbours(p), MIN_SPECK);
+        })
+        .collect();
+    let merge_all = |assigned: &mut [Vec<u16>]| {
+        for (colours, graph) in assigned.iter_mut().zip(&graphs) {
+            if let Some(graph) = graph {
+                merge_specks(colours, graph, MIN_SPECK);
+            }
         }
-        assigned.push(colours);
+    };
+    merge_all(&mut assigned);
+    if drop_blends(&centres, fixed.len(), &samples, &mut assigned, &graphs) {
+        merge_all(&mut assigned);
     }
 
     // Keep the yarns in use, most stitches first (ties: fixed before free, then by order).
@@ -434,6 +504,115 @@ pub fn paint(
         })
         .collect();
     (palette, warnings)
+}
+
+/// A yarn whose colour lies within this ΔE of a mix of two other yarns may be a blend
+/// of them (see [`drop_blends`]).
+pub const BLEND_DELTA_E: f32 = 8.0;
+
+/// Drops free yarns that are blends: colours between two other yarns A and B (an anti-aliased
+/// texture edge, vertex colours interpolated across a border) whose stitches mostly lie where
+/// A and B meet (A and B both within two steps). Such a yarn would only trace borders; its
+/// stitches go to A or B, whichever their own colour is nearer. A small area of a genuine
+/// in-between colour (Spot's light grey inner ears, between cream and grey) is kept because it
+/// does not lie between areas of those two. Returns whether any yarn was dropped.
+fn drop_blends(
+    centres: &[Lab3],
+    fixed: usize,
+    samples: &[Vec<Option<[u8; 3]>>],
+    assigned: &mut [Vec<u16>],
+    graphs: &[Option<Vec<Vec<usize>>>],
+) -> bool {
+    let mut dropped = false;
+    loop {
+        let mut count = vec![0usize; centres.len()];
+        for (colours, graph) in assigned.iter().zip(graphs) {
+            if graph.is_some() {
+                for c in colours {
+                    count[*c as usize] += 1;
+                }
+            }
+        }
+        let mut yarns: Vec<usize> = (fixed..centres.len()).filter(|&y| count[y] > 0).collect();
+        yarns.sort_by_key(|&y| (count[y], y));
+        let alive: Vec<usize> = (0..centres.len()).filter(|&y| count[y] > 0).collect();
+        let mut blend = None;
+        'yarns: for &y in &yarns {
+            // Pairs whose segment passes near y, nearest first.
+            let mut pairs = Vec::new();
+            for (i, &a) in alive.iter().enumerate() {
+                for &b in &alive[i + 1..] {
+                    if a == y || b == y {
+                        continue;
+                    }
+                    let (d, t) = segment_distance(centres[y], centres[a], centres[b]);
+                    if d <= BLEND_DELTA_E && (0.15..=0.85).contains(&t) {
+                        pairs.push((d, a, b));
+                    }
+                }
+            }
+            pairs.sort_by(|p, q| p.0.total_cmp(&q.0));
+            for (_, a, b) in pairs {
+                let (mut between, mut total) = (0usize, 0usize);
+                for (colours, graph) in assigned.iter().zip(graphs) {
+                    let Some(graph) = graph else { continue };
+                    for (s, &c) in colours.iter().enumerate() {
+                        if c as usize != y {
+                            continue;
+                        }
+                        total += 1;
+                        let (mut has_a, mut has_b) = (false, false);
+                        for &t in &graph[s] {
+                            for &u in std::iter::once(&t).chain(&graph[t]) {
+                                has_a |= colours[u] as usize == a;
+                                has_b |= colours[u] as usize == b;
+                            }
+                        }
+                        between += usize::from(has_a && has_b);
+                    }
+                }
+                if between * 2 >= total {
+                    blend = Some((y, a, b));
+                    break 'yarns;
+                }
+            }
+        }
+        let Some((y, a, b)) = blend else {
+            return dropped;
+        };
+        dropped = true;
+        for ((colours, graph), samples) in assigned.iter_mut().zip(graphs).zip(samples) {
+            if graph.is_none() {
+                continue;
+            }
+            for (c, sample) in colours.iter_mut().zip(samples) {
+                if *c as usize == y {
+                    let nearer_b = sample.is_some_and(|rgb| {
+                        let lab = lab_of(rgb);
+                        d2(lab, centres[b]) < d2(lab, centres[a])
+                    });
+                    *c = if nearer_b { b } else { a } as u16;
+                }
+            }
+        }
+    }
+}
+
+/// How far (ΔE) colour `p` is from every mix of colours `a` and `b` — mixes taken in RGB, as
+/// texture filtering and vertex-colour interpolation make them — and at which mix (0 at a,
+/// 1 at b).
+fn segment_distance(p: Lab3, a: Lab3, b: Lab3) -> (f32, f32) {
+    let (ra, rb) = (rgb_of(a), rgb_of(b));
+    let mut best = (f32::INFINITY, 0.0);
+    for k in 0..=64 {
+        let t = k as f32 / 64.0;
+        let mix = [0, 1, 2].map(|c| (ra[c] as f32 * (1.0 - t) + rb[c] as f32 * t).round() as u8);
+        let d = d2(p, lab_of(mix));
+        if d < best.0 {
+            best = (d, t);
+        }
+    }
+    (best.0.sqrt(), best.1)
 }
 
 /// Weighted k-means in CIELAB over histogram `bins` (colour, weight) with `fixed` centres that

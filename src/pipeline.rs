@@ -130,6 +130,8 @@ pub fn generate(
     let mut meshing = 0.0;
     let mut rows = Vec::new();
     let mut patterns = Vec::new();
+    // The mesh faces each pattern lies on, so its stitches take their own patch's paint.
+    let mut pattern_faces: Vec<Vec<u32>> = Vec::new();
     for (index, patch) in patches.iter().enumerate() {
         progress(Stage::Patch {
             index,
@@ -159,6 +161,7 @@ pub fn generate(
             meshing += clock.elapsed().as_secs_f64();
             row.knitted = Some(PatchCounts::of(&pattern));
             patterns.push(pattern);
+            pattern_faces.push(source_faces(patch));
         }
         rows.push(row);
     }
@@ -168,7 +171,13 @@ pub fn generate(
     progress(Stage::Colour);
     let clock = Instant::now();
     let solid = solid_colours(seam_file.as_ref(), input.seams)?;
-    let (palette, colour_warnings) = colour::paint(&mesh, &mut patterns, &solid, &input.settings);
+    let (palette, colour_warnings) = colour::paint_patches(
+        &mesh,
+        &mut patterns,
+        &pattern_faces,
+        &solid,
+        &input.settings,
+    );
     warnings.extend(colour_warnings);
     timings.push(("colour".to_string(), clock.elapsed().as_secs_f64()));
 
@@ -200,6 +209,14 @@ pub fn generate(
         stuffed: None,
     };
     Ok((project, rows))
+}
+
+/// The distinct mesh faces a patch was cut from (not its hole-filling fans).
+fn source_faces(patch: &segment::Patch) -> Vec<u32> {
+    let mut faces: Vec<u32> = patch.source_face.iter().flatten().copied().collect();
+    faces.sort_unstable();
+    faces.dedup();
+    faces
 }
 
 /// The seam file's solid patch colours, parsed; an unknown colour is an error naming the file.

@@ -15,7 +15,10 @@ const STITCH: f64 = 5.0;
 /// The upper half (y ≥ 0) of a sphere of radius `R`, pole at +y, as a latitude–longitude grid.
 /// Also gives each triangle's corner UVs: u = longitude / 2π, v = y / R.
 fn hemisphere() -> Mesh {
-    let (n_lat, n_lon) = (40, 80);
+    hemisphere_of(40, 80)
+}
+
+fn hemisphere_of(n_lat: usize, n_lon: usize) -> Mesh {
     let mut positions = vec![DVec3::new(0.0, R, 0.0)];
     let mut uvs = vec![[0.5f32, 1.0]];
     for i in 1..=n_lat {
@@ -166,6 +169,27 @@ fn red_above_and_blue_below() {
     let first_blue = &patterns[0].rounds[round - 1].stitches[0];
     assert!((first_blue.pos[1] as f64) < SPLIT_Y);
     assert!((patterns[0].rounds[round - 2].stitches[0].pos[1] as f64) > SPLIT_Y);
+}
+
+#[test]
+fn a_coarse_mesh_blends_red_into_blue_but_no_purple_yarn_comes_of_it() {
+    // Triangles 10 mm tall: the interpolated vertex colours make a purple band a round or two
+    // wide between red and blue. It is a blend, not a yarn.
+    let mesh = red_above_blue_below(hemisphere_of(8, 24));
+    let mut patterns = vec![latitude_pattern()];
+    let (palette, _) = colour::paint(&mesh, &mut patterns, &[], &Settings::default());
+    let mut names: Vec<&str> = palette.iter().map(|y| y.name.as_str()).collect();
+    names.sort();
+    assert_eq!(names, ["blue", "red"], "{palette:?}");
+    for s in stitches(&patterns[0]) {
+        let y = s.pos[1] as f64;
+        let name = palette[s.colour as usize].name.as_str();
+        if y > SPLIT_Y + 2.0 * STITCH {
+            assert_eq!(name, "red", "y = {y}");
+        } else if y < SPLIT_Y - 2.0 * STITCH {
+            assert_eq!(name, "blue", "y = {y}");
+        }
+    }
 }
 
 #[test]

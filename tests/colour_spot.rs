@@ -164,6 +164,14 @@ fn check_spot(mesh: &Mesh, patterns: &[PatchPattern], palette: &[knit3d::project
         let yarn = at(x, y);
         assert_eq!(yarn.name, "grey", "hoof at ({x}, {y}) is {yarn:?}");
     }
+    // The inner ears: a light grey of their own.
+    for (x, y) in [(60.0, 440.0), (500.0, 478.0)] {
+        let yarn = at(x, y);
+        assert_eq!(
+            yarn.name, "light grey",
+            "inner ear at ({x}, {y}) is {yarn:?}"
+        );
+    }
     // The horns.
     for (x, y) in [(158.0, 590.0), (392.0, 592.0)] {
         let yarn = at(x, y);

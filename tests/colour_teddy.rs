@@ -5,7 +5,8 @@ use knit3d::pattern::PatchPattern;
 use knit3d::settings::Settings;
 use knit3d::{colour, examples, pattern, seams, segment, stitch, wrap, yarn};
 
-fn teddy_patterns(settings: &Settings) -> (knit3d::mesh::Mesh, Vec<PatchPattern>) {
+/// The teddy in millimetres, its patterns, and the mesh faces each pattern was made on.
+fn teddy_patterns(settings: &Settings) -> (knit3d::mesh::Mesh, Vec<PatchPattern>, Vec<Vec<u32>>) {
     let mut mesh = examples::teddy();
     let (lo, hi) = mesh.bounds();
     let mm = 150.0 / (hi - lo).max_element();
@@ -17,16 +18,23 @@ fn teddy_patterns(settings: &Settings) -> (knit3d::mesh::Mesh, Vec<PatchPattern>
     .unwrap()
     .scaled(mm);
     let patches = segment::segment(&mesh, Some(&seams)).unwrap();
-    let patterns = patches
+    let workable: Vec<_> = patches
         .patches
         .iter()
         .filter(|p| p.topology.is_workable())
+        .collect();
+    let patterns = workable
+        .iter()
         .map(|p| {
             let contours = wrap::wrap(p, settings);
             pattern::build(&stitch::stitch(&contours, settings), &p.name)
         })
         .collect();
-    (mesh, patterns)
+    let faces = workable
+        .iter()
+        .map(|p| p.source_face.iter().flatten().copied().collect())
+        .collect();
+    (mesh, patterns, faces)
 }
 
 fn share(p: &PatchPattern, colour: u16) -> f64 {
@@ -42,9 +50,9 @@ fn share(p: &PatchPattern, colour: u16) -> f64 {
 #[test]
 fn the_teddy_pattern_is_brown_with_a_beige_muzzle() {
     let settings = Settings::default();
-    let (mesh, mut patterns) = teddy_patterns(&settings);
+    let (mesh, mut patterns, faces) = teddy_patterns(&settings);
     assert!(patterns.len() >= 9);
-    let (palette, warnings) = colour::paint(&mesh, &mut patterns, &[], &settings);
+    let (palette, warnings) = colour::paint_patches(&mesh, &mut patterns, &faces, &[], &settings);
     assert!(warnings.is_empty(), "{warnings:?}");
     let names: Vec<&str> = palette.iter().map(|y| y.name.as_str()).collect();
     assert_eq!(names, ["light brown", "beige"]);
@@ -71,9 +79,10 @@ fn the_teddy_pattern_is_brown_with_a_beige_muzzle() {
 #[test]
 fn a_solid_colour_for_the_muzzle() {
     let settings = Settings::default();
-    let (mesh, mut patterns) = teddy_patterns(&settings);
+    let (mesh, mut patterns, faces) = teddy_patterns(&settings);
     let black = colour::parse_colour("black").unwrap();
-    let (palette, _) = colour::paint(&mesh, &mut patterns, &[("muzzle".into(), black)], &settings);
+    let solid = [("muzzle".to_string(), black)];
+    let (palette, _) = colour::paint_patches(&mesh, &mut patterns, &faces, &solid, &settings);
     let muzzle = patterns.iter().find(|p| p.name == "muzzle").unwrap();
     let c = muzzle.rounds[0].stitches[0].colour;
     assert_eq!(palette[c as usize].name, "black");
