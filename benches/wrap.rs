@@ -1,6 +1,6 @@
 //! Wrapping speed: a 150 mm hemisphere (5 mm rows) at three mesh resolutions, each next with
-//! about twice the vertices, and the patches of Spot and the Bunny (from `../shared/models`) at
-//! 150 mm when they load and segment.
+//! about twice the vertices, and the patches of Spot and the Bunny (from `../shared/models`, cut
+//! along `tests/fixtures/*.seams.ron`) at 150 mm.
 
 #[path = "../tests/wrap_support/shapes.rs"]
 mod shapes;
@@ -14,19 +14,23 @@ use knit3d::wrap::wrap;
 
 /// The workable patches of a shared model scaled to 150 mm, or none if it cannot be read or
 /// cut (a stage still missing, a model absent).
-fn model_patches(relative: &str) -> Vec<Patch> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/models")
-        .join(relative);
+fn model_patches(relative: &str, seams: &str) -> Vec<Patch> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = root.join("../shared/models").join(relative);
+    let seams_path = root.join(seams);
     let run = || -> Option<Vec<Patch>> {
         let (mut mesh, _) = std::panic::catch_unwind(|| knit3d::mesh::load_obj(&path))
             .ok()?
             .ok()?;
         let (lo, hi) = mesh.bounds();
-        mesh.scale(150.0 / (hi - lo).max_element());
-        let patches = std::panic::catch_unwind(|| knit3d::segment::segment(&mesh, None))
-            .ok()?
-            .ok()?;
+        let mm = 150.0 / (hi - lo).max_element();
+        mesh.scale(mm);
+        let text = std::fs::read_to_string(&seams_path).ok()?;
+        let seam_file = knit3d::seams::parse(&text, &seams_path).ok()?.scaled(mm);
+        let patches =
+            std::panic::catch_unwind(|| knit3d::segment::segment(&mesh, Some(&seam_file)))
+                .ok()?
+                .ok()?;
         Some(
             patches
                 .patches
@@ -49,11 +53,15 @@ fn bench(c: &mut Criterion) {
             b.iter(|| wrap(std::hint::black_box(&patch), &settings))
         });
     }
-    for (name, file) in [
-        ("spot", "spot/spot.obj"),
-        ("bunny", "stanford-bunny/stanford-bunny.obj"),
+    for (name, file, seams) in [
+        ("spot", "spot/spot.obj", "tests/fixtures/spot.seams.ron"),
+        (
+            "bunny",
+            "stanford-bunny/stanford-bunny.obj",
+            "tests/fixtures/bunny.seams.ron",
+        ),
     ] {
-        let patches = model_patches(file);
+        let patches = model_patches(file, seams);
         if patches.is_empty() {
             eprintln!("wrap bench: skipping {name} (it does not load and segment yet)");
             continue;
