@@ -103,3 +103,50 @@ fn damaged_and_newer_projects_are_refused_clearly() {
     let e = Project::from_ron("\u{0}\u{1}junk", path).unwrap_err();
     assert_eq!(e.exit_code(), 2);
 }
+
+/// The stuffed shape stays close to the model: the number to improve when the pattern improves.
+fn stuffed_fidelity(model: &str, seams: &str) -> knit3d::sim::Fidelity {
+    let mut project = generate(model, Some(seams));
+    let warning = pipeline::simulate(&mut project, &repo("patterns/x.knit.ron"));
+    assert!(warning.is_none(), "{warning:?}");
+    let stuffed = project.stuffed.expect("simulate stores the shape");
+    assert_eq!(
+        stuffed.positions.len(),
+        project
+            .patches
+            .iter()
+            .map(|p| p.stitch_count())
+            .sum::<usize>()
+    );
+    assert!(stuffed.positions.iter().flatten().all(|c| c.is_finite()));
+    stuffed
+        .fidelity
+        .expect("the model was there to measure against")
+}
+
+#[test]
+fn stuffed_shapes_stay_close_to_their_models() {
+    // (model, seams, mean %, 95th percentile %) of the toy's size.
+    for (model, seams, mean, p95) in [
+        ("patterns/ball.obj", "patterns/ball.seams.ron", 3.0, 5.0),
+        ("patterns/teddy.obj", "patterns/teddy.seams.ron", 2.0, 5.0),
+        (
+            "../shared/models/spot/spot.obj",
+            "tests/fixtures/spot.seams.ron",
+            3.0,
+            7.0,
+        ),
+    ] {
+        let f = stuffed_fidelity(model, seams);
+        assert!(
+            f.overall.mean_percent < mean && f.overall.p95_percent < p95,
+            "{model}: {:?}",
+            f.overall
+        );
+        assert!(
+            f.patches.iter().all(|(_, d)| d.mean_percent < 2.0 * mean),
+            "{model}: {:?}",
+            f.patches
+        );
+    }
+}

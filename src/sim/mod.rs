@@ -57,7 +57,7 @@ pub struct SimSettings {
     /// Constraint passes per step.
     pub iterations: usize,
     pub max_steps: usize,
-    /// Stop when no vertex moved more than this fraction of the row height in a step.
+    /// Stop when the mean motion of a step falls below this fraction of the pressure's push.
     pub tolerance: f64,
 }
 
@@ -65,9 +65,9 @@ impl Default for SimSettings {
     fn default() -> Self {
         SimSettings {
             pressure: 0.05,
-            iterations: 8,
+            iterations: 6,
             max_steps: 300,
-            tolerance: 0.002,
+            tolerance: 0.05,
         }
     }
 }
@@ -125,15 +125,15 @@ pub fn simulate(skin: &Skin, row_height: f64, settings: &SimSettings) -> (Vec<DV
                 }
             }
         }
+        // Pressure keeps pushing a taut skin by `push` per step, which the links then pull
+        // back: the shape has settled when the skin as a whole hardly moves any more.
         let moved = x
             .iter()
             .zip(&before)
-            .map(|(a, b)| a.distance_squared(*b))
-            .fold(0.0, f64::max)
-            .sqrt();
-        // Pressure keeps pushing a taut skin by `push` per step, which the links then pull back;
-        // the residual motion is what tells that the shape has settled.
-        if step > 10 && moved < settings.tolerance * row_height + push * 0.05 {
+            .map(|(a, b)| a.distance(*b))
+            .sum::<f64>()
+            / n as f64;
+        if step > 10 && moved < settings.tolerance * push {
             break;
         }
     }

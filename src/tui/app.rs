@@ -50,6 +50,10 @@ pub struct App {
     pub quit: bool,
     /// The project's yarn and time ([`crate::yarn::estimate`]), counted once.
     pub yarn: crate::yarn::YarnEstimate,
+    /// The stuffed toy, simulated the first time the 3D view is opened.
+    pub toy: Option<super::toy3d::Toy3d>,
+    /// Where the 3D view looks from, while it is shown.
+    pub toy_view: Option<crate::preview::View>,
 }
 
 impl App {
@@ -93,6 +97,8 @@ impl App {
             .unwrap_or(0);
         App {
             yarn: crate::yarn::estimate(&project),
+            toy: None,
+            toy_view: None,
             project,
             title,
             patch,
@@ -387,6 +393,23 @@ impl App {
             }
             Action::Zoom => self.zoom = self.zoom % 3 + 1,
             Action::TogglePanel => self.panel_swapped = !self.panel_swapped,
+            Action::ToggleToy => {
+                if self.toy_view.take().is_none() {
+                    if self.toy.is_none() {
+                        self.toy = Some(super::toy3d::Toy3d::new(&self.project));
+                    }
+                    self.toy_view = Some(crate::preview::View::default());
+                }
+            }
+            Action::TurnToy { yaw, pitch } => {
+                if let Some(view) = &mut self.toy_view {
+                    let step = std::f64::consts::PI / 12.0;
+                    view.yaw += f64::from(yaw) * step;
+                    view.pitch = (view.pitch + f64::from(pitch) * step).clamp(-1.5, 1.5);
+                } else {
+                    self.message = Some("Press 3 to show the stuffed toy first.".into());
+                }
+            }
             Action::Close => self.window = None,
             Action::ScrollUp | Action::ScrollDown => {
                 let down = action == Action::ScrollDown;

@@ -35,6 +35,13 @@ pub enum Action {
     Zoom,
     /// Show or hide the side panel (on narrow screens: show it instead of the chart).
     TogglePanel,
+    /// Show or hide the stuffed toy in 3D (in place of the side panel).
+    ToggleToy,
+    /// Turn the 3D toy about its vertical axis (`yaw`) or tip it (`pitch`), in steps.
+    TurnToy {
+        yaw: i8,
+        pitch: i8,
+    },
     /// Close the open window.
     Close,
     ScrollUp,
@@ -220,6 +227,41 @@ pub const BINDINGS: &[Binding] = &[
         Chart,
         "show or hide the side panel: written round, yarn, time, warnings",
         Some("panel"),
+    ),
+    b(
+        &[c('3')],
+        A::ToggleToy,
+        Chart,
+        "show or hide the stuffed toy in 3D, the cursor's round lit",
+        Some("3D"),
+    ),
+    b(
+        &[c('[')],
+        A::TurnToy { yaw: -1, pitch: 0 },
+        Chart,
+        "turn the 3D toy left",
+        None,
+    ),
+    b(
+        &[c(']')],
+        A::TurnToy { yaw: 1, pitch: 0 },
+        Chart,
+        "turn the 3D toy right",
+        None,
+    ),
+    b(
+        &[c('{')],
+        A::TurnToy { yaw: 0, pitch: -1 },
+        Chart,
+        "tip the 3D toy away",
+        None,
+    ),
+    b(
+        &[c('}')],
+        A::TurnToy { yaw: 0, pitch: 1 },
+        Chart,
+        "tip the 3D toy towards you",
+        None,
     ),
     b(
         &[c('z')],

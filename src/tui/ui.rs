@@ -182,7 +182,21 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             .render(written, buf);
         panel::summary(app, &totals).render(summary, buf);
     }
-    if !a.panel.is_empty() {
+    if let (Some(toy), Some(view)) = (&app.toy, app.toy_view) {
+        // In place of the side panel; on a narrow screen, in place of the chart.
+        let room = if a.panel.is_empty() {
+            a.chart_block
+        } else {
+            a.panel
+        };
+        let block = Block::bordered()
+            .title(" Stuffed toy · [ ] turn · { } tip · 3 close ")
+            .border_style(Style::new().add_modifier(Modifier::DIM));
+        let inner = block.inner(room);
+        block.render(room, buf);
+        let (r, _) = app.cursor();
+        toy.draw(buf, inner, view, (app.patch, r), app.look.colours);
+    } else if !a.panel.is_empty() {
         Paragraph::new(panel::lines(app, &totals))
             .wrap(Wrap { trim: false })
             .block(
