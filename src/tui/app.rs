@@ -468,6 +468,28 @@ mod tests {
     }
 
     #[test]
+    fn the_3d_view_opens_turns_and_closes() {
+        let mut a = app();
+        a.update(Action::TurnToy { yaw: 1, pitch: 0 });
+        assert!(
+            a.toy_view.is_none() && a.message.is_some(),
+            "nothing to turn yet"
+        );
+        a.update(Action::ToggleToy);
+        let start = a.toy_view.expect("3 shows the toy");
+        assert!(a.toy.is_some(), "the toy is simulated on first view");
+        a.update(Action::TurnToy { yaw: 1, pitch: 0 });
+        a.update(Action::TurnToy { yaw: 0, pitch: -1 });
+        let turned = a.toy_view.unwrap();
+        assert!(turned.yaw > start.yaw && turned.pitch < start.pitch);
+        // The cursor still moves while the toy is shown.
+        a.update(Action::Up);
+        assert_eq!(a.cursor().0, 1);
+        a.update(Action::ToggleToy);
+        assert!(a.toy_view.is_none());
+    }
+
+    #[test]
     fn made_advances_and_wraps_to_the_next_round() {
         let mut a = app();
         for _ in 0..6 {

@@ -233,7 +233,8 @@ pub const BINDINGS: &[Binding] = &[
         A::ToggleToy,
         Chart,
         "show or hide the stuffed toy in 3D, the cursor's round lit",
-        Some("3D"),
+        // Not in the hint bar: at 80 columns it would push "q quit" off the screen.
+        None,
     ),
     b(
         &[c('[')],
