@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-use knit3d::Result;
 use knit3d::pipeline::{self, Stage};
 use knit3d::settings::{Scale, Settings, Swatch, YarnSettings};
+use knit3d::{Error, Result};
 
 #[derive(Parser)]
 #[command(
@@ -62,6 +62,10 @@ struct ExportArgs {
     /// Crochet terms of the written pattern (md) and the chart legends (svg).
     #[arg(long, value_enum, default_value_t = TermsArg::Us)]
     terms: TermsArg,
+    /// With `--format obj`: the stuffed shape from `knit3d simulate` instead of the stitches
+    /// laid on the model.
+    #[arg(long)]
+    stuffed: bool,
 }
 
 #[derive(Args, Default)]
@@ -283,7 +287,18 @@ fn print(args: PrintArgs) -> Result<()> {
 
 fn export(args: ExportArgs) -> Result<()> {
     use knit3d::export::Export;
-    let project = knit3d::project::Project::load(&args.project)?;
+    let mut project = knit3d::project::Project::load(&args.project)?;
+    if args.stuffed {
+        if !matches!(args.format, ExportFormatArg::Obj) {
+            return Err(Error::Usage("--stuffed goes with --format obj".into()));
+        }
+        project = knit3d::sim::stuffed_project(&project).ok_or_else(|| {
+            Error::input(
+                &args.project,
+                "has no stuffed shape yet: run knit3d simulate on it first",
+            )
+        })?;
+    }
     let format = match args.format {
         ExportFormatArg::Json => Export::Json,
         ExportFormatArg::Svg => Export::Svg(args.terms.into()),

@@ -109,6 +109,13 @@ fn stuffed_fidelity(model: &str, seams: &str) -> knit3d::sim::Fidelity {
     let mut project = generate(model, Some(seams));
     let warning = pipeline::simulate(&mut project, &repo("patterns/x.knit.ron"));
     assert!(warning.is_none(), "{warning:?}");
+    let exported = knit3d::sim::stuffed_project(&project).expect("a stuffed project exports");
+    let moved = exported
+        .patches
+        .iter()
+        .zip(&project.patches)
+        .any(|(a, b)| a.rounds != b.rounds);
+    assert!(moved, "the stuffed shape moves the stitches off the model");
     let stuffed = project.stuffed.expect("simulate stores the shape");
     assert_eq!(
         stuffed.positions.len(),

@@ -93,6 +93,26 @@ pub fn stuff(project: &Project, reference: Option<&SurfaceIndex>) -> Stuffed {
     }
 }
 
+/// The project with every stitch moved to its stuffed position (for exporting the stuffed
+/// shape with the same writers as the pattern), or `None` if it has not been simulated or the
+/// shape no longer fits its stitches.
+pub fn stuffed_project(project: &Project) -> Option<Project> {
+    let stuffed = project.stuffed.as_ref()?;
+    if stuffed.positions.len() != project.stitch_count() {
+        return None;
+    }
+    let mut out = project.clone();
+    let stitches = out
+        .patches
+        .iter_mut()
+        .flat_map(|p| &mut p.rounds)
+        .flat_map(|r| &mut r.stitches);
+    for (stitch, pos) in stitches.zip(&stuffed.positions) {
+        stitch.pos = *pos;
+    }
+    Some(out)
+}
+
 /// Runs the simulation from the skin's rest positions; returns the final positions of every
 /// skin vertex and the number of steps taken.
 pub fn simulate(skin: &Skin, row_height: f64, settings: &SimSettings) -> (Vec<DVec3>, usize) {
