@@ -9,6 +9,9 @@ use crate::segment::{Patches, Topology};
 use crate::settings::{Scale, Settings};
 use crate::{Error, Result, Warning, colour, mesh, pattern, seams, segment, stitch, wrap};
 
+/// The most stitches a pattern may have: about 400 hours of crochet at 20 a minute.
+pub const MAX_STITCHES: f64 = 500_000.0;
+
 /// What to generate from.
 #[derive(Clone, Debug)]
 pub struct Input<'a> {
@@ -113,6 +116,15 @@ pub fn generate(
         }
     };
     mesh.scale(model_unit_mm);
+    // A typo in a size (metres for millimetres) would otherwise run for minutes and take
+    // gigabytes before producing a pattern nobody could make.
+    let stitches = mesh.area() / (input.settings.stitch_width_mm * input.settings.row_height_mm);
+    if stitches.is_nan() || stitches > MAX_STITCHES {
+        return Err(Error::Usage(format!(
+            "{}: at this size the toy would need about {stitches:.0} stitches (more than {MAX_STITCHES:.0}): choose a smaller --size-mm / --unit-mm or larger stitches",
+            input.model.display()
+        )));
+    }
     let seam_file = seam_file.map(|s| s.scaled(model_unit_mm));
     timings.push(("load".to_string(), clock.elapsed().as_secs_f64()));
 

@@ -157,3 +157,20 @@ fn stuffed_shapes_stay_close_to_their_models() {
         );
     }
 }
+
+#[test]
+fn a_huge_size_is_refused_before_any_work() {
+    let model = repo("patterns/ball.obj");
+    let settings = Settings {
+        scale: knit3d::settings::Scale::SizeMm(1e6),
+        ..Settings::default()
+    };
+    let input = Input {
+        model: &model,
+        seams: None,
+        settings,
+    };
+    let e = pipeline::generate(&input, &mut |_| {}).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    assert!(e.to_string().contains("stitches"), "{e}");
+}
