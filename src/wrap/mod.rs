@@ -68,9 +68,11 @@ pub struct Branch {
     pub at: DVec3,
 }
 
-/// Edges longer than this many row heights are split before wrapping, so the distance field,
-/// linear within a triangle, traces contours within a few percent of a row of the true ones.
-const REFINE_ROWS: f64 = 0.5;
+/// Edges longer than this many row heights are split before wrapping: crossings are placed
+/// exactly on edges, but a contour is straight within a triangle, so triangles much larger
+/// than a row would cut the corners of small contours. (0.5 costs Spot twice the time for
+/// no difference a crocheter could see.)
+const REFINE_ROWS: f64 = 0.75;
 /// An innermost contour shorter than this many stitch widths is no round (fewer stitches than
 /// a magic ring holds): it is left to the centre.
 const MIN_LOOP_STITCHES: f64 = 2.0;
@@ -451,88 +453,142 @@ impl<'a> Wrapper<'a> {
         if loops.is_empty() {
             return None;
         }
-        // Label the components of the remaining surface that the loops bound.
-        let mut areas: Vec<f64> = Vec::new();
+        // Grow the components of the remaining surface that the loops bound, all at once,
+        // always the smallest so far: once all but one are complete and that one has grown
+        // past them, it is the largest and need not be walked to its end (the region left can
+        // be most of the patch).
+        struct Comp {
+            stack: Vec<u32>,
+            members: Vec<u32>,
+            area: f64,
+            done: bool,
+            /// Merged into another component met while growing (two loops around one region).
+            alias: Option<u32>,
+        }
+        let mut comps: Vec<Comp> = Vec::new();
         let mut loop_comp: Vec<u32> = Vec::with_capacity(loops.len());
-        let mut stack: Vec<u32> = Vec::new();
         for l in &loops {
-            let mut comp = u32::MAX;
-            for p in l {
-                let v = p.inn as usize;
-                if self.covered[v] {
-                    continue;
+            let seed = l.iter().map(|p| p.inn).find(|&v| !self.covered[v as usize]);
+            let comp = match seed {
+                None => u32::MAX,
+                Some(v) if self.label_round[v as usize] == round => self.label[v as usize],
+                Some(v) => {
+                    let c = comps.len() as u32;
+                    self.label_round[v as usize] = round;
+                    self.label[v as usize] = c;
+                    comps.push(Comp {
+                        stack: vec![v],
+                        members: vec![v],
+                        area: 0.0,
+                        done: false,
+                        alias: None,
+                    });
+                    c
                 }
-                if self.label_round[v] == round {
-                    comp = self.label[v];
+            };
+            loop_comp.push(comp);
+        }
+        let resolve = |comps: &[Comp], mut c: u32| {
+            while let Some(a) = comps[c as usize].alias {
+                c = a;
+            }
+            c
+        };
+        let has_valid = |comps: &[Comp], c: u32| {
+            (0..loops.len()).any(|i| {
+                loop_comp[i] != u32::MAX && resolve(comps, loop_comp[i]) == c && valid(&loops[i])
+            })
+        };
+        loop {
+            let open: Vec<u32> = (0..comps.len() as u32)
+                .filter(|&c| !comps[c as usize].done && comps[c as usize].alias.is_none())
+                .collect();
+            let largest_done = comps
+                .iter()
+                .filter(|c| c.done && c.alias.is_none())
+                .map(|c| c.area)
+                .fold(0.0, f64::max);
+            let c = match open.len() {
+                0 => break,
+                1 if comps[open[0] as usize].area > largest_done && has_valid(&comps, open[0]) => {
                     break;
                 }
-                let c = areas.len() as u32;
-                let mut area = 0.0;
-                self.label_round[v] = round;
-                self.label[v] = c;
-                stack.push(p.inn);
-                while let Some(x) = stack.pop() {
-                    area += self.s.vertex_area[x as usize];
-                    for &u in self.s.neighbours(x) {
-                        let ui = u as usize;
-                        if !self.covered[ui] && self.label_round[ui] != round {
-                            self.label_round[ui] = round;
-                            self.label[ui] = c;
-                            stack.push(u);
+                _ => open
+                    .iter()
+                    .copied()
+                    .min_by(|&a, &b| comps[a as usize].area.total_cmp(&comps[b as usize].area))
+                    .unwrap_or(open[0]),
+            };
+            // A batch of steps before choosing again.
+            for _ in 0..64 {
+                let Some(x) = comps[c as usize].stack.pop() else {
+                    comps[c as usize].done = true;
+                    break;
+                };
+                comps[c as usize].area += self.s.vertex_area[x as usize];
+                for &u in self.s.neighbours(x) {
+                    let ui = u as usize;
+                    if self.covered[ui] {
+                        continue;
+                    }
+                    if self.label_round[ui] != round {
+                        self.label_round[ui] = round;
+                        self.label[ui] = c;
+                        comps[c as usize].stack.push(u);
+                        comps[c as usize].members.push(u);
+                    } else {
+                        let other = resolve(&comps, self.label[ui]);
+                        if other != c {
+                            // The same region: fold the other into this one.
+                            let mut o = std::mem::take(&mut comps[other as usize].stack);
+                            let mut m = std::mem::take(&mut comps[other as usize].members);
+                            let area = comps[other as usize].area;
+                            comps[other as usize].alias = Some(c);
+                            let this = &mut comps[c as usize];
+                            this.stack.append(&mut o);
+                            this.members.append(&mut m);
+                            this.area += area;
+                            this.done = false;
                         }
                     }
                 }
-                areas.push(area);
-                comp = c;
-                break;
             }
-            loop_comp.push(comp);
         }
         let lengths: Vec<f64> = loops
             .iter()
             .map(|l| loop_length(&l.iter().map(|p| p.pos).collect::<Vec<_>>()))
             .collect();
+        // The component still growing (if any) is larger than every complete one.
+        let area_of = |c: u32| {
+            let comp = &comps[c as usize];
+            if comp.done { comp.area } else { f64::INFINITY }
+        };
         let best = (0..loops.len())
             .filter(|&i| valid(&loops[i]) && loop_comp[i] != u32::MAX)
             .max_by(|&a, &b| {
-                let ka = (areas[loop_comp[a] as usize], lengths[a]);
-                let kb = (areas[loop_comp[b] as usize], lengths[b]);
+                let ka = (area_of(resolve(&comps, loop_comp[a])), lengths[a]);
+                let kb = (area_of(resolve(&comps, loop_comp[b])), lengths[b]);
                 ka.partial_cmp(&kb).unwrap_or(std::cmp::Ordering::Equal)
             })?;
-        let keep = loop_comp[best];
+        let keep = resolve(&comps, loop_comp[best]);
         // Cap every other component: cover its vertices.
         let mut caps = Vec::new();
-        for (c, &area) in areas.iter().enumerate() {
-            let c = c as u32;
-            if c == keep {
+        for c in 0..comps.len() as u32 {
+            if c == keep || comps[c as usize].alias.is_some() {
                 continue;
             }
             let mut opening = 0.0;
             let mut at = None;
             for (i, l) in loops.iter().enumerate() {
-                if loop_comp[i] == c {
+                if loop_comp[i] != u32::MAX && resolve(&comps, loop_comp[i]) == c {
                     opening += lengths[i];
                     at = at.or(l.first().map(|p| p.pos));
                 }
             }
-            let start = loops
-                .iter()
-                .zip(&loop_comp)
-                .find(|(_, lc)| **lc == c)
-                .and_then(|(l, _)| l.iter().find(|p| !self.covered[p.inn as usize]))
-                .map(|p| p.inn);
-            if let Some(v) = start {
+            for &v in &comps[c as usize].members {
                 self.covered[v as usize] = true;
-                stack.push(v);
-                while let Some(x) = stack.pop() {
-                    for &u in self.s.neighbours(x) {
-                        if !self.covered[u as usize] {
-                            self.covered[u as usize] = true;
-                            stack.push(u);
-                        }
-                    }
-                }
             }
+            let area = comps[c as usize].area;
             caps.push((area, opening, at.unwrap_or(DVec3::ZERO), area >= warn_area));
         }
         loops.into_iter().nth(best).map(|l| (l, caps))

@@ -58,20 +58,8 @@ impl Surface {
         } else {
             f64::INFINITY
         };
-        // Each pass halves the longest edge; 40 passes cover any ratio of sizes a float holds.
-        let mut adjacency = Adjacency::new(positions.len(), &triangles);
-        for _ in 0..40 {
-            if !refine(
-                &mut positions,
-                &mut triangles,
-                &mut boundary,
-                &adjacency,
-                max_sq,
-            ) {
-                break;
-            }
-            adjacency = Adjacency::new(positions.len(), &triangles);
-        }
+        refine(&mut positions, &mut triangles, &mut boundary, max_sq);
+        let adjacency = Adjacency::new(positions.len(), &triangles);
         let Adjacency {
             nbr_start,
             nbr,
@@ -215,110 +203,120 @@ impl Adjacency {
             edge_count,
         }
     }
-
-    fn edge(&self, a: u32, b: u32) -> Option<u32> {
-        let lo = self.nbr_start[a as usize] as usize;
-        let hi = self.nbr_start[a as usize + 1] as usize;
-        self.nbr[lo..hi]
-            .binary_search(&b)
-            .ok()
-            .map(|k| self.nbr_edge[lo + k])
-    }
 }
 
-/// One pass: splits every edge longer than `sqrt(max_sq)` at its midpoint, keeping the mesh
-/// conforming (a triangle with one, two or three split edges becomes two, three or four) and
-/// the winding of every triangle. The boundary loop gets the midpoints of its split edges.
-/// Returns whether anything was split.
+fn ordered(a: u32, b: u32) -> (u32, u32) {
+    if a < b { (a, b) } else { (b, a) }
+}
+
+/// Splits every edge longer than `sqrt(max_sq)` at its midpoint, pass after pass, keeping the
+/// mesh conforming (a triangle with one, two or three split edges becomes two, three or four)
+/// and the winding of every triangle. The boundary loop gets the midpoints of its split edges.
+/// A triangle whose edges are all short is never looked at again (both triangles of a long
+/// edge have it), so a few long fan edges cost passes over their own triangles only.
 fn refine(
     positions: &mut Vec<DVec3>,
     triangles: &mut Vec<[u32; 3]>,
     boundary: &mut Vec<u32>,
-    adj: &Adjacency,
     max_sq: f64,
-) -> bool {
-    let nv = positions.len();
-    let mut mid = vec![u32::MAX; adj.edge_count as usize];
-    let mut splits = 0usize;
-    for a in 0..nv {
-        for k in adj.nbr_start[a] as usize..adj.nbr_start[a + 1] as usize {
-            let b = adj.nbr[k] as usize;
-            if a < b && positions[a].distance_squared(positions[b]) > max_sq {
-                splits += 1;
-            }
+) {
+    let long = |p: &[DVec3], a: u32, b: u32| p[a as usize].distance_squared(p[b as usize]) > max_sq;
+    let (mut active, done): (Vec<[u32; 3]>, Vec<[u32; 3]>) = triangles
+        .iter()
+        .partition(|t| (0..3).any(|i| long(positions, t[i], t[(i + 1) % 3])));
+    *triangles = done;
+    // Each pass halves the longest edge; 40 passes cover any ratio of sizes a float holds.
+    for _ in 0..40 {
+        if active.is_empty() {
+            break;
         }
-    }
-    if splits == 0 || triangles.len() + 3 * splits > MAX_TRIANGLES {
-        return false;
-    }
-    for a in 0..nv {
-        for k in adj.nbr_start[a] as usize..adj.nbr_start[a + 1] as usize {
-            let b = adj.nbr[k] as usize;
-            if a < b && positions[a].distance_squared(positions[b]) > max_sq {
-                mid[adj.nbr_edge[k] as usize] = positions.len() as u32;
-                positions.push(0.5 * (positions[a] + positions[b]));
-            }
-        }
-    }
-    let mid_of = |a: u32, b: u32| -> Option<u32> {
-        adj.edge(a, b)
-            .map(|e| mid[e as usize])
-            .filter(|&m| m != u32::MAX)
-    };
-    let mut out: Vec<[u32; 3]> = Vec::with_capacity(triangles.len() + 3 * splits);
-    for &v in triangles.iter() {
-        let m = [mid_of(v[0], v[1]), mid_of(v[1], v[2]), mid_of(v[2], v[0])];
-        match m.iter().filter(|x| x.is_some()).count() {
-            0 => out.push(v),
-            1 => {
-                let i = m.iter().position(|x| x.is_some()).unwrap_or(0);
-                let r = [v[i], v[(i + 1) % 3], v[(i + 2) % 3]];
-                let m01 = m[i].unwrap_or(r[0]);
-                out.push([r[0], m01, r[2]]);
-                out.push([m01, r[1], r[2]]);
-            }
-            2 => {
-                // Rotate so the unsplit edge is (r2, r0).
-                let i = m.iter().position(|x| x.is_none()).unwrap_or(0);
-                let r = [v[(i + 1) % 3], v[(i + 2) % 3], v[i]];
-                let m01 = m[(i + 1) % 3].unwrap_or(r[0]);
-                let m12 = m[(i + 2) % 3].unwrap_or(r[1]);
-                out.push([m01, r[1], m12]);
-                let p = |x: u32| positions[x as usize];
-                if p(r[0]).distance_squared(p(m12)) < p(m01).distance_squared(p(r[2])) {
-                    out.push([r[0], m01, m12]);
-                    out.push([r[0], m12, r[2]]);
-                } else {
-                    out.push([r[0], m01, r[2]]);
-                    out.push([m01, m12, r[2]]);
+        let mut split: Vec<(u32, u32)> = Vec::new();
+        for t in &active {
+            for i in 0..3 {
+                if long(positions, t[i], t[(i + 1) % 3]) {
+                    split.push(ordered(t[i], t[(i + 1) % 3]));
                 }
             }
-            _ => {
-                let (m01, m12, m20) = (
-                    m[0].unwrap_or(v[0]),
-                    m[1].unwrap_or(v[1]),
-                    m[2].unwrap_or(v[2]),
-                );
-                out.push([v[0], m01, m20]);
-                out.push([m01, v[1], m12]);
-                out.push([m20, m12, v[2]]);
-                out.push([m01, m12, m20]);
+        }
+        split.sort_unstable();
+        split.dedup();
+        if triangles.len() + active.len() + 3 * split.len() > MAX_TRIANGLES {
+            break;
+        }
+        let base = positions.len() as u32;
+        for &(a, b) in &split {
+            positions.push(0.5 * (positions[a as usize] + positions[b as usize]));
+        }
+        let mid = |a: u32, b: u32| -> Option<u32> {
+            split
+                .binary_search(&ordered(a, b))
+                .ok()
+                .map(|i| base + i as u32)
+        };
+        let mut next: Vec<[u32; 3]> = Vec::with_capacity(active.len() * 3);
+        for &v in &active {
+            let m = [mid(v[0], v[1]), mid(v[1], v[2]), mid(v[2], v[0])];
+            let mut out: Vec<[u32; 3]> = Vec::with_capacity(4);
+            match m.iter().filter(|x| x.is_some()).count() {
+                0 => out.push(v),
+                1 => {
+                    let i = m.iter().position(|x| x.is_some()).unwrap_or(0);
+                    let r = [v[i], v[(i + 1) % 3], v[(i + 2) % 3]];
+                    let m01 = m[i].unwrap_or(r[0]);
+                    out.push([r[0], m01, r[2]]);
+                    out.push([m01, r[1], r[2]]);
+                }
+                2 => {
+                    // Rotate so the unsplit edge is (r2, r0).
+                    let i = m.iter().position(|x| x.is_none()).unwrap_or(0);
+                    let r = [v[(i + 1) % 3], v[(i + 2) % 3], v[i]];
+                    let m01 = m[(i + 1) % 3].unwrap_or(r[0]);
+                    let m12 = m[(i + 2) % 3].unwrap_or(r[1]);
+                    out.push([m01, r[1], m12]);
+                    let p = |x: u32| positions[x as usize];
+                    if p(r[0]).distance_squared(p(m12)) < p(m01).distance_squared(p(r[2])) {
+                        out.push([r[0], m01, m12]);
+                        out.push([r[0], m12, r[2]]);
+                    } else {
+                        out.push([r[0], m01, r[2]]);
+                        out.push([m01, m12, r[2]]);
+                    }
+                }
+                _ => {
+                    let (m01, m12, m20) = (
+                        m[0].unwrap_or(v[0]),
+                        m[1].unwrap_or(v[1]),
+                        m[2].unwrap_or(v[2]),
+                    );
+                    out.push([v[0], m01, m20]);
+                    out.push([m01, v[1], m12]);
+                    out.push([m20, m12, v[2]]);
+                    out.push([m01, m12, m20]);
+                }
+            }
+            for t in out {
+                if (0..3).any(|i| long(positions, t[i], t[(i + 1) % 3])) {
+                    next.push(t);
+                } else {
+                    triangles.push(t);
+                }
             }
         }
-    }
-    *triangles = out;
-    if boundary.len() >= 2 {
-        let mut refined = Vec::with_capacity(boundary.len() * 2);
-        for i in 0..boundary.len() {
-            let (a, b) = (boundary[i], boundary[(i + 1) % boundary.len()]);
-            refined.push(a);
-            if let Some(m) = mid_of(a, b) {
-                refined.push(m);
+        active = next;
+        if boundary.len() >= 2 {
+            let mut refined = Vec::with_capacity(boundary.len() * 2);
+            for i in 0..boundary.len() {
+                let (a, b) = (boundary[i], boundary[(i + 1) % boundary.len()]);
+                refined.push(a);
+                if let Some(m) = mid(a, b) {
+                    refined.push(m);
+                }
             }
+            *boundary = refined;
         }
-        *boundary = refined;
     }
-    true
+    // Whatever the guard left unrefined stays as it is.
+    triangles.append(&mut active);
 }
 
 #[cfg(test)]
