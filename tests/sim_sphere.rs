@@ -12,6 +12,20 @@ fn polar(k: usize, rounds: usize) -> f64 {
     (k as f64 + 0.5) / rounds as f64 * std::f64::consts::PI
 }
 
+/// `total` stitches of which `changes` are `kind`, spread evenly, the rest sc.
+fn spread(total: u32, changes: u32, kind: StitchKind) -> Vec<StitchKind> {
+    let (total, changes) = (total as usize, changes as usize);
+    (0..total)
+        .map(|i| {
+            if i * changes / total != (i + 1) * changes / total {
+                kind
+            } else {
+                StitchKind::Sc
+            }
+        })
+        .collect()
+}
+
 /// A workable pattern for a ball of radius `r` (mm), `w` × `h` stitches, with `looseness`
 /// times as many stitches per round as the sphere needs.
 fn ball_pattern(r: f64, w: f64, h: f64, looseness: f64) -> PatchPattern {
@@ -30,27 +44,9 @@ fn ball_pattern(r: f64, w: f64, h: f64, looseness: f64) -> PatchPattern {
         let kinds: Vec<StitchKind> = if k == 0 {
             vec![StitchKind::Sc; 6]
         } else if n >= below {
-            let incs = (n - below) as usize;
-            (0..below as usize)
-                .map(|i| {
-                    if i * incs / below as usize != (i + 1) * incs / below as usize {
-                        StitchKind::Inc
-                    } else {
-                        StitchKind::Sc
-                    }
-                })
-                .collect()
+            spread(below, n - below, StitchKind::Inc)
         } else {
-            let decs = (below - n) as usize;
-            (0..n as usize)
-                .map(|i| {
-                    if i * decs / n as usize != (i + 1) * decs / n as usize {
-                        StitchKind::Dec
-                    } else {
-                        StitchKind::Sc
-                    }
-                })
-                .collect()
+            spread(n, below - n, StitchKind::Dec)
         };
         let count = kinds.len();
         let stitches = kinds
