@@ -2,13 +2,13 @@
 //! 2.4 MB of text), the unwelded Teapot and the textured Spot (with its 1024² PNG); and
 //! `clean` alone on the Bunny as a triangle soup (every face with its own vertices).
 
-use std::path::Path;
+#[path = "../tests/support/mod.rs"]
+mod support;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use knit3d::mesh::{Mesh, clean, load_obj};
 
 fn bench(c: &mut Criterion) {
-    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
     let mut group = c.benchmark_group("mesh");
     group.sample_size(10);
     for (name, file) in [
@@ -16,10 +16,16 @@ fn bench(c: &mut Criterion) {
         ("load teapot", "teapot/teapot.obj"),
         ("load spot_textured", "spot/spot_textured.obj"),
     ] {
-        let path = models.join(file);
+        let Some(path) = support::model(file) else {
+            continue;
+        };
         group.bench_function(name, |b| b.iter(|| load_obj(&path).unwrap()));
     }
-    let (bunny, _) = load_obj(&models.join("stanford-bunny/stanford-bunny.obj")).unwrap();
+    let Some(bunny_path) = support::model("stanford-bunny/stanford-bunny.obj") else {
+        group.finish();
+        return;
+    };
+    let (bunny, _) = load_obj(&bunny_path).unwrap();
     let soup = Mesh {
         positions: bunny
             .triangles

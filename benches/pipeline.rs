@@ -1,33 +1,38 @@
 //! The whole `generate` run on real models (release: `cargo bench --bench pipeline`).
 
-use std::path::Path;
+#[path = "../tests/support/mod.rs"]
+mod support;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use knit3d::pipeline::{self, Input};
 use knit3d::settings::Settings;
 
-fn models() -> [(&'static str, &'static str, &'static str); 3] {
-    [
-        ("teddy", "patterns/teddy.obj", "patterns/teddy.seams.ron"),
-        (
-            "spot",
-            "../shared/models/spot/spot.obj",
-            "tests/fixtures/spot.seams.ron",
-        ),
+/// (name, model, seam file) of the models that are here: the public ones may be absent.
+fn models() -> Vec<(&'static str, std::path::PathBuf, std::path::PathBuf)> {
+    let mut models = vec![(
+        "teddy",
+        support::repo("patterns/teddy.obj"),
+        support::repo("patterns/teddy.seams.ron"),
+    )];
+    for (name, model, seams) in [
+        ("spot", "spot/spot.obj", "spot.seams.ron"),
         (
             "bunny",
-            "../shared/models/stanford-bunny/stanford-bunny.obj",
-            "tests/fixtures/bunny.seams.ron",
+            "stanford-bunny/stanford-bunny.obj",
+            "bunny.seams.ron",
         ),
-    ]
+    ] {
+        if let Some(model) = support::model(model) {
+            models.push((name, model, support::fixture(seams)));
+        }
+    }
+    models
 }
 
 fn generate(c: &mut Criterion) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut group = c.benchmark_group("generate");
     group.sample_size(10);
     for (name, model, seams) in models() {
-        let (model, seams) = (root.join(model), root.join(seams));
         let input = Input {
             model: &model,
             seams: Some(&seams),

@@ -2,23 +2,24 @@
 //! 150 mm toy as the pipeline does: the Bunny at full scan resolution (69k triangles, four
 //! plane cuts) and Spot (5.9k triangles, ten plane cuts).
 
-use std::path::Path;
+#[path = "../tests/support/mod.rs"]
+mod support;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use knit3d::mesh::{Mesh, load_obj};
 use knit3d::seams::{self, SeamFile};
 use knit3d::segment::segment;
 
-fn scaled(model: &str, seams_file: &str) -> (Mesh, SeamFile) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let (mut mesh, _) = load_obj(&root.join("../shared/models").join(model)).expect("model");
-    let path = root.join("tests/fixtures").join(seams_file);
+/// The public model at `model` with its seam file, or `None` when the model is not here.
+fn scaled(model: &str, seams_file: &str) -> Option<(Mesh, SeamFile)> {
+    let (mut mesh, _) = load_obj(&support::model(model)?).expect("model");
+    let path = support::fixture(seams_file);
     let text = std::fs::read_to_string(&path).expect("seam file");
     let seams = seams::parse(&text, &path).expect("seam file parses");
     let (lo, hi) = mesh.bounds();
     let factor = 150.0 / (hi - lo).max_element();
     mesh.scale(factor);
-    (mesh, seams.scaled(factor))
+    Some((mesh, seams.scaled(factor)))
 }
 
 fn bench(c: &mut Criterion) {
@@ -32,7 +33,9 @@ fn bench(c: &mut Criterion) {
         ),
         ("spot", "spot/spot.obj", "spot.seams.ron"),
     ] {
-        let (mesh, seams) = scaled(model, file);
+        let Some((mesh, seams)) = scaled(model, file) else {
+            continue;
+        };
         group.bench_function(name, |b| b.iter(|| segment(&mesh, Some(&seams)).unwrap()));
     }
     group.finish();

@@ -1,6 +1,7 @@
 //! The stuffed-shape simulation on Spot (release: `cargo bench --bench sim`).
 
-use std::path::Path;
+#[path = "../tests/support/mod.rs"]
+mod support;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use knit3d::pipeline::{self, Input};
@@ -8,18 +9,22 @@ use knit3d::settings::Settings;
 use knit3d::sim;
 
 fn simulate(c: &mut Criterion) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut group = c.benchmark_group("simulate");
     group.sample_size(10);
     for (name, model, seams) in [
-        ("teddy", "patterns/teddy.obj", "patterns/teddy.seams.ron"),
+        (
+            "teddy",
+            Some(support::repo("patterns/teddy.obj")),
+            "patterns/teddy.seams.ron",
+        ),
         (
             "spot",
-            "../shared/models/spot/spot.obj",
+            support::model("spot/spot.obj"),
             "tests/fixtures/spot.seams.ron",
         ),
     ] {
-        let (model, seams) = (root.join(model), root.join(seams));
+        let Some(model) = model else { continue };
+        let seams = support::repo(seams);
         let input = Input {
             model: &model,
             seams: Some(&seams),

@@ -2,7 +2,8 @@
 //! the Bunny's largest patch (generated from the shared model with its seam file) and a
 //! synthetic 3000-stitch patch, at 120×40 with the side panel and at 80×24.
 
-use std::path::Path;
+#[path = "../tests/support/mod.rs"]
+mod support;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use knit3d::project::Project;
@@ -12,9 +13,8 @@ use ratatui::backend::TestBackend;
 
 /// The Bunny through the real pipeline, if the shared model is there.
 fn bunny() -> Option<Project> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let model = root.join("../shared/models/stanford-bunny/stanford-bunny.obj");
-    let seams = root.join("tests/fixtures/bunny.seams.ron");
+    let model = support::model("stanford-bunny/stanford-bunny.obj")?;
+    let seams = support::fixture("bunny.seams.ron");
     let input = knit3d::pipeline::Input {
         model: &model,
         seams: seams.exists().then_some(seams.as_path()),

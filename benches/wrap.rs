@@ -1,11 +1,11 @@
 //! Wrapping speed: a 150 mm hemisphere (5 mm rows) at three mesh resolutions, each next with
-//! about twice the vertices, and the patches of Spot and the Bunny (from `../shared/models`, cut
+//! about twice the vertices, and the patches of Spot and the Bunny (found by `tests/support`, cut
 //! along `tests/fixtures/*.seams.ron`) at 150 mm.
 
 #[path = "../tests/wrap_support/shapes.rs"]
 mod shapes;
-
-use std::path::Path;
+#[path = "../tests/support/mod.rs"]
+mod support;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use knit3d::segment::Patch;
@@ -15,9 +15,10 @@ use knit3d::wrap::wrap;
 /// The workable patches of a shared model scaled to 150 mm, or none if it cannot be read or
 /// cut (a stage still missing, a model absent).
 fn model_patches(relative: &str, seams: &str) -> Vec<Patch> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let path = root.join("../shared/models").join(relative);
-    let seams_path = root.join(seams);
+    let Some(path) = support::model(relative) else {
+        return Vec::new();
+    };
+    let seams_path = support::repo(seams);
     let run = || -> Option<Vec<Patch>> {
         let (mut mesh, _) = std::panic::catch_unwind(|| knit3d::mesh::load_obj(&path))
             .ok()?

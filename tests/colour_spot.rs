@@ -5,8 +5,9 @@
 //! cream body, dark grey spots, grey hooves, light grey inner ears, brown horns, pink muzzle
 //! and udder, black eyes (smaller than a stitch at 150 mm, so they merge away).
 
+mod support;
+
 use std::collections::BTreeMap;
-use std::path::Path;
 
 use glam::{DVec2, DVec3};
 use knit3d::colour;
@@ -17,18 +18,16 @@ use knit3d::settings::Settings;
 const SIZE_MM: f64 = 150.0;
 const STITCH: f64 = 5.0;
 
-fn spot_path() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models/spot/spot_textured.obj")
-}
-
-/// Spot scaled so its longest side is 150 mm (as `generate` does by default).
-fn spot() -> Mesh {
-    let (mut mesh, warnings) = knit3d::mesh::load_obj(&spot_path()).unwrap();
+/// Spot scaled so its longest side is 150 mm (as `generate` does by default), or `None` when
+/// the public models are not here.
+fn spot() -> Option<Mesh> {
+    let (mut mesh, warnings) =
+        knit3d::mesh::load_obj(&support::model("spot/spot_textured.obj")?).unwrap();
     assert!(warnings.is_empty(), "{warnings:?}");
     assert!(mesh.materials.iter().any(|m| m.texture.is_some()));
     let (lo, hi) = mesh.bounds();
     mesh.scale(SIZE_MM / (hi - lo).max_element());
-    mesh
+    Some(mesh)
 }
 
 /// About one surface point per 5 mm cell, grouped into rounds by height and ordered around.
@@ -184,7 +183,9 @@ fn check_spot(mesh: &Mesh, patterns: &[PatchPattern], palette: &[knit3d::project
 
 #[test]
 fn spot_gets_its_spots_and_muzzle_in_their_yarns() {
-    let mesh = spot();
+    let Some(mesh) = spot() else {
+        return;
+    };
     let mut patterns = vec![stitches_on(&mesh)];
     let (palette, warnings) = colour::paint(&mesh, &mut patterns, &[], &Settings::default());
     assert!(warnings.is_empty(), "{warnings:?}");
@@ -193,16 +194,18 @@ fn spot_gets_its_spots_and_muzzle_in_their_yarns() {
 
 #[test]
 fn spot_generated_with_its_seams_has_its_yarns() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let seams = root.join("tests/fixtures/spot.seams.ron");
+    let Some(spot_path) = support::model("spot/spot_textured.obj") else {
+        return;
+    };
+    let seams = support::fixture("spot.seams.ron");
     let input = knit3d::pipeline::Input {
-        model: &spot_path(),
+        model: &spot_path,
         seams: Some(&seams),
         settings: Settings::default(),
     };
     let (project, _) = knit3d::pipeline::generate(&input, &mut |_| {}).unwrap();
     // The mesh as the pipeline painted it: in millimetres.
-    let (mut mesh, _) = knit3d::mesh::load_obj(&spot_path()).unwrap();
+    let (mut mesh, _) = knit3d::mesh::load_obj(&spot_path).unwrap();
     mesh.scale(project.model_unit_mm);
     check_spot(&mesh, &project.patches, &project.palette);
     // Every stitch indexes the palette, and the yarn adds up.

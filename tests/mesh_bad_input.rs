@@ -279,7 +279,10 @@ fn binary_and_empty_files() {
     let path = write("junk", &junk);
     assert!(refused(&path, Some(1)).contains("binary"));
     // A PNG is not a model.
-    let png = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models/spot/spot_texture.png");
+    let png = temp_dir("png").join("texture.png");
+    image::RgbImage::from_pixel(16, 16, image::Rgb([200, 120, 40]))
+        .save(&png)
+        .unwrap();
     let err = load_obj(&png).unwrap_err();
     assert!(matches!(err, Error::Input { line: Some(1), .. }), "{err}");
 }

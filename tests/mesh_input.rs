@@ -1,6 +1,8 @@
 //! What an OBJ says beyond triangles: quads and polygons, groups, vertex colours, materials,
 //! texture coordinates and textures, and the warnings for missing MTL and texture files.
 
+mod support;
+
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -260,8 +262,9 @@ fn faces_without_a_material_get_a_default_one() {
 
 #[test]
 fn spot_textured_has_its_texture_and_uvs() {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models/spot/spot_textured.obj");
+    let Some(path) = support::model("spot/spot_textured.obj") else {
+        return;
+    };
     let (mesh, warnings) = load_obj(&path).unwrap();
     assert!(warnings.is_empty(), "{warnings:?}");
     assert_eq!((mesh.positions.len(), mesh.triangles.len()), (2930, 5856));

@@ -1,23 +1,17 @@
 //! The shared real models load, weld, repair and orient as expected.
 
-use std::path::{Path, PathBuf};
+mod support;
 
 use knit3d::mesh::{Mesh, MeshStats, load_obj};
 
-fn model(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/models")
-        .join(rel)
-}
-
-fn load(rel: &str) -> (Mesh, Vec<knit3d::Warning>, MeshStats) {
-    let (mesh, warnings) = load_obj(&model(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
+fn load(rel: &str) -> Option<(Mesh, Vec<knit3d::Warning>, MeshStats)> {
+    let (mesh, warnings) = load_obj(&support::model(rel)?).unwrap_or_else(|e| panic!("{rel}: {e}"));
     let stats = mesh.stats();
     println!("{rel}: {stats:?}");
     for w in &warnings {
         println!("  warning: {w}");
     }
-    (mesh, warnings, stats)
+    Some((mesh, warnings, stats))
 }
 
 /// Signed volume of the whole mesh.
@@ -32,7 +26,9 @@ fn volume(mesh: &Mesh) -> f64 {
 
 #[test]
 fn spot_is_one_closed_outward_surface() {
-    let (mesh, _, stats) = load("spot/spot.obj");
+    let Some((mesh, _, stats)) = load("spot/spot.obj") else {
+        return;
+    };
     assert_eq!(stats.vertices, 2930);
     assert_eq!(stats.faces, 5856);
     assert_eq!(stats.boundary_edges, 0);
@@ -52,7 +48,9 @@ fn spot_is_one_closed_outward_surface() {
 /// with six openings: the body's rim, the lid's rim, and both ends of the handle and spout.
 #[test]
 fn teapot_welds() {
-    let (mesh, _, stats) = load("teapot/teapot.obj");
+    let Some((mesh, _, stats)) = load("teapot/teapot.obj") else {
+        return;
+    };
     assert_eq!(stats.faces, 6320);
     assert_eq!(stats.non_manifold_edges, 0);
     assert_eq!(stats.components, 4, "{stats:?}");
@@ -63,7 +61,9 @@ fn teapot_welds() {
 
 #[test]
 fn bunny_has_five_holes() {
-    let (mesh, _, stats) = load("stanford-bunny/stanford-bunny.obj");
+    let Some((mesh, _, stats)) = load("stanford-bunny/stanford-bunny.obj") else {
+        return;
+    };
     assert_eq!(stats.components, 1, "{stats:?}");
     assert_eq!(stats.boundary_loops, 5, "{stats:?}");
     assert_eq!(stats.non_manifold_edges, 0);
@@ -75,7 +75,9 @@ fn bunny_has_five_holes() {
 /// eyes touch the head at one vertex each: split. Head and eyes are three open surfaces.
 #[test]
 fn suzanne_is_repaired() {
-    let (_, warnings, stats) = load("suzanne/suzanne.obj");
+    let Some((_, warnings, stats)) = load("suzanne/suzanne.obj") else {
+        return;
+    };
     assert_eq!(stats.non_manifold_edges, 0, "{stats:?}");
     assert_eq!((stats.vertices, stats.faces), (506, 966));
     assert_eq!(
@@ -95,7 +97,9 @@ fn suzanne_is_repaired() {
 /// exactly the loaded surface.
 #[test]
 fn bunny_soup_welds_back() {
-    let (bunny, _, stats) = load("stanford-bunny/stanford-bunny.obj");
+    let Some((bunny, _, stats)) = load("stanford-bunny/stanford-bunny.obj") else {
+        return;
+    };
     let soup = Mesh {
         positions: bunny
             .triangles

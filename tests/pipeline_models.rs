@@ -1,19 +1,29 @@
 //! The whole pipeline on every model we have: our own examples and the shared real models.
 //! Every round of every patch must be workable (DESIGN.md §3).
 
-use std::path::{Path, PathBuf};
+mod support;
+
+use std::path::Path;
 
 use knit3d::pattern::check_workable;
 use knit3d::pipeline::{self, Input};
 use knit3d::project::Project;
 use knit3d::settings::Settings;
 
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+use support::repo;
+
+/// Generates `model` (a path in this repository) with `seams` and checks every patch.
+fn generate(model: &str, seams: Option<&str>) -> Project {
+    generate_at(&repo(model), seams)
 }
 
-fn generate(model: &str, seams: Option<&str>) -> Project {
-    let model = repo(model);
+/// Generates the public model at `rel`, or `None` (the test skips) when it is not here.
+fn generate_shared(rel: &str, seams: &str) -> Option<Project> {
+    Some(generate_at(&support::model(rel)?, Some(seams)))
+}
+
+fn generate_at(model: &Path, seams: Option<&str>) -> Project {
+    let model = model.to_path_buf();
     let seams = seams.map(repo);
     let input = Input {
         model: &model,
@@ -56,28 +66,28 @@ fn ball() {
 
 #[test]
 fn spot() {
-    let p = generate(
-        "../shared/models/spot/spot_textured.obj",
-        Some("tests/fixtures/spot.seams.ron"),
-    );
+    let Some(p) = generate_shared("spot/spot_textured.obj", "tests/fixtures/spot.seams.ron") else {
+        return;
+    };
     assert!(p.patches.len() >= 10, "{:?}", names(&p));
 }
 
 #[test]
 fn bunny() {
-    let p = generate(
-        "../shared/models/stanford-bunny/stanford-bunny.obj",
-        Some("tests/fixtures/bunny.seams.ron"),
-    );
+    let Some(p) = generate_shared(
+        "stanford-bunny/stanford-bunny.obj",
+        "tests/fixtures/bunny.seams.ron",
+    ) else {
+        return;
+    };
     assert!(p.patches.len() >= 4, "{:?}", names(&p));
 }
 
 #[test]
 fn teapot() {
-    let p = generate(
-        "../shared/models/teapot/teapot.obj",
-        Some("tests/fixtures/teapot.seams.ron"),
-    );
+    let Some(p) = generate_shared("teapot/teapot.obj", "tests/fixtures/teapot.seams.ron") else {
+        return;
+    };
     assert!(p.patches.len() >= 4, "{:?}", names(&p));
 }
 
@@ -105,8 +115,8 @@ fn damaged_and_newer_projects_are_refused_clearly() {
 }
 
 /// The stuffed shape stays close to the model: the number to improve when the pattern improves.
-fn stuffed_fidelity(model: &str, seams: &str) -> knit3d::sim::Fidelity {
-    let mut project = generate(model, Some(seams));
+fn stuffed_fidelity(model: &Path, seams: &str) -> knit3d::sim::Fidelity {
+    let mut project = generate_at(model, Some(seams));
     let warning = pipeline::simulate(&mut project, &repo("patterns/x.knit.ron"));
     assert!(warning.is_none(), "{warning:?}");
     let exported = knit3d::sim::stuffed_project(&project).expect("a stuffed project exports");
@@ -134,25 +144,38 @@ fn stuffed_fidelity(model: &str, seams: &str) -> knit3d::sim::Fidelity {
 #[test]
 fn stuffed_shapes_stay_close_to_their_models() {
     // (model, seams, mean %, 95th percentile %) of the toy's size.
+    // The public Spot is skipped (with a line on stderr) when it is not here.
     for (model, seams, mean, p95) in [
-        ("patterns/ball.obj", "patterns/ball.seams.ron", 3.0, 5.0),
-        ("patterns/teddy.obj", "patterns/teddy.seams.ron", 2.0, 5.0),
         (
-            "../shared/models/spot/spot.obj",
+            Some(repo("patterns/ball.obj")),
+            "patterns/ball.seams.ron",
+            3.0,
+            5.0,
+        ),
+        (
+            Some(repo("patterns/teddy.obj")),
+            "patterns/teddy.seams.ron",
+            2.0,
+            5.0,
+        ),
+        (
+            support::model("spot/spot.obj"),
             "tests/fixtures/spot.seams.ron",
             3.0,
             7.0,
         ),
     ] {
-        let f = stuffed_fidelity(model, seams);
+        let Some(model) = model else { continue };
+        let f = stuffed_fidelity(&model, seams);
+        let name = model.display();
         assert!(
             f.overall.mean_percent < mean && f.overall.p95_percent < p95,
-            "{model}: {:?}",
+            "{name}: {:?}",
             f.overall
         );
         assert!(
             f.patches.iter().all(|(_, d)| d.mean_percent < 2.0 * mean),
-            "{model}: {:?}",
+            "{name}: {:?}",
             f.patches
         );
     }

@@ -1,28 +1,21 @@
 //! The shared real models, cut with their seam files in `tests/fixtures/`, split into the
 //! expected named patches with the expected topology.
 
-use std::path::{Path, PathBuf};
+mod support;
 
 use knit3d::mesh::{Mesh, load_obj};
 use knit3d::seams::{self, SeamFile};
 use knit3d::segment::{Patches, Topology, segment};
 
-fn model(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/models")
-        .join(rel)
-}
-
 fn fixture(name: &str) -> SeamFile {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures")
-        .join(name);
+    let path = support::fixture(name);
     let text = std::fs::read_to_string(&path).unwrap();
     seams::parse(&text, &path).unwrap()
 }
 
-fn load(rel: &str) -> Mesh {
-    load_obj(&model(rel)).unwrap().0
+/// The public model at `rel`, or `None` (the test skips) when it is not here.
+fn load(rel: &str) -> Option<Mesh> {
+    Some(load_obj(&support::model(rel)?).unwrap().0)
 }
 
 /// Cuts `mesh` with `seams`, both scaled to a 150 mm toy as the pipeline does.
@@ -68,7 +61,10 @@ fn holes(holes: usize) -> Topology {
 
 #[test]
 fn spot_splits_into_head_ears_horns_muzzle_body_legs_and_tail() {
-    let p = cut(load("spot/spot.obj"), fixture("spot.seams.ron"));
+    let Some(spot) = load("spot/spot.obj") else {
+        return;
+    };
+    let p = cut(spot, fixture("spot.seams.ron"));
     check(
         &p,
         &[
@@ -109,10 +105,10 @@ fn spot_splits_into_head_ears_horns_muzzle_body_legs_and_tail() {
 
 #[test]
 fn bunny_splits_into_head_ears_body_and_tail() {
-    let p = cut(
-        load("stanford-bunny/stanford-bunny.obj"),
-        fixture("bunny.seams.ron"),
-    );
+    let Some(bunny) = load("stanford-bunny/stanford-bunny.obj") else {
+        return;
+    };
+    let p = cut(bunny, fixture("bunny.seams.ron"));
     // The body's outer edge is the neck; its holes are the tail and the five scanner holes.
     check(
         &p,
@@ -130,7 +126,10 @@ fn bunny_splits_into_head_ears_body_and_tail() {
 
 #[test]
 fn teapot_splits_into_body_lid_spout_and_handle() {
-    let p = cut(load("teapot/teapot.obj"), fixture("teapot.seams.ron"));
+    let Some(teapot) = load("teapot/teapot.obj") else {
+        return;
+    };
+    let p = cut(teapot, fixture("teapot.seams.ron"));
     check(
         &p,
         &[
@@ -145,7 +144,10 @@ fn teapot_splits_into_body_lid_spout_and_handle() {
 
 #[test]
 fn without_seams_spot_is_one_closed_patch_with_a_warning() {
-    let p = segment(&load("spot/spot.obj"), None).unwrap();
+    let Some(spot) = load("spot/spot.obj") else {
+        return;
+    };
+    let p = segment(&spot, None).unwrap();
     assert_eq!(p.patches.len(), 1);
     assert_eq!(p.patches[0].topology, Topology::Sphere);
     assert_eq!(p.warnings.len(), 1);

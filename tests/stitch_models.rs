@@ -3,6 +3,8 @@
 //! about a stitch apart along a round and a row apart between rounds, and the shaping must be
 //! spread rather than stacked.
 
+mod support;
+
 use glam::DVec3;
 use knit3d::pattern::{PatchPattern, StitchKind, check_workable};
 use knit3d::settings::Settings;
@@ -175,13 +177,11 @@ fn other_gauges_and_seeds_are_workable_too() {
     }
 }
 
-fn shared_model(rel: &str, seams_fixture: &str) -> (Mesh, String) {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mesh = knit3d::mesh::load_obj(&root.join("../shared/models").join(rel))
-        .unwrap()
-        .0;
-    let seams = std::fs::read_to_string(root.join("tests/fixtures").join(seams_fixture)).unwrap();
-    (mesh, seams)
+/// A public model and its seam file's text, or `None` when the model is not here.
+fn shared_model(rel: &str, seams_fixture: &str) -> Option<(Mesh, String)> {
+    let mesh = knit3d::mesh::load_obj(&support::model(rel)?).unwrap().0;
+    let seams = std::fs::read_to_string(support::fixture(seams_fixture)).unwrap();
+    Some((mesh, seams))
 }
 
 #[test]
@@ -196,7 +196,9 @@ fn spot_the_bunny_and_the_teapot_are_workable_everywhere() {
         ),
         ("teapot", "teapot/teapot.obj", "teapot.seams.ron"),
     ] {
-        let (mesh, seams) = shared_model(rel, seams);
+        let Some((mesh, seams)) = shared_model(rel, seams) else {
+            continue;
+        };
         let all = patterns(mesh, &seams, &settings);
         check(name, &all, &settings);
     }
