@@ -292,17 +292,67 @@ impl Doc {
 /// The whole written pattern of a project.
 ///
 /// Input: the project, US or UK terms, text or Markdown. Output: the pattern, ready to print.
+/// The steps, in the order they are printed: title and introduction, materials, gauge,
+/// abbreviations, notes on working, each piece's rounds with its stuffing and closing, the
+/// assembly, and the generator's warnings.
 pub fn written_pattern(project: &Project, terms: Terms, format: TextFormat) -> String {
     let mut doc = Doc {
         format,
         out: String::new(),
     };
     let names: Vec<String> = project.palette.iter().map(|y| y.name.clone()).collect();
-    let settings = &project.settings;
-    let w = settings.stitch_width_mm;
-    let h = settings.row_height_mm;
-    let sc = terms.name(StitchKind::Sc);
+    let estimate = crate::yarn::estimate(project);
+    let ctx = Context {
+        project,
+        terms,
+        names: &names,
+        estimate: &estimate,
+        w: project.settings.stitch_width_mm,
+        h: project.settings.row_height_mm,
+        sc: terms.name(StitchKind::Sc),
+    };
+    title_and_intro(&mut doc, &ctx);
+    materials(&mut doc, &ctx);
+    gauge(&mut doc, &ctx);
+    abbreviations(&mut doc, &ctx);
+    working_notes(&mut doc, &ctx);
+    for piece in pieces(project, terms, &names) {
+        piece_section(&mut doc, &ctx, &piece);
+    }
+    assembly(&mut doc, &ctx);
+    generator_notes(&mut doc, project);
+    let mut out = doc.out;
+    while out.ends_with("\n\n") {
+        out.pop();
+    }
+    out
+}
 
+/// What every step of the written pattern reads.
+struct Context<'a> {
+    project: &'a Project,
+    terms: Terms,
+    /// The yarn names, by palette index.
+    names: &'a [String],
+    estimate: &'a crate::yarn::YarnEstimate,
+    /// Stitch width and row height, mm.
+    w: f64,
+    h: f64,
+    /// The name of a single crochet in these terms.
+    sc: &'static str,
+}
+
+impl Context<'_> {
+    /// How far from a piece's stitches a seam curve may lie and still be sewn to them.
+    fn seam_reach(&self) -> f32 {
+        (self.w.max(self.h) * 1.5) as f32
+    }
+}
+
+/// Step 1: the title (from the model's file name) and a paragraph of size, pieces and time.
+fn title_and_intro(doc: &mut Doc, ctx: &Context) {
+    let project = ctx.project;
+    let sc = ctx.sc;
     let stem = std::path::Path::new(&project.model.path)
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -342,30 +392,34 @@ pub fn written_pattern(project: &Project, terms: Terms, format: TextFormat) -> S
         if project.patches.len() == 1 { "" } else { "s" },
         total_stitches
     ));
-    let estimate = crate::yarn::estimate(project);
+    let estimate = ctx.estimate;
     if estimate.totals.minutes > 0.0 {
         intro.push(format!(
             "About {:.0} m of yarn and {} of crochet at {:.0} stitches a minute.",
             estimate.totals.yarn_m.ceil(),
             duration(estimate.totals.minutes),
-            settings.yarn.stitches_per_minute
+            project.settings.yarn.stitches_per_minute
         ));
     }
-    intro.push(format!("Written in {} crochet terms.", terms.label()));
+    intro.push(format!("Written in {} crochet terms.", ctx.terms.label()));
     doc.para(&intro.join(" "));
+}
 
-    // Materials.
+/// Step 2: the materials: each yarn with its length, the hook, stuffing and notions.
+fn materials(doc: &mut Doc, ctx: &Context) {
+    let project = ctx.project;
+    let w = ctx.w;
     doc.heading("Materials");
     let mut materials = Vec::new();
     for (i, yarn) in project.palette.iter().enumerate() {
         let hex = format!("#{:02X}{:02X}{:02X}", yarn.rgb[0], yarn.rgb[1], yarn.rgb[2]);
-        let length = match estimate.colours.get(i) {
+        let length = match ctx.estimate.colours.get(i) {
             Some(c) => format!(
                 "about {:.0} m ({} skein{} of {:.0} m)",
                 c.length_m.ceil(),
                 c.skeins,
                 if c.skeins == 1 { "" } else { "s" },
-                settings.yarn.skein_m
+                project.settings.yarn.skein_m
             ),
             None => "not used".to_string(),
         };
@@ -382,15 +436,22 @@ pub fn written_pattern(project: &Project, terms: Terms, format: TextFormat) -> S
     materials.push("Polyester fibrefill stuffing".into());
     materials.push("Stitch marker, tapestry needle, scissors".into());
     doc.bullets(&materials);
+}
 
+/// Step 3: the gauge.
+fn gauge(doc: &mut Doc, ctx: &Context) {
+    let (w, h, sc) = (ctx.w, ctx.h, ctx.sc);
     doc.heading("Gauge");
     doc.para(&format!(
         "Each {sc} is {w:.1} mm wide and each round {h:.1} mm tall: {:.0} {sc} × {:.0} rounds = 5 cm × 5 cm, worked in the round. Check your gauge on a flat circle before you start; use a smaller hook if your stitches are bigger, a larger one if they are smaller. The finished size follows the gauge.",
         50.0 / w,
         50.0 / h
     ));
+}
 
-    // Abbreviations: only those used.
+/// Step 4: the abbreviations, only those the pattern uses.
+fn abbreviations(doc: &mut Doc, ctx: &Context) {
+    let (project, terms) = (ctx.project, ctx.terms);
     doc.heading(&format!("Abbreviations ({} terms)", terms.label()));
     let used = |k: StitchKind| {
         project
@@ -425,46 +486,89 @@ pub fn written_pattern(project: &Project, terms: Terms, format: TextFormat) -> S
     abbrev.push("[ ] xN: work the stitches in brackets N times in all".into());
     abbrev.push("(N): the number of stitches at the end of the round".into());
     doc.bullets(&abbrev);
+}
 
+/// Step 5: how to work: spiral rounds, the marker, colour changes.
+fn working_notes(doc: &mut Doc, ctx: &Context) {
+    let sc = ctx.sc;
     doc.heading("Notes");
     doc.bullets(&[
         "Work in continuous rounds (a spiral): do not join at the end of a round and do not turn. Mark the first stitch of every round with the stitch marker and move it up as you go.".into(),
         format!("Every round starts where the one below started; \"{sc} 3\" means one {sc} in each of the next 3 stitches."),
         "To change colour, work the last stitch before the change until two loops are left on the hook, then finish it with the new colour. Carry or cut the old yarn as you prefer.".into(),
     ]);
+}
 
-    // The pieces.
-    let seam_reach = (w.max(h) * 1.5) as f32;
-    for piece in pieces(project, terms, &names) {
-        let p = piece.patterns[0];
-        doc.heading(&piece_heading(&piece.patterns));
-        let mut opening = Vec::new();
-        if let Some(c) = first_colour(p) {
-            opening.push(format!("With {}", colour_name(&names, c)));
+/// Step 6, for each piece: its heading, how to start, its rounds with where to start stuffing,
+/// and how to finish it.
+fn piece_section(doc: &mut Doc, ctx: &Context, piece: &Piece) {
+    let p = piece.patterns[0];
+    doc.heading(&piece_heading(&piece.patterns));
+    piece_opening(doc, ctx, p);
+    let shape = PieceShape::of(ctx, p);
+    for line in &piece.lines {
+        doc.step(Some(&line.label()), &line.text);
+        if shape
+            .stuff_after
+            .is_some_and(|r| r + 1 >= line.first && r < line.last)
+        {
+            doc.step(
+                None,
+                &format!(
+                    "Start stuffing firmly now (after Rnd {}), and keep adding stuffing as the opening narrows.",
+                    shape.stuff_after.unwrap_or(0) + 1
+                ),
+            );
         }
-        let start = match &p.start {
-            Start::MagicRing => "make a magic ring.".to_string(),
-            Start::Chain { base, .. } => {
-                // A chain of n worked from its 2nd ch, along one side and back: 2(n−1) loops.
-                let along = base.div_ceil(2);
-                format!(
-                    "ch {}. Round 1 is worked into {base} loops of the chain: {along} along one side and {} back along the other.",
-                    along + 1,
-                    base - along
-                )
-            }
-        };
-        opening.push(start);
-        doc.para(&opening.join(", "));
+    }
+    doc.step(None, &piece_finish(&shape, p));
+    doc.end_steps();
+}
 
+/// How a piece starts: its first yarn and the magic ring or the chain.
+fn piece_opening(doc: &mut Doc, ctx: &Context, p: &PatchPattern) {
+    let mut opening = Vec::new();
+    if let Some(c) = first_colour(p) {
+        opening.push(format!("With {}", colour_name(ctx.names, c)));
+    }
+    let start = match &p.start {
+        Start::MagicRing => "make a magic ring.".to_string(),
+        Start::Chain { base, .. } => {
+            // A chain of n worked from its 2nd ch, along one side and back: 2(n−1) loops.
+            let along = base.div_ceil(2);
+            format!(
+                "ch {}. Round 1 is worked into {base} loops of the chain: {along} along one side and {} back along the other.",
+                along + 1,
+                base - along
+            )
+        }
+    };
+    opening.push(start);
+    doc.para(&opening.join(", "));
+}
+
+/// What the stuffing and closing of a piece depend on.
+struct PieceShape {
+    /// The piece narrows towards its end (to under 80% of its widest round).
+    closing: bool,
+    /// A seam runs along its last round (it is sewn on by its edge).
+    sewn_at_edge: bool,
+    /// Stitches in the last round.
+    last_count: u32,
+    /// The round (0-based) after which stuffing starts.
+    stuff_after: Option<usize>,
+}
+
+impl PieceShape {
+    fn of(ctx: &Context, p: &PatchPattern) -> PieceShape {
         let counts: Vec<u32> = p.rounds.iter().map(|r| r.count()).collect();
         let max = counts.iter().copied().max().unwrap_or(0);
         let widest = counts.iter().rposition(|&c| c == max).unwrap_or(0);
         let last = counts.len().saturating_sub(1);
         let last_count = counts.last().copied().unwrap_or(0);
-        let sewn_at_edge = project.seams.iter().any(|s| {
+        let sewn_at_edge = ctx.project.seams.iter().any(|s| {
             s.patches.contains(&p.name)
-                && seam_span(p, &s.curve, seam_reach).is_some_and(|sp| sp.along_last_round)
+                && seam_span(p, &s.curve, ctx.seam_reach()).is_some_and(|sp| sp.along_last_round)
         });
         // Stuffing starts once the piece narrows to ~70% of its widest round, well before the
         // opening is too small for fingers.
@@ -476,66 +580,65 @@ pub fn written_pattern(project: &Project, terms: Terms, format: TextFormat) -> S
         } else {
             None
         };
-        for line in &piece.lines {
-            doc.step(Some(&line.label()), &line.text);
-            if stuff_after.is_some_and(|r| r + 1 >= line.first && r < line.last) {
-                doc.step(
-                    None,
-                    &format!(
-                        "Start stuffing firmly now (after Rnd {}), and keep adding stuffing as the opening narrows.",
-                        stuff_after.unwrap_or(0) + 1
-                    ),
-                );
-            }
+        PieceShape {
+            closing,
+            sewn_at_edge,
+            last_count,
+            stuff_after,
         }
-        let finish = if closing && !sewn_at_edge && last_count <= 8 {
-            "Finish stuffing. Fasten off, leaving a 20 cm tail; weave it through the front loops of the last round, pull tight to close the hole, and hide the end inside.".to_string()
-        } else if closing {
-            "Finish stuffing. Fasten off, leaving a long tail (about 40 cm) for sewing.".to_string()
-        } else {
-            let stuffing = match depth_ratio(p) {
-                d if d < 0.3 => "Do not stuff: it stays flat.",
-                d if d < 0.6 => "Stuff it lightly as you sew it on.",
-                _ => "Stuff it firmly as you sew it on.",
-            };
-            format!("Fasten off, leaving a long tail (about 40 cm) for sewing. {stuffing}")
+    }
+}
+
+/// The last step of a piece: close it, or leave a tail to sew it on (and how to stuff it).
+fn piece_finish(shape: &PieceShape, p: &PatchPattern) -> String {
+    if shape.closing && !shape.sewn_at_edge && shape.last_count <= 8 {
+        "Finish stuffing. Fasten off, leaving a 20 cm tail; weave it through the front loops of the last round, pull tight to close the hole, and hide the end inside.".to_string()
+    } else if shape.closing {
+        "Finish stuffing. Fasten off, leaving a long tail (about 40 cm) for sewing.".to_string()
+    } else {
+        let stuffing = match depth_ratio(p) {
+            d if d < 0.3 => "Do not stuff: it stays flat.",
+            d if d < 0.6 => "Stuff it lightly as you sew it on.",
+            _ => "Stuff it firmly as you sew it on.",
         };
-        doc.step(None, &finish);
-        doc.end_steps();
+        format!("Fasten off, leaving a long tail (about 40 cm) for sewing. {stuffing}")
     }
+}
 
-    // Assembly.
-    if !project.seams.is_empty() {
-        doc.heading("Assembly");
-        let mut steps = Vec::new();
-        for seam in &project.seams {
-            let find = |name: &str| project.patches.iter().find(|p| p.name == name);
-            let (Some(a), Some(b)) = (find(&seam.patches[0]), find(&seam.patches[1])) else {
-                steps.push(format!(
-                    "Sew {} to {} along their shared edge (one of them could not be worked: see the warnings).",
-                    display_name(&seam.patches[0]),
-                    display_name(&seam.patches[1])
-                ));
-                continue;
-            };
-            let sa = seam_span(a, &seam.curve, seam_reach);
-            let sb = seam_span(b, &seam.curve, seam_reach);
-            steps.push(assembly_step(a, sa.as_ref(), b, sb.as_ref()));
-        }
-        steps.push("Weave in all the ends.".into());
-        doc.bullets(&steps);
+/// Step 7: the assembly, one step per seam, then weaving in the ends.
+fn assembly(doc: &mut Doc, ctx: &Context) {
+    let project = ctx.project;
+    if project.seams.is_empty() {
+        return;
     }
+    doc.heading("Assembly");
+    let mut steps = Vec::new();
+    for seam in &project.seams {
+        let find = |name: &str| project.patches.iter().find(|p| p.name == name);
+        let (Some(a), Some(b)) = (find(&seam.patches[0]), find(&seam.patches[1])) else {
+            steps.push(format!(
+                "Sew {} to {} along their shared edge (one of them could not be worked: see the warnings).",
+                display_name(&seam.patches[0]),
+                display_name(&seam.patches[1])
+            ));
+            continue;
+        };
+        let sa = seam_span(a, &seam.curve, ctx.seam_reach());
+        let sb = seam_span(b, &seam.curve, ctx.seam_reach());
+        steps.push(assembly_step(a, sa.as_ref(), b, sb.as_ref()));
+    }
+    steps.push("Weave in all the ends.".into());
+    doc.bullets(&steps);
+}
 
-    if !project.warnings.is_empty() {
-        doc.heading("Notes from the pattern generator");
-        let warnings: Vec<String> = project.warnings.iter().map(|w| w.to_string()).collect();
-        doc.bullets(&warnings);
+/// Step 8: the generator's warnings, if any.
+fn generator_notes(doc: &mut Doc, project: &Project) {
+    if project.warnings.is_empty() {
+        return;
     }
-    let mut out = doc.out;
-    while out.ends_with("\n\n") {
-        out.pop();
-    }
-    out
+    doc.heading("Notes from the pattern generator");
+    let warnings: Vec<String> = project.warnings.iter().map(|w| w.to_string()).collect();
+    doc.bullets(&warnings);
 }
 
 /// How deep an open piece is for its opening: the distance from its centre (round 1) to the
