@@ -3,12 +3,14 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::files::printable;
+
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The user's input (a model, a seam file, a project) is wrong. Exit status 2.
-    #[error("{}: {message}", location(path, *line, *column))]
+    #[error("{}: {}", location(path, *line, *column), printable(message))]
     Input {
         path: PathBuf,
         line: Option<usize>,
@@ -16,10 +18,10 @@ pub enum Error {
         message: String,
     },
     /// A command-line value is wrong (a negative size, say). Exit status 2.
-    #[error("{0}")]
+    #[error("{}", printable(.0))]
     Usage(String),
     /// Reading or writing a file failed.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {source}", printable(&path.display().to_string()))]
     Io {
         path: PathBuf,
         #[source]
@@ -28,10 +30,11 @@ pub enum Error {
 }
 
 fn location(path: &Path, line: Option<usize>, column: Option<usize>) -> String {
+    let path = printable(&path.display().to_string()).into_owned();
     match (line, column) {
-        (Some(l), Some(c)) => format!("{}:{l}:{c}", path.display()),
-        (Some(l), None) => format!("{}:{l}", path.display()),
-        _ => path.display().to_string(),
+        (Some(l), Some(c)) => format!("{path}:{l}:{c}"),
+        (Some(l), None) => format!("{path}:{l}"),
+        _ => path,
     }
 }
 

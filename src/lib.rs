@@ -19,6 +19,7 @@ pub mod colour;
 pub mod error;
 pub mod examples;
 pub mod export;
+pub mod files;
 pub mod mesh;
 pub mod pattern;
 pub mod pipeline;

@@ -1,13 +1,13 @@
 //! The `knit3d` command: argument parsing only; the work is in the library.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use knit3d::pipeline::{self, Stage};
 use knit3d::settings::{Scale, Settings, Swatch, YarnSettings};
-use knit3d::{Error, Result};
+use knit3d::{Error, Result, files};
 
 #[derive(Parser)]
 #[command(
@@ -177,7 +177,8 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("knit3d: {e}");
+            // Not eprintln!: it panics when standard error is closed.
+            let _ = writeln!(std::io::stderr(), "knit3d: {e}");
             ExitCode::from(e.exit_code() as u8)
         }
     }
@@ -228,6 +229,11 @@ fn generate(args: GenerateArgs) -> Result<()> {
         .output
         .clone()
         .unwrap_or_else(|| default_output(&args.model));
+    // Never write over what is being read (`-o teddy.obj`, `-o teddy.seams.ron`).
+    let inputs: Vec<&Path> = std::iter::once(args.model.as_path())
+        .chain(args.seams.as_deref())
+        .collect();
+    files::refuse_inputs(&output, &inputs)?;
     let input = pipeline::Input {
         model: &args.model,
         seams: args.seams.as_deref(),
@@ -253,9 +259,11 @@ fn generate(args: GenerateArgs) -> Result<()> {
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
-    print!("{}", knit3d::export::report(&project, &rows));
-    println!("wrote {}", output.display());
-    Ok(())
+    files::stdout(&format!(
+        "{}wrote {}\n",
+        knit3d::export::report(&project, &rows),
+        output.display()
+    ))
 }
 
 fn simulate(path: &Path) -> Result<()> {
@@ -264,12 +272,15 @@ fn simulate(path: &Path) -> Result<()> {
     let warning = pipeline::simulate(&mut project, path);
     let seconds = clock.elapsed().as_secs_f64();
     project.save(path)?;
-    print!("{}", knit3d::export::fidelity_report(&project, seconds));
+    let mut text = knit3d::export::fidelity_report(&project, seconds);
     if let Some(w) = warning {
-        println!("warning: {w}");
+        text.push_str(&format!("warning: {w}\n"));
     }
-    println!("wrote the stuffed shape into {}", path.display());
-    Ok(())
+    text.push_str(&format!(
+        "wrote the stuffed shape into {}\n",
+        path.display()
+    ));
+    files::stdout(&text)
 }
 
 fn print(args: PrintArgs) -> Result<()> {
@@ -278,11 +289,9 @@ fn print(args: PrintArgs) -> Result<()> {
         TextFormatArg::Text => knit3d::export::TextFormat::Text,
         TextFormatArg::Markdown => knit3d::export::TextFormat::Markdown,
     };
-    println!(
-        "{}",
-        knit3d::export::written_pattern(&project, args.terms.into(), format)
-    );
-    Ok(())
+    let mut text = knit3d::export::written_pattern(&project, args.terms.into(), format);
+    text.push('\n');
+    files::stdout(&text)
 }
 
 fn export(args: ExportArgs) -> Result<()> {
@@ -299,6 +308,26 @@ fn export(args: ExportArgs) -> Result<()> {
             )
         })?;
     }
+    if let Some(output) = &args.output {
+        // Never write over the project, its progress, the model or the seam file.
+        let progress = knit3d::tui::progress::path_for(&args.project);
+        // The model and seam file as saved, and beside the project (as `simulate` finds them).
+        let dir = args.project.parent().unwrap_or(Path::new(""));
+        let saved = std::iter::once(&project.model.path).chain(&project.model.seams);
+        let sources: Vec<PathBuf> = saved
+            .flat_map(|p| {
+                let p = PathBuf::from(p);
+                let beside = p.file_name().map(|n| dir.join(n));
+                std::iter::once(p).chain(beside)
+            })
+            .collect();
+        let mut inputs = vec![args.project.as_path(), progress.as_path()];
+        inputs.extend(sources.iter().map(PathBuf::as_path));
+        files::refuse_inputs(output, &inputs)?;
+        if matches!(args.format, ExportFormatArg::Obj) {
+            files::refuse_inputs(&output.with_extension("mtl"), &inputs)?;
+        }
+    }
     let format = match args.format {
         ExportFormatArg::Json => Export::Json,
         ExportFormatArg::Svg => Export::Svg(args.terms.into()),
@@ -306,7 +335,7 @@ fn export(args: ExportArgs) -> Result<()> {
         ExportFormatArg::Obj => Export::Obj,
     };
     for line in knit3d::export::export(&project, format, args.output.as_deref())? {
-        eprintln!("wrote {}", line.display());
+        let _ = writeln!(std::io::stderr(), "wrote {}", line.display());
     }
     Ok(())
 }

@@ -86,17 +86,22 @@ pub fn generate(
     progress(Stage::Load);
     let clock = Instant::now();
     // Load first: it names a missing file, a directory or a huge one as bad input.
-    let (mut mesh, load_warnings) = mesh::load_obj(input.model)?;
-    let bytes = std::fs::read(input.model).map_err(|e| Error::io(input.model, e))?;
+    // Read once: the bytes that are loaded are the bytes that are hashed.
+    let bytes = crate::files::read(input.model, mesh::MAX_OBJ_BYTES, "OBJ")?;
+    let model_sha256 = sha256_hex(&bytes);
+    let (mut mesh, load_warnings) = mesh::load_obj_bytes(input.model, bytes)?;
     warnings.extend(load_warnings);
+    // Names are data: a group or material name never reaches a terminal or a file raw.
+    for name in mesh
+        .groups
+        .iter_mut()
+        .chain(mesh.materials.iter_mut().map(|m| &mut m.name))
+    {
+        *name = crate::files::printable(name).into_owned();
+    }
     let seam_file = match input.seams {
         Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| match e.kind() {
-                std::io::ErrorKind::InvalidData => {
-                    Error::input(path, "not a seam file (not UTF-8 text)")
-                }
-                _ => Error::io(path, e),
-            })?;
+            let text = crate::files::read_text(path, crate::files::MAX_SEAMS_BYTES, "seam")?;
             Some(seams::parse(&text, path)?)
         }
         None => None,
@@ -207,7 +212,7 @@ pub fn generate(
         settings: input.settings.clone(),
         model: ModelInfo {
             path: input.model.display().to_string(),
-            sha256: sha256_hex(&bytes),
+            sha256: model_sha256,
             vertices: mesh.positions.len(),
             faces: mesh.triangles.len(),
             seams: input.seams.map(|p| p.display().to_string()),

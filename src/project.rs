@@ -4,7 +4,7 @@
 //! The crocheter's progress is *not* in this file: it lives beside it (see
 //! [`crate::tui`]), so regenerating a pattern never throws progress away.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
@@ -94,7 +94,11 @@ impl Project {
                 ),
             ));
         }
-        ron::from_str(text).map_err(|e| ron_error(path, &e))
+        let project: Project = ron::from_str(text).map_err(|e| ron_error(path, &e))?;
+        project
+            .check()
+            .map_err(|problem| Error::input(path, format!("damaged project file: {problem}")))?;
+        Ok(project)
     }
 
     pub fn to_ron(&self) -> String {
@@ -104,16 +108,17 @@ impl Project {
         ron::ser::to_string_pretty(self, config).expect("a project always serialises")
     }
 
+    /// Reads and checks the project at `path` ([`crate::files::read_text`], then
+    /// [`Project::from_ron`]): a file that is not one, or one that is damaged, is bad input
+    /// naming the file and the place.
     pub fn load(path: &Path) -> Result<Project> {
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-        let text = std::str::from_utf8(&bytes)
-            .map_err(|_| Error::input(path, "not a project file (not UTF-8 text)"))?;
-        Project::from_ron(text, path)
+        let text = crate::files::read_text(path, crate::files::MAX_PROJECT_BYTES, "project")?;
+        Project::from_ron(&text, path)
     }
 
-    /// Writes atomically: a temporary file beside the target, then a rename.
+    /// Writes atomically ([`crate::files::write`]).
     pub fn save(&self, path: &Path) -> Result<()> {
-        write_atomically(path, self.to_ron().as_bytes())
+        crate::files::write(path, self.to_ron().as_bytes())
     }
 
     /// Total stitches over all patches.
@@ -122,35 +127,195 @@ impl Project {
     }
 }
 
-/// Writes `bytes` to `path` so that a crash at any moment leaves either the old or the new file.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
-    use std::io::Write;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "project".into());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::io(path, e)
-    })
-}
-
 fn ron_error(path: &Path, e: &ron::error::SpannedError) -> Error {
     Error::Input {
         path: path.to_path_buf(),
         line: Some(e.span.start.line),
         column: Some(e.span.start.col),
         message: format!("damaged project file: {}", e.code),
+    }
+}
+
+/// The most patches a project may have (a toy has tens).
+pub const MAX_PATCHES: usize = 10_000;
+/// The most yarns a palette may have.
+pub const MAX_PALETTE: usize = 1024;
+/// The longest name (of a patch, a yarn) a project may hold, in characters.
+pub const MAX_NAME: usize = 200;
+
+/// Why a name read from a file cannot be used, if it cannot: empty, too long, or holding
+/// control characters (which could drive the terminal; see [`crate::files::printable`]).
+pub fn name_problem(name: &str) -> Option<String> {
+    if name.trim().is_empty() {
+        Some("the name is empty".into())
+    } else if name.chars().count() > MAX_NAME {
+        Some(format!("the name is longer than {MAX_NAME} characters"))
+    } else if name.chars().any(char::is_control) {
+        Some(format!(
+            "the name {:?} holds control characters",
+            crate::files::printable(name)
+        ))
+    } else {
+        None
+    }
+}
+
+fn finite3(p: &[f32; 3]) -> bool {
+    p.iter().all(|v| v.is_finite())
+}
+
+impl Project {
+    /// Checks what the file format cannot: the settings within `generate`'s limits, every patch
+    /// workable (DESIGN.md §3) and within the stitch limits, colours in the palette, names
+    /// usable, numbers finite. Returns the place and what is wrong.
+    pub fn check(&self) -> std::result::Result<(), String> {
+        use crate::pipeline::MAX_STITCHES;
+        use crate::stitch::MAX_ROUND;
+        self.settings
+            .validate()
+            .map_err(|e| format!("settings: {e}"))?;
+        if !(self.model_unit_mm.is_finite() && self.model_unit_mm > 0.0) {
+            return Err(format!(
+                "model_unit_mm is {}, not a positive number",
+                self.model_unit_mm
+            ));
+        }
+        for (what, text) in [
+            ("model.path", Some(&self.model.path)),
+            ("model.seams", self.model.seams.as_ref()),
+        ] {
+            if let Some(text) = text
+                && text.chars().any(char::is_control)
+            {
+                return Err(format!("{what} holds control characters"));
+            }
+        }
+        if self.patches.len() > MAX_PATCHES {
+            return Err(format!(
+                "{} patches (the most is {MAX_PATCHES})",
+                self.patches.len()
+            ));
+        }
+        if self.palette.len() > MAX_PALETTE {
+            return Err(format!(
+                "{} yarns in the palette (the most is {MAX_PALETTE})",
+                self.palette.len()
+            ));
+        }
+        for (i, yarn) in self.palette.iter().enumerate() {
+            if let Some(problem) = name_problem(&yarn.name) {
+                return Err(format!("palette, yarn {}: {problem}", i + 1));
+            }
+        }
+        let mut total = 0usize;
+        for (i, patch) in self.patches.iter().enumerate() {
+            let place = format!("patch {} {:?}", i + 1, crate::files::printable(&patch.name));
+            if let Some(problem) = name_problem(&patch.name) {
+                return Err(format!("{place}: {problem}"));
+            }
+            if self.patches[..i].iter().any(|p| p.name == patch.name) {
+                return Err(format!("{place}: another patch has the same name"));
+            }
+            if let crate::pattern::Start::Chain { path, .. } = &patch.start {
+                if path.len() > MAX_ROUND {
+                    return Err(format!("{place}: the foundation chain has too many points"));
+                }
+                if !path.iter().all(finite3) {
+                    return Err(format!("{place}: the foundation chain is not finite"));
+                }
+            }
+            if patch.rounds.len() > MAX_STITCHES as usize {
+                return Err(format!("{place}: {} rounds", patch.rounds.len()));
+            }
+            for (r, round) in patch.rounds.iter().enumerate() {
+                if round.stitches.len() > MAX_ROUND {
+                    return Err(format!(
+                        "{place}, round {}: {} stitches (the most in a round is {MAX_ROUND})",
+                        r + 1,
+                        round.stitches.len()
+                    ));
+                }
+                total += round.stitches.len();
+                if total > MAX_STITCHES as usize {
+                    return Err(format!(
+                        "more than {MAX_STITCHES} stitches (generate's limit)"
+                    ));
+                }
+                for (s, st) in round.stitches.iter().enumerate() {
+                    if usize::from(st.colour) >= self.palette.len() {
+                        return Err(format!(
+                            "{place}, round {} stitch {}: colour {} is not in the palette of {}",
+                            r + 1,
+                            s + 1,
+                            st.colour,
+                            self.palette.len()
+                        ));
+                    }
+                    if !finite3(&st.pos) {
+                        return Err(format!(
+                            "{place}, round {} stitch {}: the position is not finite",
+                            r + 1,
+                            s + 1
+                        ));
+                    }
+                }
+            }
+            crate::pattern::check_workable(patch).map_err(|e| format!("{place}: {e}"))?;
+        }
+        for (i, seam) in self.seams.iter().enumerate() {
+            for name in &seam.patches {
+                if let Some(problem) = name_problem(name) {
+                    return Err(format!("seam {}: {problem}", i + 1));
+                }
+            }
+            if seam.curve.len() > MAX_STITCHES as usize || !seam.curve.iter().all(finite3) {
+                return Err(format!(
+                    "seam {}: the curve is not a finite line of points",
+                    i + 1
+                ));
+            }
+        }
+        for (i, w) in self.warnings.iter().enumerate() {
+            let texts = [Some(&w.message), w.patch.as_ref()];
+            if texts
+                .iter()
+                .flatten()
+                .any(|t| t.chars().any(char::is_control))
+            {
+                return Err(format!("warning {}: holds control characters", i + 1));
+            }
+        }
+        for (name, seconds) in &self.timings {
+            if name.chars().any(char::is_control) || !(seconds.is_finite() && *seconds >= 0.0) {
+                return Err(format!(
+                    "timings: {:?} is not a time",
+                    crate::files::printable(name)
+                ));
+            }
+        }
+        if let Some(stuffed) = &self.stuffed {
+            if stuffed.positions.len() != total {
+                return Err(format!(
+                    "stuffed: {} positions for {total} stitches",
+                    stuffed.positions.len()
+                ));
+            }
+            if !stuffed.positions.iter().all(finite3) {
+                return Err("stuffed: a position is not finite".into());
+            }
+            if let Some(f) = &stuffed.fidelity {
+                let all = std::iter::once(&f.overall).chain(f.patches.iter().map(|(_, d)| d));
+                for d in all {
+                    let numbers = [d.mean_mm, d.p95_mm, d.mean_percent, d.p95_percent];
+                    if !numbers.iter().all(|v| v.is_finite() && *v >= 0.0) {
+                        return Err("stuffed: a fidelity distance is not a distance".into());
+                    }
+                }
+                if f.patches.iter().any(|(n, _)| name_problem(n).is_some()) {
+                    return Err("stuffed: a fidelity patch name is not a name".into());
+                }
+            }
+        }
+        Ok(())
     }
 }

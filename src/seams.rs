@@ -81,7 +81,7 @@ impl Seam {
     /// How messages name seam `index` (0-based): `seam 3 "left ear"` or `seam 3`.
     pub fn label(&self, index: usize) -> String {
         match self.name() {
-            Some(name) => format!("seam {} \"{name}\"", index + 1),
+            Some(name) => format!("seam {} \"{}\"", index + 1, crate::files::printable(name)),
             None => format!("seam {}", index + 1),
         }
     }
@@ -123,20 +123,32 @@ pub fn parse(text: &str, path: &Path) -> Result<SeamFile> {
         column: None,
         message,
     };
+    if let Some(problem) = size_problem(&file) {
+        return Err(at(None, problem));
+    }
     for (i, seam) in file.seams.iter().enumerate() {
         let line = lines.seams.get(i).copied();
         let label = seam.label(i);
-        if let Some(problem) = seam_problem(seam) {
+        let problem = match seam
+            .name()
+            .filter(|n| !n.trim().is_empty())
+            .and_then(crate::project::name_problem)
+        {
+            Some(problem) => Some(problem),
+            None => seam_problem(seam),
+        };
+        if let Some(problem) = problem {
             return Err(at(line, format!("{label}: {problem}")));
         }
     }
+    let mut seen = std::collections::HashSet::new();
     for (i, patch) in file.patches.iter().enumerate() {
         let line = lines.patches.get(i).copied();
-        let problem = if patch.name.trim().is_empty() {
-            Some("the name is empty".to_string())
+        let problem = if let Some(problem) = crate::project::name_problem(&patch.name) {
+            Some(problem)
         } else if !finite(&patch.inside) {
             Some("`inside` is not a finite point".to_string())
-        } else if file.patches[..i].iter().any(|p| p.name == patch.name) {
+        } else if !seen.insert(patch.name.as_str()) {
             Some("another patch has the same name".to_string())
         } else {
             None
@@ -145,12 +157,57 @@ pub fn parse(text: &str, path: &Path) -> Result<SeamFile> {
             let label = if patch.name.trim().is_empty() {
                 format!("patch {}", i + 1)
             } else {
-                format!("patch {} \"{}\"", i + 1, patch.name)
+                format!(
+                    "patch {} \"{}\"",
+                    i + 1,
+                    crate::files::printable(&patch.name)
+                )
             };
             return Err(at(line, format!("{label}: {problem}")));
         }
     }
     Ok(file)
+}
+
+/// The most seams a seam file may list (a toy has tens; each plane cut walks the surface).
+pub const MAX_SEAMS: usize = 1000;
+/// The most points of one `Line` seam.
+pub const MAX_LINE_POINTS: usize = 10_000;
+/// The most points of all `Line` seams together.
+pub const MAX_POINTS: usize = 100_000;
+/// The most named patches.
+pub const MAX_PATCHES: usize = 1000;
+
+/// A seam file beyond the limits that keep segmentation quick, named.
+fn size_problem(file: &SeamFile) -> Option<String> {
+    let points = |s: &Seam| match s {
+        Seam::Line { points, .. } => points.len(),
+        Seam::Plane { .. } => 0,
+    };
+    let total: usize = file.seams.iter().map(points).sum();
+    if file.seams.len() > MAX_SEAMS {
+        Some(format!(
+            "{} seams: the most a seam file may list is {MAX_SEAMS}",
+            file.seams.len()
+        ))
+    } else if let Some(i) = file.seams.iter().position(|s| points(s) > MAX_LINE_POINTS) {
+        Some(format!(
+            "{}: {} points: the most in one line is {MAX_LINE_POINTS}",
+            file.seams[i].label(i),
+            points(&file.seams[i])
+        ))
+    } else if total > MAX_POINTS {
+        Some(format!(
+            "{total} line points in all: the most is {MAX_POINTS}"
+        ))
+    } else if file.patches.len() > MAX_PATCHES {
+        Some(format!(
+            "{} patches: the most a seam file may name is {MAX_PATCHES}",
+            file.patches.len()
+        ))
+    } else {
+        None
+    }
 }
 
 fn finite(p: &[f64; 3]) -> bool {

@@ -78,55 +78,76 @@ impl Default for YarnSettings {
     }
 }
 
+/// Limits that name themselves: each value `generate` takes, with the range it must lie in.
+/// Outside these a run would produce nonsense ("inf sc", "4294967295 skeins") or millions of
+/// stitches; the range is said in the message.
+pub mod limits {
+    /// `--size-mm`: 5 mm to 100 m.
+    pub const SIZE_MM: (f64, f64) = (5.0, 100_000.0);
+    /// `--unit-mm`: a micrometre to a kilometre per model unit.
+    pub const UNIT_MM: (f64, f64) = (1e-3, 1e6);
+    /// `--stitch-width-mm`, `--row-height-mm`: stitches that can be crocheted.
+    pub const STITCH_MM: (f64, f64) = (0.5, 100.0);
+    /// `--yarn-cm-per-stitch`.
+    pub const CM_PER_STITCH: (f64, f64) = (0.05, 1000.0);
+    /// `--tail-cm` (zero allowed).
+    pub const TAIL_CM: (f64, f64) = (0.0, 1000.0);
+    /// `--skein-m`: 10 cm to 100 km.
+    pub const SKEIN_M: (f64, f64) = (0.1, 100_000.0);
+    /// `--stitches-per-minute`.
+    pub const PACE: (f64, f64) = (0.1, 1000.0);
+    /// `--colors`.
+    pub const COLOURS: (usize, usize) = (1, 64);
+    /// `--swatch` stitches and rounds.
+    pub const SWATCH_COUNT: (u32, u32) = (1, 10_000);
+    /// `--swatch` yarn length in cm.
+    pub const SWATCH_CM: (f64, f64) = (0.01, 1e7);
+}
+
 impl Settings {
-    /// Refuses zero, negative and non-finite values, naming the option.
+    /// Refuses values outside [`limits`] (zero, negative, non-finite, absurd), naming the
+    /// option and its range.
     pub fn validate(&self) -> Result<()> {
-        let (scale_name, scale) = match self.scale {
-            Scale::UnitMm(v) => ("--unit-mm", v),
-            Scale::SizeMm(v) => ("--size-mm", v),
-        };
-        positive(scale_name, scale)?;
-        positive("--stitch-width-mm", self.stitch_width_mm)?;
-        positive("--row-height-mm", self.row_height_mm)?;
+        use limits::*;
+        match self.scale {
+            Scale::UnitMm(v) => within("--unit-mm", v, UNIT_MM)?,
+            Scale::SizeMm(v) => within("--size-mm", v, SIZE_MM)?,
+        }
+        within("--stitch-width-mm", self.stitch_width_mm, STITCH_MM)?;
+        within("--row-height-mm", self.row_height_mm, STITCH_MM)?;
         if let Some(c) = self.yarn.cm_per_stitch {
-            positive("--yarn-cm-per-stitch", c)?;
+            within("--yarn-cm-per-stitch", c, CM_PER_STITCH)?;
         }
         if let Some(s) = self.yarn.swatch {
-            if s.stitches == 0 || s.rounds == 0 {
-                return Err(Error::Usage(
-                    "--swatch needs at least one stitch and one round".into(),
-                ));
+            let (lo, hi) = SWATCH_COUNT;
+            if !(lo..=hi).contains(&s.stitches) || !(lo..=hi).contains(&s.rounds) {
+                return Err(Error::Usage(format!(
+                    "--swatch needs {lo} to {hi} stitches and rounds, not {} and {}",
+                    s.stitches, s.rounds
+                )));
             }
-            positive("--swatch yarn length", s.cm)?;
+            within("--swatch yarn length (cm)", s.cm, SWATCH_CM)?;
         }
-        positive("--skein-m", self.yarn.skein_m)?;
-        positive("--stitches-per-minute", self.yarn.stitches_per_minute)?;
-        if !(self.yarn.tail_cm.is_finite() && self.yarn.tail_cm >= 0.0) {
+        within("--skein-m", self.yarn.skein_m, SKEIN_M)?;
+        within("--stitches-per-minute", self.yarn.stitches_per_minute, PACE)?;
+        within("--tail-cm", self.yarn.tail_cm, TAIL_CM)?;
+        let (lo, hi) = COLOURS;
+        if !(lo..=hi).contains(&self.max_colours) {
             return Err(Error::Usage(format!(
-                "--tail-cm must be zero or a positive number, not {}",
-                self.yarn.tail_cm
+                "--colors must be from {lo} to {hi}, not {}",
+                self.max_colours
             )));
-        }
-        if self.max_colours == 0 {
-            return Err(Error::Usage("--colors must be at least 1".into()));
-        }
-        // A stitch smaller than a tenth of a millimetre or a toy bigger than 100 m would
-        // produce millions of stitches: refuse rather than run out of memory.
-        if self.stitch_width_mm < 0.5 || self.row_height_mm < 0.5 {
-            return Err(Error::Usage(
-                "stitches smaller than 0.5 mm cannot be crocheted: use a larger --stitch-width-mm / --row-height-mm".into(),
-            ));
         }
         Ok(())
     }
 }
 
-fn positive(name: &str, value: f64) -> Result<()> {
-    if value.is_finite() && value > 0.0 {
+fn within(name: &str, value: f64, (lo, hi): (f64, f64)) -> Result<()> {
+    if value.is_finite() && (lo..=hi).contains(&value) {
         Ok(())
     } else {
         Err(Error::Usage(format!(
-            "{name} must be a positive number, not {value}"
+            "{name} must be from {lo} to {hi}, not {value}"
         )))
     }
 }

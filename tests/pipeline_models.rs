@@ -185,7 +185,8 @@ fn stuffed_shapes_stay_close_to_their_models() {
 fn a_huge_size_is_refused_before_any_work() {
     let model = repo("patterns/ball.obj");
     let settings = Settings {
-        scale: knit3d::settings::Scale::SizeMm(1e6),
+        // 50 m: within --size-mm's range, but far too many stitches.
+        scale: knit3d::settings::Scale::SizeMm(5e4),
         ..Settings::default()
     };
     let input = Input {

@@ -16,11 +16,11 @@ pub mod written;
 pub use report::{fidelity_report, report, yarn_summary};
 pub use written::{TextFormat, written_pattern};
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use crate::files;
 use crate::pattern::Terms;
-use crate::project::{Project, write_atomically};
+use crate::project::Project;
 use crate::{Error, Result};
 
 /// What `knit3d export` writes.
@@ -42,15 +42,11 @@ pub fn export(project: &Project, format: Export, output: Option<&Path>) -> Resul
     let single = |text: String| -> Result<Vec<PathBuf>> {
         match output {
             Some(path) => {
-                write_atomically(path, text.as_bytes())?;
+                files::write(path, text.as_bytes())?;
                 Ok(vec![path.to_path_buf()])
             }
             None => {
-                let mut stdout = std::io::stdout().lock();
-                stdout
-                    .write_all(text.as_bytes())
-                    .and_then(|_| stdout.flush())
-                    .map_err(|e| Error::io("<stdout>", e))?;
+                files::stdout(&text)?;
                 Ok(Vec::new())
             }
         }
@@ -69,8 +65,8 @@ pub fn export(project: &Project, format: Export, output: Option<&Path>) -> Resul
                     .file_name()
                     .map(|n| n.to_string_lossy().into_owned())
                     .unwrap_or_else(|| "stitches.mtl".into());
-                write_atomically(&mtl_path, obj::mtl(project).as_bytes())?;
-                write_atomically(path, obj::to_obj(project, Some(&mtl_name)).as_bytes())?;
+                files::write(&mtl_path, obj::mtl(project).as_bytes())?;
+                files::write(path, obj::to_obj(project, Some(&mtl_name)).as_bytes())?;
                 Ok(vec![path.to_path_buf(), mtl_path])
             }
             None => single(obj::to_obj(project, None)),
@@ -91,7 +87,7 @@ pub fn export(project: &Project, format: Export, output: Option<&Path>) -> Resul
                         ("rounds", svg::rounds_chart(p, &project.palette, terms)),
                     ] {
                         let path = dir.join(format!("{stem}-{suffix}.svg"));
-                        write_atomically(&path, text.as_bytes())?;
+                        files::write(&path, text.as_bytes())?;
                         written.push(path);
                     }
                 }

@@ -2,7 +2,6 @@
 
 use std::cell::RefCell;
 use std::collections::HashMap;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use glam::DVec3;
@@ -33,7 +32,13 @@ const MAX_TEXTURE_BYTES: u64 = 256 << 20;
 /// malformed line, a non-finite number, a zero or out-of-range index, or no faces at all
 /// (also none left after cleaning).
 pub fn load_obj(path: &Path) -> Result<(Mesh, Vec<Warning>)> {
-    let text = read_text(path, MAX_OBJ_BYTES, "OBJ")?;
+    load_obj_bytes(path, crate::files::read(path, MAX_OBJ_BYTES, "OBJ")?)
+}
+
+/// [`load_obj`] of the bytes already read from `path` (by [`crate::files::read`]), so that a
+/// caller that also hashes them reads the file once.
+pub fn load_obj_bytes(path: &Path, bytes: Vec<u8>) -> Result<(Mesh, Vec<Warning>)> {
+    let text = checked_text(path, bytes, "OBJ")?;
     // A byte-order mark would glue itself to the first keyword.
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut warnings = Vec::new();
@@ -122,35 +127,11 @@ pub fn load_obj(path: &Path) -> Result<(Mesh, Vec<Warning>)> {
 /// Reads a whole file as text, refusing directories, huge files, empty files and binary data
 /// with one line each.
 fn read_text(path: &Path, limit: u64, what: &str) -> Result<String> {
-    let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => Error::input(path, "no such file"),
-        _ => Error::io(path, e),
-    })?;
-    if meta.is_dir() {
-        return Err(Error::input(
-            path,
-            format!("is a directory, not an {what} file"),
-        ));
-    }
-    let too_big = || {
-        Error::input(
-            path,
-            format!(
-                "too large for an {what} file here (over {} MB)",
-                limit >> 20
-            ),
-        )
-    };
-    if meta.len() > limit {
-        return Err(too_big());
-    }
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(limit + 1).read_to_end(&mut bytes))
-        .map_err(|e| Error::io(path, e))?;
-    if bytes.len() as u64 > limit {
-        return Err(too_big());
-    }
+    checked_text(path, crate::files::read(path, limit, what)?, what)
+}
+
+/// Refuses empty files and binary data with one line each.
+fn checked_text(path: &Path, bytes: Vec<u8>, what: &str) -> Result<String> {
     if bytes.iter().all(u8::is_ascii_whitespace) {
         return Err(Error::input(path, "the file is empty"));
     }
@@ -359,8 +340,10 @@ fn load_texture(
         .find(|c| c.is_file())
         .unwrap_or(&candidates[1])
         .clone();
-    let decoded = image::ImageReader::open(&file)
+    // Through `files::read`: a FIFO or a device named as a texture must not hang the load.
+    let decoded = crate::files::read(&file, MAX_TEXTURE_BYTES, "image")
         .map_err(|e| e.to_string())
+        .map(|bytes| image::ImageReader::new(std::io::Cursor::new(bytes)))
         .and_then(|mut r| {
             let mut limits = image::Limits::default();
             limits.max_alloc = Some(MAX_TEXTURE_BYTES);

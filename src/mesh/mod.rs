@@ -11,7 +11,7 @@ mod scan;
 mod write;
 
 pub use clean::{MeshStats, WELD_TOLERANCE, clean};
-pub use load::{MAX_OBJ_BYTES, load_obj};
+pub use load::{MAX_OBJ_BYTES, load_obj, load_obj_bytes};
 pub use write::obj_string;
 
 use glam::DVec3;

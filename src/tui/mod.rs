@@ -30,8 +30,6 @@ pub use style::{Colours, Look};
 
 use std::io::stdout;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 use crossterm::event::{self, Event, KeyEventKind, MouseButton, MouseEventKind};
@@ -48,8 +46,13 @@ pub struct Options {
     pub ascii: bool,
 }
 
-/// Loads `path` and its progress, fitted to the project (notes say what changed, if anything).
-pub fn load(path: &Path, options: Options, look: Look) -> Result<(App, Vec<String>)> {
+/// Loads `path` and its progress, fitted to the project (notes say what changed, if anything),
+/// and the kept progress of patches no longer in the project.
+pub fn load(
+    path: &Path,
+    options: Options,
+    look: Look,
+) -> Result<(App, Vec<String>, Vec<progress::PatchProgress>)> {
     let project = Project::load(path)?;
     let progress_path = progress::path_for(path);
     let (progress, notes) = match Progress::load(&progress_path)? {
@@ -59,25 +62,29 @@ pub fn load(path: &Path, options: Options, look: Look) -> Result<(App, Vec<Strin
         }
         None => (Progress::new(&project), Vec::new()),
     };
+    let absent = progress.absent(&project);
     let title = path.file_name().map_or_else(
         || path.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
+        |n| crate::files::printable(&n.to_string_lossy()).into_owned(),
     );
     let mut app = App::new(project, &progress, title, look);
     if let Some(t) = options.terms {
         app.terms = t;
     }
-    Ok((app, notes))
+    Ok((app, notes, absent))
 }
 
-/// Opens the project at `path` in the terminal until the user quits (or SIGHUP / SIGTERM).
+/// Opens the project at `path` in the terminal until the user quits (or SIGHUP, SIGINT,
+/// SIGTERM: the terminal is restored, and the progress is already saved).
 pub fn open(path: &Path, options: Options) -> Result<()> {
     let look = Look {
         colours: Colours::from_env(),
         ascii: options.ascii,
     };
-    let (mut app, notes) = load(path, options, look)?;
-    let progress_path = progress::path_for(path);
+    // One follower per project: a second `open` is refused before it reads anything.
+    let mut saver = progress::Saver::lock(path)?;
+    let (mut app, notes, absent) = load(path, options, look)?;
+    saver.keep(absent);
     if !notes.is_empty() {
         let mut lines = vec![
             "This project was regenerated since you last worked on it.".to_string(),
@@ -88,24 +95,23 @@ pub fn open(path: &Path, options: Options) -> Result<()> {
     }
     // Save straight away: a reconciled progress is written before any key, so the note is
     // shown once and the file always matches the project.
-    let mut saved = app.progress().to_ron();
-    crate::project::write_atomically(&progress_path, saved.as_bytes())?;
+    saver.save(app.progress())?;
 
-    // A dropped SSH connection (SIGHUP) or a polite kill (SIGTERM): leave cleanly. Progress is
-    // already saved after every action; the loop checks this flag between events.
-    let stop = Arc::new(AtomicBool::new(false));
-    signal_hook::flag::register(signal_hook::consts::SIGTERM, Arc::clone(&stop))
+    // A dropped SSH connection (SIGHUP), Ctrl-C from outside raw mode or `kill -INT` (SIGINT),
+    // a polite kill (SIGTERM): restore the terminal and leave at once. crossterm's poll can
+    // spin on a dead tty without returning, so a flag checked by the loop would never be read;
+    // a thread of its own hears the signal instead. Progress is saved after every action
+    // (atomically), so leaving at once loses nothing.
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGHUP, SIGINT, SIGTERM])
         .map_err(|e| Error::io(path, e))?;
-    // A dropped connection closes the terminal under us, and crossterm's poll then spins on the
-    // dead tty without ever returning, so a flag would never be read. Progress is saved after
-    // every action (atomically), so leaving at once loses nothing.
-    // SAFETY: the handler only calls `_exit`, which is async-signal-safe.
-    unsafe {
-        signal_hook::low_level::register(signal_hook::consts::SIGHUP, || {
-            signal_hook::low_level::exit(129)
-        })
-    }
-    .map_err(|e| Error::io(path, e))?;
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            let _ = execute!(stdout(), event::DisableMouseCapture);
+            ratatui::restore();
+            std::process::exit(128 + signal);
+        }
+    });
 
     let mut terminal = ratatui::try_init().map_err(|e| Error::io("the terminal", e))?;
     // ratatui's panic hook restores raw mode and the screen; add mouse capture to what is undone.
@@ -115,7 +121,7 @@ pub fn open(path: &Path, options: Options) -> Result<()> {
         hook(info);
     }));
     let _ = execute!(stdout(), event::EnableMouseCapture);
-    let result = run(&mut terminal, &mut app, &stop, &progress_path, &mut saved);
+    let result = run(&mut terminal, &mut app, &mut saver);
     let _ = execute!(stdout(), event::DisableMouseCapture);
     ratatui::restore();
     result
@@ -124,9 +130,7 @@ pub fn open(path: &Path, options: Options) -> Result<()> {
 fn run(
     terminal: &mut ratatui::DefaultTerminal,
     app: &mut App,
-    stop: &AtomicBool,
-    progress_path: &Path,
-    saved: &mut String,
+    saver: &mut progress::Saver,
 ) -> Result<()> {
     let tty = |e| Error::io("the terminal", e);
     let size = terminal.size().map_err(tty)?;
@@ -135,7 +139,9 @@ fn run(
         height: size.height,
     });
     let mut dirty = true;
-    while !app.quit && !stop.load(Ordering::Relaxed) {
+    // `q` pressed once while the progress could not be saved: the next `q` quits anyway.
+    let mut warned = false;
+    while !app.quit {
         // Draw only when something changed: no flicker, nothing sent over a quiet SSH link.
         if dirty {
             terminal.draw(|f| ui::draw(f, app)).map_err(tty)?;
@@ -149,12 +155,18 @@ fn run(
         };
         app.update(action);
         dirty = true;
-        let now = app.progress().to_ron();
-        if now != *saved {
-            match crate::project::write_atomically(progress_path, now.as_bytes()) {
-                Ok(()) => *saved = now,
-                Err(e) => app.message = Some(format!("could not save your progress: {e}")),
-            }
+        if let Err(e) = saver.save(app.progress()) {
+            app.message = Some(format!("could not save your progress: {e}"));
+        }
+        if app.quit && saver.failed.is_some() && !warned {
+            app.quit = false;
+            warned = true;
+            app.message = Some(format!(
+                "Your progress is NOT saved ({}). Free some space and go on, or press q again to quit without it.",
+                saver.failed.as_deref().unwrap_or_default()
+            ));
+        } else if saver.failed.is_none() {
+            warned = false;
         }
     }
     Ok(())
