@@ -671,6 +671,22 @@ pub fn ball_seams() -> String {
     )
 }
 
+/// A closed surface: the zero set of `sdf` (negative inside) within `bounds`, meshed with
+/// surface nets on a grid of `cell`, faces outward, one group. For shapes with known answers in
+/// tests (a tube that branches, a torus).
+pub fn implicit(sdf: &dyn Fn(DVec3) -> f64, bounds: (DVec3, DVec3), cell: f64) -> Mesh {
+    let (positions, triangles) = mesh_implicit(sdf, bounds, cell);
+    let mut mesh = Mesh {
+        positions,
+        triangles,
+        ..Mesh::default()
+    };
+    orient_outward(&mut mesh);
+    mesh.face_group = vec![0; mesh.triangles.len()];
+    mesh.groups = vec!["shape".into()];
+    mesh
+}
+
 /// Meshes the zero set of `sdf` inside `bounds` with naive surface nets on a grid of `cell`.
 fn mesh_implicit(
     sdf: &dyn Fn(DVec3) -> f64,

@@ -40,8 +40,11 @@ pub struct PatchRow {
     pub faces: usize,
     pub area_cm2: f64,
     pub boundaries: usize,
+    /// The topology of the patch the piece was cut from.
     pub topology: Topology,
-    /// `None` when the patch was not knitted (a closed patch, say).
+    /// For a branch cut off where the rounds split: the piece it is sewn onto.
+    pub branch_of: Option<String>,
+    /// `None` when the patch was not knitted (one with a handle, say).
     pub knitted: Option<PatchCounts>,
 }
 
@@ -149,38 +152,62 @@ pub fn generate(
     let mut patterns = Vec::new();
     // The mesh faces each pattern lies on, so its stitches take their own patch's paint.
     let mut pattern_faces: Vec<Vec<u32>> = Vec::new();
+    // Where every branch cut off a patch is sewn back on.
+    let mut branch_seams: Vec<project::Seam> = Vec::new();
     for (index, patch) in patches.iter().enumerate() {
         progress(Stage::Patch {
             index,
             count: patches.len(),
         });
-        let mut row = PatchRow {
-            name: patch.name.clone(),
-            faces: patch.faces,
-            area_cm2: patch.area / 100.0,
-            boundaries: patch.boundaries.len(),
-            topology: patch.topology,
-            knitted: None,
-        };
-        if patch.topology.is_workable() {
-            let clock = Instant::now();
-            let contours = wrap::wrap(patch, &input.settings);
-            wrapping += clock.elapsed().as_secs_f64();
+        if !patch.topology.is_workable() {
+            rows.push(PatchRow {
+                name: patch.name.clone(),
+                faces: patch.faces,
+                area_cm2: patch.area / 100.0,
+                boundaries: patch.boundaries.len(),
+                topology: patch.topology,
+                branch_of: None,
+                knitted: None,
+            });
+            continue;
+        }
+        let clock = Instant::now();
+        let pieces = wrap::wrap_pieces(patch, &input.settings);
+        wrapping += clock.elapsed().as_secs_f64();
+        let names = piece_names(&patch.name, &pieces);
+        for (k, piece) in pieces.iter().enumerate() {
+            let contours = &piece.contours;
             warnings.extend(contours.warnings.iter().cloned());
             let clock = Instant::now();
-            let stitch_mesh = stitch::stitch(&contours, &input.settings);
+            let stitch_mesh = stitch::stitch(contours, &input.settings);
             // The stitch stage does not know which patch it is working on.
             warnings.extend(stitch_mesh.warnings.iter().map(|w| Warning {
-                patch: Some(patch.name.clone()),
+                patch: Some(names[k].clone()),
                 ..w.clone()
             }));
-            let pattern = pattern::build(&stitch_mesh, &patch.name);
+            let pattern = pattern::build(&stitch_mesh, &names[k]);
             meshing += clock.elapsed().as_secs_f64();
-            row.knitted = Some(PatchCounts::of(&pattern));
+            rows.push(PatchRow {
+                name: names[k].clone(),
+                faces: if k == 0 { patch.faces } else { 0 },
+                area_cm2: piece.area_mm2 / 100.0,
+                boundaries: if k == 0 { patch.boundaries.len() } else { 1 },
+                topology: patch.topology,
+                branch_of: piece.parent.map(|p| names[p].clone()),
+                knitted: Some(PatchCounts::of(&pattern)),
+            });
+            if let (Some(parent), Some(cut)) = (piece.parent, contours.loops.first()) {
+                // The branch is sewn on where it was cut off: along its last round.
+                let mut curve: Vec<[f32; 3]> = cut.iter().map(|p| p.as_vec3().to_array()).collect();
+                curve.extend(curve.first().copied());
+                branch_seams.push(project::Seam {
+                    patches: [names[parent].clone(), names[k].clone()],
+                    curve,
+                });
+            }
             patterns.push(pattern);
             pattern_faces.push(source_faces(patch));
         }
-        rows.push(row);
     }
     timings.push(("wrapping".to_string(), wrapping));
     timings.push(("meshing".to_string(), meshing));
@@ -204,6 +231,7 @@ pub fn generate(
             patches: j.patches.map(|i| patches[i].name.clone()),
             curve: j.curve.iter().map(|p| p.as_vec3().to_array()).collect(),
         })
+        .chain(branch_seams)
         .collect();
 
     let project = Project {
@@ -226,6 +254,20 @@ pub fn generate(
         stuffed: None,
     };
     Ok((project, rows))
+}
+
+/// The names of a patch's pieces: its own name, then `NAME branch 1`, `NAME branch 2`, … for
+/// the branches in the order the wrapping found them.
+fn piece_names(name: &str, pieces: &[wrap::WrappedPiece]) -> Vec<String> {
+    (0..pieces.len())
+        .map(|k| {
+            if k == 0 {
+                name.to_string()
+            } else {
+                format!("{name} branch {k}")
+            }
+        })
+        .collect()
 }
 
 /// The distinct mesh faces a patch was cut from (not its hole-filling fans).

@@ -97,6 +97,10 @@ pub struct NamedPatch {
     /// `"#rrggbb"` or a common colour name.
     #[serde(default)]
     pub colour: Option<String>,
+    /// For a closed patch (no boundary): where its magic ring goes. It is worked from there
+    /// to the far side of the patch and closed there.
+    #[serde(default)]
+    pub start: Option<[f64; 3]>,
 }
 
 /// Parses a seam file's text.
@@ -148,6 +152,8 @@ pub fn parse(text: &str, path: &Path) -> Result<SeamFile> {
             Some(problem)
         } else if !finite(&patch.inside) {
             Some("`inside` is not a finite point".to_string())
+        } else if patch.start.is_some_and(|p| !finite(&p)) {
+            Some("`start` is not a finite point".to_string())
         } else if !seen.insert(patch.name.as_str()) {
             Some("another patch has the same name".to_string())
         } else {
@@ -372,6 +378,9 @@ impl SeamFile {
         }
         for patch in &mut self.patches {
             scale(&mut patch.inside);
+            if let Some(start) = &mut patch.start {
+                scale(start);
+            }
         }
         self
     }

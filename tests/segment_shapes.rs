@@ -554,6 +554,7 @@ fn bad_meshes_are_errors_not_panics() {
             name: "x".into(),
             inside: [f64::NAN; 3],
             colour: None,
+            start: None,
         }],
     };
     let p = segment(&m, Some(&s)).unwrap();

@@ -1,11 +1,11 @@
 //! Wrapping the real patches of the example teddy and ball (cut along their seam files, at
-//! 150 mm with 5 mm stitches): rows a row height apart, the surface covered, no branch.
+//! 150 mm with 5 mm stitches): rows a row height apart, the surface covered, in one piece.
 
 use glam::DVec3;
 use knit3d::mesh::Mesh;
 use knit3d::segment::Patch;
 use knit3d::settings::Settings;
-use knit3d::wrap::{Centre, wrap_with_branches};
+use knit3d::wrap::{Centre, wrap_pieces};
 use knit3d::{examples, seams, segment};
 
 fn patches(mut mesh: Mesh, seam_text: &str) -> Vec<Patch> {
@@ -39,9 +39,10 @@ fn check(patches: &[Patch]) {
     let h = settings.row_height_mm;
     assert!(!patches.is_empty());
     for patch in patches {
-        let (c, branches) = wrap_with_branches(patch, &settings);
+        let mut pieces = wrap_pieces(patch, &settings);
         let name = &patch.name;
-        assert!(branches.is_empty(), "{name}: {branches:?}");
+        assert_eq!(pieces.len(), 1, "{name}: the rounds split");
+        let c = pieces.remove(0).contours;
         assert!(c.warnings.is_empty(), "{name}: {:?}", c.warnings);
         assert!(!c.loops.is_empty(), "{name}");
         // Rows a row height apart (a few percent off only where the mesh is coarser than the

@@ -11,7 +11,7 @@ mod shapes;
 use glam::DVec3;
 use knit3d::segment::Patch;
 use knit3d::settings::Settings;
-use knit3d::wrap::{Centre, Contours, wrap, wrap_with_branches};
+use knit3d::wrap::{Centre, Contours, wrap, wrap_pieces};
 
 fn settings(h: f64) -> Settings {
     Settings {
@@ -208,8 +208,9 @@ fn cup_wall_contours_keep_their_length() {
 }
 
 #[test]
-fn a_peanut_branches_and_warns() {
-    // Two round lobes joined by a narrow waist: the contours split at the waist.
+fn a_peanut_splits_into_two_pieces() {
+    // Two round lobes joined by a narrow waist: the contours split at the waist, and the
+    // lobe not followed becomes a piece of its own, wrapped from the split to its centre.
     let (r, h) = (40.0, 5.0);
     let radius = |phi: f64| r * (0.6 + 0.4 * (2.0 * phi).cos());
     let rings = 30;
@@ -224,28 +225,43 @@ fn a_peanut_branches_and_warns() {
         },
         DVec3::new(0.0, 0.0, -1.0),
     );
-    let (c, branches) = wrap_with_branches(&patch, &settings(h));
-    assert_eq!(branches.len(), 1, "{branches:?}");
-    let b = &branches[0];
-    // The lobes are alike: the capped one holds a good part of the surface.
-    assert!(b.area_mm2 > 0.2 * patch.area, "{b:?}");
-    let w = c.warnings.first().expect("a branch warning");
-    assert_eq!(w.patch.as_deref(), Some("peanut"));
-    let round = w.round.expect("the round of the branch") as usize;
-    assert_eq!(round, c.loops.len() - b.contour + 1);
-    assert!(w.message.contains("seam"), "{}", w.message);
-    // The waist is 2 × 0.2 R = 16 mm across: it closes after one or two rows.
+    let pieces = wrap_pieces(&patch, &settings(h));
+    assert_eq!(pieces.len(), 2);
+    let (main, lobe) = (&pieces[0], &pieces[1]);
+    assert_eq!(main.parent, None);
+    assert_eq!(lobe.parent, Some(0));
     assert!(
-        (1..=3).contains(&b.contour),
-        "split at contour {}",
-        b.contour
+        main.contours.warnings.is_empty(),
+        "{:?}",
+        main.contours.warnings
     );
-    // The kept lobe is wrapped on one side of the waist.
-    let side = c.loops[b.contour][0].x.signum();
-    for l in &c.loops[b.contour..] {
+    // The lobes are alike: the branch holds a good part of the surface, and the two pieces
+    // all of it.
+    assert!(lobe.area_mm2 > 0.2 * patch.area, "{}", lobe.area_mm2);
+    let sum = main.area_mm2 + lobe.area_mm2;
+    assert!(
+        (sum - patch.area).abs() < 0.02 * patch.area,
+        "{sum} of {}",
+        patch.area
+    );
+    // The waist is 2 × 0.2 R = 16 mm across: it closes after one or two rows. Each piece lies
+    // on its own side of it beyond the split.
+    let split = main.contours.loops.len() - 1;
+    assert!(split >= 3, "{split}");
+    let side = main.contours.loops.last().unwrap()[0].x.signum();
+    for l in &main.contours.loops[4..] {
         assert!(l.iter().all(|p| p.x * side > 0.0));
     }
-    assert_spacing(&c, h, 0.05);
+    for l in &lobe.contours.loops {
+        assert!(l.iter().all(|p| p.x * side < 0.0));
+    }
+    assert!(
+        lobe.contours.loops.len() >= 5,
+        "{}",
+        lobe.contours.loops.len()
+    );
+    assert_spacing(&main.contours, h, 0.05);
+    assert_spacing(&lobe.contours, h, 0.05);
 }
 
 #[test]
@@ -284,11 +300,16 @@ fn degenerate_patches_do_not_panic() {
     let c = wrap(&tiny, &settings(h));
     assert_eq!(c.loops.len(), 1);
     assert!(matches!(c.centre, Centre::Point(p) if p.length() < 1.0));
-    // No boundary at all.
+    // No boundary listed: wrapped from a pole, as a closed patch is.
     let mut closed = disk(10.0, 10.0, 2.0);
     closed.boundaries.clear();
     let c = wrap(&closed, &settings(h));
-    assert!(c.loops.is_empty() && !c.warnings.is_empty());
+    assert!(!c.loops.is_empty());
+    // Nothing at all.
+    let mut empty = disk(10.0, 10.0, 2.0);
+    empty.boundaries.clear();
+    empty.triangles.clear();
+    let _ = wrap(&empty, &settings(h));
     // Bad indices and NaNs are skipped.
     let mut bad = disk(20.0, 20.0, 2.0);
     bad.triangles.push([0, 1, 99_999]);

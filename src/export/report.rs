@@ -23,11 +23,12 @@ pub fn report(project: &Project, rows: &[PatchRow]) -> String {
         "dec"
     );
     for row in rows {
-        let topology = match row.topology {
-            Topology::Disk => "disk".to_string(),
-            Topology::DiskWithHoles { holes } => format!("disk, {holes} holes filled"),
-            Topology::Sphere => "closed: add a seam".to_string(),
-            Topology::Other { boundaries, euler } => {
+        let topology = match (&row.branch_of, row.topology) {
+            (Some(parent), _) => format!("branch of {parent}"),
+            (None, Topology::Disk) => "disk".to_string(),
+            (None, Topology::DiskWithHoles { holes }) => format!("disk, {holes} holes filled"),
+            (None, Topology::Sphere) => "closed, pole to pole".to_string(),
+            (None, Topology::Other { boundaries, euler }) => {
                 format!("χ={euler}, {boundaries} bdry: add seams")
             }
         };

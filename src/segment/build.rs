@@ -212,7 +212,7 @@ fn build_piece(
         .map(|&t| Some(mesh.origin[t as usize]))
         .collect();
     if topology.is_workable() {
-        for hole in &sorted_b[1..] {
+        for hole in sorted_b.iter().skip(1) {
             fill(&mut positions, &mut triangles, &mut source_face, hole);
         }
     }
@@ -227,6 +227,7 @@ fn build_piece(
             topology,
             area,
             faces,
+            start: None,
         },
         mesh_triangles: members,
         edge_neighbours: sorted_n,

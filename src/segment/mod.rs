@@ -33,7 +33,7 @@ pub enum Topology {
     Disk,
     /// One outer boundary and `holes` more, χ = 1 − holes: the holes are filled.
     DiskWithHoles { holes: usize },
-    /// No boundary, χ = 2: needs a seam.
+    /// No boundary, χ = 2: worked pole to pole (a ball, a body).
     Sphere,
     /// Anything else (a torus, a disk with a handle): needs more seams.
     Other { boundaries: usize, euler: i64 },
@@ -42,7 +42,10 @@ pub enum Topology {
 impl Topology {
     /// Whether this patch can be wrapped into rounds.
     pub fn is_workable(self) -> bool {
-        matches!(self, Topology::Disk | Topology::DiskWithHoles { .. })
+        matches!(
+            self,
+            Topology::Disk | Topology::DiskWithHoles { .. } | Topology::Sphere
+        )
     }
 }
 
@@ -77,6 +80,8 @@ pub struct Patch {
     pub area: f64,
     /// Number of mesh faces (triangles after cutting) in the patch, before filling.
     pub faces: usize,
+    /// Where a closed patch's magic ring goes (the seam file's `start`), in mesh units.
+    pub start: Option<DVec3>,
 }
 
 /// Where two patches meet: the crocheter sews them together along this curve. There is one
@@ -189,6 +194,7 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
     // Names: from the seam file, else from the groups, else "patch k" from the largest down.
     let mut names: Vec<Option<String>> = vec![None; pieces.len()];
     let mut rank: Vec<(u8, usize)> = vec![(2, 0); pieces.len()];
+    let mut starts: Vec<Option<DVec3>> = vec![None; pieces.len()];
     if let Some(file) = seams.filter(|f| !f.patches.is_empty()) {
         let index = SurfaceIndex::new(&cm.positions, &cm.triangles);
         for (k, named) in file.patches.iter().enumerate() {
@@ -203,6 +209,7 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
                 )),
                 None => {
                     names[p] = Some(named.name.clone());
+                    starts[p] = named.start.map(DVec3::from_array);
                     rank[p] = (0, k);
                 }
             }
@@ -269,14 +276,11 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
             continue;
         };
         patch.name = final_names[p].clone();
+        patch.start = starts[p];
         for b in &mut patch.boundaries {
             b.neighbour = b.neighbour.map(|q| new_index[q]);
         }
         match patch.topology {
-            Topology::Sphere => warnings.push(Warning::patch(
-                patch.name.clone(),
-                "closed (it has no boundary), so it cannot be worked in rounds: add a seam across it (a Plane or a closed Line)",
-            )),
             Topology::Other { boundaries, euler } => warnings.push(Warning::patch(
                 patch.name.clone(),
                 format!(

@@ -13,6 +13,7 @@
 mod centre;
 mod march;
 mod nearest;
+mod poles;
 mod surface;
 
 use glam::DVec3;
@@ -53,19 +54,21 @@ impl Default for Centre {
     }
 }
 
-/// A branch of the patch that was capped off when the contour split into several loops
-/// (see [`wrap_with_branches`]).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Branch {
-    /// Index into [`Contours::loops`] of the loop that was kept where the split happened: the
-    /// branch lies beyond `loops[contour - 1]`, beside `loops[contour]`.
-    pub contour: usize,
-    /// Surface area left unworked, in mm².
+/// One piece of a wrapped patch: the patch's own piece, or a branch cut off where its rounds
+/// split (see [`wrap_pieces`]).
+#[derive(Clone, Debug)]
+pub struct WrappedPiece {
+    pub contours: Contours,
+    /// `None` for the patch's own piece; for a branch, the piece it is sewn onto (an index into
+    /// the list [`wrap_pieces`] returns, always an earlier one). The branch was cut along its
+    /// `contours.loops[0]`, which lies between two rounds of that piece.
+    pub parent: Option<usize>,
+    /// Surface area the piece's rounds cover, in mm².
     pub area_mm2: f64,
-    /// Length of the capped branch's contour (its opening), in mm.
-    pub opening_mm: f64,
-    /// A point on the capped branch's contour.
-    pub at: DVec3,
+    /// Whether the piece is closed at `contours.loops[0]` (a closed patch: the last round is a
+    /// small circle round the closing pole, pulled shut through its front loops) rather than
+    /// sewn on or left open there.
+    pub closed: bool,
 }
 
 /// Edges longer than this many row heights are split before wrapping: crossings are placed
@@ -76,145 +79,195 @@ const REFINE_ROWS: f64 = 0.75;
 /// An innermost contour shorter than this many stitch widths is no round (fewer stitches than
 /// a magic ring holds): it is left to the centre.
 const MIN_LOOP_STITCHES: f64 = 2.0;
-/// Capped branches smaller than this many stitches' area are noise, capped without a warning.
-const WARN_BRANCH_STITCHES: f64 = 1.0;
+/// A branch with less area than this many stitches, or an opening shorter than this many
+/// stitch widths, is too small to be a piece of its own (a nub a row or two high): it is left
+/// to the rounds around it, which lie within a stitch of most of it.
+const BRANCH_MIN_STITCHES: f64 = 3.0;
 
-/// Wraps a workable patch (a disk after hole filling) into contours.
-///
-/// Input: `patch.positions` in mm, `patch.triangles` (holes already filled),
-/// `patch.boundaries[0]` the outer boundary; `settings.row_height_mm` (h) is the spacing of the
-/// contours, `settings.stitch_width_mm` (w) decides what is too small to be a round and how
-/// long a centre must be to become a chain.
-///
-/// Output: [`Contours`]: `loops[0]` the outer boundary, then one loop per row height inward
-/// (every point of `loops[k + 1]` about h from `loops[k]`), the centre, and a warning for every
-/// capped branch naming the patch and the round (in working order, counting the innermost loop
-/// as round 1) where the branch would be sewn on.
+/// Wraps a workable patch into contours: the patch's own piece only (see [`wrap_pieces`] for
+/// the branches).
 pub fn wrap(patch: &Patch, settings: &Settings) -> Contours {
-    wrap_with_branches(patch, settings).0
+    wrap_pieces(patch, settings)
+        .into_iter()
+        .next()
+        .map(|p| p.contours)
+        .unwrap_or_default()
 }
 
-/// [`wrap`], also returning every capped branch in wrapping order (branches too small to be
-/// worth a warning included).
-pub fn wrap_with_branches(patch: &Patch, settings: &Settings) -> (Contours, Vec<Branch>) {
+/// Wraps a workable patch (a disk after hole filling, or a closed genus-0 surface) into
+/// contours, as one piece or several.
+///
+/// Input: `patch.positions` in mm, `patch.triangles` (holes already filled),
+/// `patch.boundaries[0]` the outer boundary (none for a closed patch, which starts from a
+/// small circle around its closing pole: see `poles`), `patch.start` the magic ring's pole for
+/// a closed patch; `settings.row_height_mm` (h) is the spacing of the contours,
+/// `settings.stitch_width_mm` (w) decides what is too small to be a round and how long a
+/// centre must be to become a chain.
+///
+/// Output: the patch's own piece first, then every branch, each with its [`Contours`]:
+/// `loops[0]` the outer boundary (or the closing circle, or the cut a branch was taken off
+/// along), then one loop per row height inward (every point of `loops[k + 1]` about h from
+/// `loops[k]`), and the centre. Where a contour splits into several loops, the one around the
+/// largest remaining area goes on and every other becomes a branch piece of its own, wrapped
+/// from that loop to its tip (branches of branches too); only nubs smaller than
+/// `BRANCH_MIN_STITCHES` stitches are left to the rounds around them.
+pub fn wrap_pieces(patch: &Patch, settings: &Settings) -> Vec<WrappedPiece> {
     let h = settings.row_height_mm;
     let w = settings.stitch_width_mm;
-    let mut out = Contours::default();
-    let mut branches = Vec::new();
-    let Some(outer) = patch.boundaries.first() else {
-        out.warnings.push(Warning::patch(
-            &patch.name,
-            "the patch has no boundary to start wrapping from (a closed surface needs a seam)",
-        ));
-        return (out, branches);
-    };
     let n = patch.positions.len() as u32;
+    let outer = patch.boundaries.first();
     let boundary: Vec<DVec3> = outer
-        .vertices
-        .iter()
-        .filter(|&&v| v < n)
-        .map(|&v| patch.positions[v as usize])
-        .collect();
-    if !(h.is_finite() && h > 0.0 && w.is_finite() && w > 0.0) || boundary.len() < 3 {
+        .map(|b| {
+            b.vertices
+                .iter()
+                .filter(|&&v| v < n)
+                .map(|&v| patch.positions[v as usize])
+                .collect()
+        })
+        .unwrap_or_default();
+    let closed = outer.is_none();
+    let single = |contours: Contours| {
+        vec![WrappedPiece {
+            contours,
+            parent: None,
+            area_mm2: patch.area,
+            closed: false,
+        }]
+    };
+    if !(h.is_finite() && h > 0.0 && w.is_finite() && w > 0.0) || (!closed && boundary.len() < 3) {
+        let mut out = Contours::default();
         out.warnings.push(Warning::patch(
             &patch.name,
             "cannot wrap: the row height and stitch width must be positive and the boundary needs three points",
         ));
         out.centre = centre::centre(&boundary, &[], w.abs());
         out.loops.push(boundary);
-        return (out, branches);
+        return single(out);
     }
 
+    let outer_vertices: &[u32] = outer.map_or(&[], |b| b.vertices.as_slice());
     let surface = Surface::new(
         &patch.positions,
         &patch.triangles,
-        &outer.vertices,
+        outer_vertices,
         REFINE_ROWS * h,
     );
     let mut wrapper = Wrapper::new(&surface, h);
-    let mut loops_ep: Vec<Vec<EdgePoint>> = Vec::new();
-    let mut first: Vec<EdgePoint> = surface
-        .boundary
-        .iter()
-        .map(|&v| EdgePoint {
-            out: v,
-            inn: v,
-            pos: surface.positions[v as usize],
-        })
-        .collect();
-    let reversed = boundary_runs_backwards(&surface);
-    if reversed {
-        first.reverse();
-    }
-    let mut boundary = boundary;
-    if reversed {
-        boundary.reverse();
-    }
-    out.loops.push(boundary);
-    loops_ep.push(first);
+    let mut round = 0u32;
+    let first: Vec<EdgePoint> = if closed {
+        // The first contour is the circle one row round the closing pole: the last round,
+        // closed through its front loops.
+        let Some(pole) = poles::closing_pole(&surface, patch.start) else {
+            let mut out = Contours::default();
+            out.warnings.push(Warning::patch(
+                &patch.name,
+                "cannot wrap: the patch is empty",
+            ));
+            return single(out);
+        };
+        let seed = [EdgePoint {
+            out: pole,
+            inn: pole,
+            pos: surface.positions[pole as usize],
+        }];
+        round += 1;
+        let step = wrapper.step(&seed, round);
+        match wrapper.choose(step.loops, round) {
+            Some((kept, _)) => kept,
+            None => {
+                let mut out = Contours::default();
+                out.centre = Centre::Point(seed[0].pos);
+                return single(out);
+            }
+        }
+    } else {
+        let mut first: Vec<EdgePoint> = surface
+            .boundary
+            .iter()
+            .map(|&v| EdgePoint {
+                out: v,
+                inn: v,
+                pos: surface.positions[v as usize],
+            })
+            .collect();
+        if boundary_runs_backwards(&surface) {
+            first.reverse();
+        }
+        first
+    };
 
+    // Fronts still to wrap, last first: (piece, its first loop, the vertices beyond it that
+    // were set aside when it was found).
+    let mut pieces: Vec<WrappedPiece> = vec![WrappedPiece {
+        contours: Contours::default(),
+        parent: None,
+        area_mm2: 0.0,
+        closed,
+    }];
+    let mut fronts: Vec<(usize, Vec<EdgePoint>, Vec<u32>)> = vec![(0, first, Vec::new())];
     // Each round covers at least one vertex or moves the contour along every edge it crosses
     // by a row; this bound is never reached on a sane patch and stops a degenerate one.
-    let max_rounds = 2 * surface.positions.len() + 16;
-    let mut region: Vec<(DVec3, f64)> = Vec::new();
-    let mut capped: Vec<(Branch, bool)> = Vec::new();
-    for round in 1..=max_rounds as u32 {
-        let prev = loops_ep.last().map(Vec::as_slice).unwrap_or(&[]);
-        let step = wrapper.step(prev, round);
-        match wrapper.choose(step.loops, round, w * h * WARN_BRANCH_STITCHES) {
-            Some((kept, caps)) => {
-                for (area, opening, at, warn) in caps {
-                    capped.push((
-                        Branch {
-                            contour: out.loops.len(),
-                            area_mm2: area,
-                            opening_mm: opening,
-                            at,
-                        },
-                        warn,
-                    ));
+    let max_rounds = 2 * surface.positions.len() as u32 + 16;
+    while let Some((piece, first, set_aside)) = fronts.pop() {
+        for &v in &set_aside {
+            wrapper.covered[v as usize] = false;
+        }
+        let mut out = Contours::default();
+        out.loops.push(dedup(first.iter().map(|p| p.pos).collect()));
+        let mut prev = first;
+        let mut region: Vec<(DVec3, f64)> = Vec::new();
+        let mut covered_area = 0.0;
+        while round < max_rounds {
+            round += 1;
+            let step = wrapper.step(&prev, round);
+            covered_area += step.area;
+            match wrapper.choose(step.loops, round) {
+                Some((kept, others)) => {
+                    for other in others {
+                        let big = other.area >= BRANCH_MIN_STITCHES * w * h
+                            && other.opening >= BRANCH_MIN_STITCHES * w
+                            && other.first.len() >= 3;
+                        if big {
+                            pieces.push(WrappedPiece {
+                                contours: Contours::default(),
+                                parent: Some(piece),
+                                area_mm2: 0.0,
+                                closed: false,
+                            });
+                            fronts.push((pieces.len() - 1, other.first, other.members));
+                        } else {
+                            covered_area += other.area;
+                        }
+                    }
+                    out.loops.push(dedup(kept.iter().map(|p| p.pos).collect()));
+                    prev = kept;
                 }
-                out.loops.push(dedup(kept.iter().map(|p| p.pos).collect()));
-                loops_ep.push(kept);
-            }
-            None => {
-                region = step.region;
-                break;
+                None => {
+                    region = step.region;
+                    break;
+                }
             }
         }
-    }
-
-    // Innermost loops too short to hold stitches go to the centre.
-    while out.loops.len() > 1
-        && out
-            .loops
-            .last()
-            .is_some_and(|l| loop_length(l) < MIN_LOOP_STITCHES * w)
-    {
-        out.loops.pop();
-    }
-    let last = out.loops.last().map(Vec::as_slice).unwrap_or(&[]);
-    out.centre = centre::centre(last, &region, w);
-
-    let rounds = out.loops.len();
-    for (b, warn) in capped {
-        if warn {
-            // The branch opens between loops[contour] and loops[contour - 1]: the round that
-            // first goes around it, in working order, is loops[contour - 1].
-            let round = rounds.saturating_sub(b.contour) + 1;
-            out.warnings.push(Warning {
-                patch: Some(patch.name.clone()),
-                round: Some(round as u32),
-                message: format!(
-                    "the rounds split here: a branch of {:.1} cm² (an opening {:.0} mm around) was capped and is not crocheted; add a seam here to make it its own patch",
-                    b.area_mm2 / 100.0,
-                    b.opening_mm
-                ),
-            });
+        // Innermost loops too short to hold stitches go to the centre.
+        while out.loops.len() > 1
+            && out
+                .loops
+                .last()
+                .is_some_and(|l| loop_length(l) < MIN_LOOP_STITCHES * w)
+        {
+            out.loops.pop();
         }
-        branches.push(b);
+        let last = out.loops.last().map(Vec::as_slice).unwrap_or(&[]);
+        out.centre = centre::centre(last, &region, w);
+        pieces[piece].contours = out;
+        pieces[piece].area_mm2 = covered_area;
     }
-    (out, branches)
+    if closed {
+        // The closing pole's cap (inside the first contour) belongs to the patch's own piece.
+        let branches: f64 = pieces[1..].iter().map(|p| p.area_mm2).sum();
+        pieces[0].area_mm2 = (patch.area - branches).max(0.0);
+    }
+    pieces
 }
 
 /// Whether the boundary runs against the triangles' winding (the patch on its right), judged
@@ -255,6 +308,19 @@ struct Step {
     /// The vertices that were inside the previous contour and are closer to it than a row,
     /// with their distances: what the centre is made of when no loop is left.
     region: Vec<(DVec3, f64)>,
+    /// The area of the vertices the round covered.
+    area: f64,
+}
+
+/// A component of the surface left beyond a round that is not the one wrapped on: a branch.
+struct Other {
+    area: f64,
+    /// The length of its loops (where it opens onto the round).
+    opening: f64,
+    /// Its longest loop: where its own wrapping starts.
+    first: Vec<EdgePoint>,
+    /// Its vertices, marked covered until its own wrapping starts.
+    members: Vec<u32>,
 }
 
 /// The state carried from round to round.
@@ -428,22 +494,26 @@ impl<'a> Wrapper<'a> {
             .iter()
             .map(|&v| (s.positions[v as usize], self.d[v as usize]))
             .collect();
+        let mut area = 0.0;
         for &v in &queue {
             self.covered[v as usize] = true;
+            area += s.vertex_area[v as usize];
         }
-        Step { loops, region }
+        Step {
+            loops,
+            region,
+            area,
+        }
     }
 
     /// Picks the loop to go on with from a round's loops: the one around the largest remaining
-    /// area. Every other component of the remaining surface is capped (marked covered) and
-    /// reported as `(area, opening length, a point, worth a warning)`. `None` when no loop is left.
-    #[allow(clippy::type_complexity)]
+    /// area. Every other component of the remaining surface is set aside (marked covered) and
+    /// returned with its longest loop and its vertices. `None` when no loop is left.
     fn choose(
         &mut self,
         loops: Vec<Vec<EdgePoint>>,
         round: u32,
-        warn_area: f64,
-    ) -> Option<(Vec<EdgePoint>, Vec<(f64, f64, DVec3, bool)>)> {
+    ) -> Option<(Vec<EdgePoint>, Vec<Other>)> {
         let valid = |l: &Vec<EdgePoint>| {
             l.len() >= 3 && loop_length(&l.iter().map(|p| p.pos).collect::<Vec<_>>()) > 1e-9
         };
@@ -571,26 +641,34 @@ impl<'a> Wrapper<'a> {
                 ka.partial_cmp(&kb).unwrap_or(std::cmp::Ordering::Equal)
             })?;
         let keep = resolve(&comps, loop_comp[best]);
-        // Cap every other component: cover its vertices.
-        let mut caps = Vec::new();
+        // Set every other component aside: cover its vertices.
+        let mut others = Vec::new();
+        let mut loops: Vec<Option<Vec<EdgePoint>>> = loops.into_iter().map(Some).collect();
         for c in 0..comps.len() as u32 {
             if c == keep || comps[c as usize].alias.is_some() {
                 continue;
             }
             let mut opening = 0.0;
-            let mut at = None;
-            for (i, l) in loops.iter().enumerate() {
+            let mut longest: Option<usize> = None;
+            for i in 0..loops.len() {
                 if loop_comp[i] != u32::MAX && resolve(&comps, loop_comp[i]) == c {
                     opening += lengths[i];
-                    at = at.or(l.first().map(|p| p.pos));
+                    if longest.is_none_or(|j| lengths[i] > lengths[j]) {
+                        longest = Some(i);
+                    }
                 }
             }
-            for &v in &comps[c as usize].members {
+            let members = std::mem::take(&mut comps[c as usize].members);
+            for &v in &members {
                 self.covered[v as usize] = true;
             }
-            let area = comps[c as usize].area;
-            caps.push((area, opening, at.unwrap_or(DVec3::ZERO), area >= warn_area));
+            others.push(Other {
+                area: comps[c as usize].area,
+                opening,
+                first: longest.and_then(|i| loops[i].take()).unwrap_or_default(),
+                members,
+            });
         }
-        loops.into_iter().nth(best).map(|l| (l, caps))
+        loops[best].take().map(|l| (l, others))
     }
 }

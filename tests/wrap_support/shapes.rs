@@ -117,6 +117,7 @@ pub fn patch(name: &str, positions: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> Pat
         euler: 1,
         topology: Topology::Disk,
         area,
+        start: None,
     }
 }
 

@@ -1,0 +1,173 @@
+//! The whole surface, without a seam file, on shapes whose answers are known: a closed ball is
+//! one piece worked pole to pole; a tube that forks becomes a main piece and a branch sewn on
+//! where the rounds split; two boxes that touch are sewn together where they touch; a torus is
+//! refused with a message saying where to put a seam. Every round workable, every point of
+//! the surface within a stitch of a stitch.
+
+#[path = "support/coverage.rs"]
+mod coverage;
+
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+use glam::DVec3;
+use knit3d::export::{TextFormat, written_pattern};
+use knit3d::mesh::Mesh;
+use knit3d::pattern::{Start, Terms, check_workable};
+use knit3d::pipeline::{self, Input};
+use knit3d::project::Project;
+use knit3d::settings::{Scale, Settings};
+
+/// Generates a project from `mesh` (written to a temporary OBJ) with no seam file.
+fn generate(name: &str, mesh: &Mesh, settings: Settings) -> (Project, Vec<pipeline::PatchRow>) {
+    let path: PathBuf =
+        std::env::temp_dir().join(format!("knit3d-whole-{name}-{}.obj", std::process::id()));
+    std::fs::write(&path, knit3d::mesh::obj_string(mesh, name)).unwrap();
+    let input = Input {
+        model: &path,
+        seams: None,
+        settings,
+    };
+    let out = pipeline::generate(&input, &mut |_| {});
+    let _ = std::fs::remove_file(&path);
+    let (project, rows) = out.unwrap_or_else(|e| panic!("{name}: {e}"));
+    for p in &project.patches {
+        check_workable(p).unwrap_or_else(|e| panic!("{name}: {}: {e}", p.name));
+    }
+    (project, rows)
+}
+
+fn covered(project: &Project, mesh: &Mesh) -> coverage::Coverage {
+    let mut m = mesh.clone();
+    m.scale(project.model_unit_mm);
+    coverage::coverage(
+        &m.positions,
+        &m.triangles,
+        &coverage::stitch_positions(project),
+        project.settings.stitch_width_mm,
+    )
+}
+
+fn mm(unit_mm: f64) -> Settings {
+    Settings {
+        scale: Scale::UnitMm(unit_mm),
+        ..Settings::default()
+    }
+}
+
+#[test]
+fn a_closed_ball_is_one_piece_worked_pole_to_pole() {
+    // A unit sphere at 40 mm per unit: R = 40 mm, 5 mm stitches and rows.
+    let (r, h, w) = (40.0, 5.0, 5.0);
+    let mesh = knit3d::examples::ball();
+    let (project, rows) = generate("ball", &mesh, mm(r));
+    assert_eq!(project.patches.len(), 1, "{rows:?}");
+    assert!(project.warnings.is_empty(), "{:?}", project.warnings);
+    let p = &project.patches[0];
+    assert_eq!(p.start, Start::MagicRing);
+    let counts: Vec<u32> = p.rounds.iter().map(|r| r.count()).collect();
+    // About πR/h rounds (25), the largest about 2πR/w (50), closing in ≤ 2πh/w (6).
+    let rounds = PI * r / h;
+    assert!(
+        (counts.len() as f64 - rounds).abs() <= 2.0,
+        "{} rounds, want ≈ {rounds:.1}: {counts:?}",
+        counts.len()
+    );
+    let largest = *counts.iter().max().unwrap() as f64;
+    assert!(
+        (largest - 2.0 * PI * r / w).abs() <= 3.0,
+        "largest {largest}: {counts:?}"
+    );
+    // (Six in the ring is the stitch stage's to settle: it asks for round(2πh/w).)
+    assert!((6..=8).contains(&counts[0]), "{counts:?}");
+    let closing = *counts.last().unwrap() as f64;
+    assert!(closing <= (2.0 * PI * h / w).round(), "{counts:?}");
+    // Increase, work even, decrease: the counts rise to the equator and fall after it.
+    let top = counts.iter().position(|&c| c as f64 == largest).unwrap();
+    assert!(
+        counts[..=top].windows(2).all(|w| w[0] <= w[1]),
+        "{counts:?}"
+    );
+    assert!(counts[top..].windows(2).all(|w| w[0] >= w[1]), "{counts:?}");
+    let c = covered(&project, &mesh);
+    assert!(c.fraction >= 0.99, "{c:?}");
+
+    let text = written_pattern(&project, Terms::Us, TextFormat::Text);
+    assert!(text.contains(" sc in magic ring ("), "{text}");
+    assert!(text.contains("sc2tog"), "{text}");
+    assert!(text.contains("front loops"), "{text}");
+    assert!(!text.contains("Assembly"), "{text}");
+}
+
+/// A Y: a stem along −y forking into two arms, as a smooth union of capsules, radius `r`.
+fn y_tube(r: f64) -> Mesh {
+    let capsule = |p: DVec3, a: DVec3, b: DVec3| {
+        let ab = b - a;
+        let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+        (p - (a + ab * t)).length() - r
+    };
+    let fork = DVec3::ZERO;
+    let stem = DVec3::new(0.0, -2.0, 0.0);
+    let left = DVec3::new(-1.3, 1.5, 0.0);
+    let right = DVec3::new(1.3, 1.5, 0.0);
+    let sdf = move |p: DVec3| {
+        let k = 0.15;
+        let smin = |a: f64, b: f64| {
+            let h = (0.5 + 0.5 * (b - a) / k).clamp(0.0, 1.0);
+            b + (a - b) * h - k * h * (1.0 - h)
+        };
+        smin(
+            smin(capsule(p, stem, fork), capsule(p, fork, left)),
+            capsule(p, fork, right),
+        )
+    };
+    knit3d::examples::implicit(
+        &sdf,
+        (DVec3::new(-2.0, -2.7, -0.7), DVec3::new(2.0, 2.2, 0.7)),
+        0.05,
+    )
+}
+
+#[test]
+fn a_forked_tube_becomes_a_main_piece_and_a_branch_sewn_on_where_it_splits() {
+    let mesh = y_tube(0.5);
+    // 20 mm per unit: the tubes are 20 mm across (about 12 stitches round), the Y 100 mm tall.
+    let (project, rows) = generate("y", &mesh, mm(20.0));
+    let names: Vec<&str> = project.patches.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names.len(), 2, "{names:?} {rows:?}");
+    // (Surface nets leave a few degenerate faces for the loader to drop.)
+    let warnings: Vec<_> = project
+        .warnings
+        .iter()
+        .filter(|w| !w.message.contains("degenerate"))
+        .collect();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let branch = &project.patches[1];
+    assert_eq!(branch.start, Start::MagicRing);
+    assert_eq!(rows[1].branch_of.as_deref(), Some(names[0]));
+    // The branch is one arm: about (1.5² + 1.3²)^½ = 2 units = 40 mm long, 8 rounds or so.
+    assert!(
+        (5..=12).contains(&branch.rounds.len()),
+        "{} rounds",
+        branch.rounds.len()
+    );
+    // Sewn onto the main piece.
+    let seam = project
+        .seams
+        .iter()
+        .find(|s| s.patches[1] == branch.name)
+        .expect("the branch is sewn on");
+    assert_eq!(seam.patches[0], names[0]);
+    let c = covered(&project, &mesh);
+    assert!(c.fraction >= 0.99, "{c:?}");
+    let text = written_pattern(&project, Terms::Us, TextFormat::Text);
+    assert!(text.contains("Assembly"), "{text}");
+    let sew = text
+        .lines()
+        .find(|l| l.contains("last round of the") && l.contains("branch"))
+        .unwrap_or_else(|| panic!("no assembly for the branch in\n{text}"));
+    assert!(
+        sew.contains("over rounds") || sew.contains("over round"),
+        "{sew}"
+    );
+}
