@@ -143,13 +143,13 @@ fn teapot_splits_into_body_lid_spout_and_handle() {
 }
 
 #[test]
-fn without_seams_spot_is_one_closed_patch_with_a_warning() {
+fn without_seams_spot_is_one_closed_patch_to_work_pole_to_pole() {
     let Some(spot) = load("spot/spot.obj") else {
         return;
     };
     let p = segment(&spot, None).unwrap();
     assert_eq!(p.patches.len(), 1);
     assert_eq!(p.patches[0].topology, Topology::Sphere);
-    assert_eq!(p.warnings.len(), 1);
-    assert!(p.warnings[0].message.contains("add a seam"));
+    assert!(p.patches[0].topology.is_workable());
+    assert!(p.warnings.is_empty(), "{:?}", p.warnings);
 }

@@ -297,19 +297,15 @@ fn capped_cylinder_cut_near_both_ends_gives_two_cups_and_a_tube() {
 }
 
 #[test]
-fn a_closed_patch_is_reported_and_does_not_stop_the_others() {
+fn a_closed_patch_is_workable_with_no_warning() {
     let m = capped_cylinder(24, 8, 4.0);
     let p = segment(&m, None).unwrap();
     assert_eq!(p.patches.len(), 1);
     assert_eq!(p.patches[0].topology, Topology::Sphere);
     assert_eq!(p.patches[0].euler, 2);
-    assert_eq!(p.warnings.len(), 1);
-    assert!(
-        p.warnings[0].message.contains("add a seam"),
-        "{}",
-        p.warnings[0]
-    );
-    assert_eq!(p.warnings[0].patch.as_deref(), Some("patch 1"));
+    assert!(p.patches[0].topology.is_workable());
+    assert!(p.warnings.is_empty(), "{:?}", p.warnings);
+    assert_eq!(p.patches[0].name, "patch 1");
 }
 
 /// A unit sphere pushed out into two legs pointing down-left and down-right.
@@ -478,7 +474,7 @@ fn without_a_seam_file_groups_or_components_are_the_patches() {
     assert_eq!(names(&p), ["north", "south"]);
     assert!(p.patches.iter().all(|x| x.topology == Topology::Disk));
 
-    // Two separate spheres, one group: two closed patches, two warnings.
+    // Two separate spheres, one group: two closed patches, each worked pole to pole.
     let n = pos.len() as u32;
     let mut pos2 = pos.clone();
     pos2.extend(pos.iter().map(|p| *p * 0.5 + DVec3::new(5.0, 0.0, 0.0)));
@@ -487,7 +483,7 @@ fn without_a_seam_file_groups_or_components_are_the_patches() {
     let p = segment(&mesh(pos2, tris2), None).unwrap();
     assert_eq!(names(&p), ["patch 1", "patch 2"]);
     assert!(p.patches[0].area > p.patches[1].area, "ordered by size");
-    assert_eq!(p.warnings.len(), 2);
+    assert!(p.warnings.is_empty(), "{:?}", p.warnings);
 }
 
 #[test]

@@ -280,14 +280,13 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
         for b in &mut patch.boundaries {
             b.neighbour = b.neighbour.map(|q| new_index[q]);
         }
-        match patch.topology {
-            Topology::Other { boundaries, euler } => warnings.push(Warning::patch(
+        if let Topology::Other { boundaries, euler } = patch.topology {
+            warnings.push(Warning::patch(
                 patch.name.clone(),
                 format!(
                     "not a disk ({boundaries} boundaries, Euler characteristic {euler}: it has a handle or a tunnel): add a seam across the handle"
                 ),
-            )),
-            _ => {}
+            ));
         }
         patches.push(patch);
     }

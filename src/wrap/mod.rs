@@ -175,9 +175,10 @@ pub fn wrap_pieces(patch: &Patch, settings: &Settings) -> Vec<WrappedPiece> {
         match wrapper.choose(step.loops, round) {
             Some((kept, _)) => kept,
             None => {
-                let mut out = Contours::default();
-                out.centre = Centre::Point(seed[0].pos);
-                return single(out);
+                return single(Contours {
+                    centre: Centre::Point(seed[0].pos),
+                    ..Contours::default()
+                });
             }
         }
     } else {

@@ -44,7 +44,7 @@ fn nearest_vertex(s: &Surface, p: DVec3) -> u32 {
 /// +y itself.
 fn axis_end(s: &Surface) -> u32 {
     let total: f64 = s.vertex_area.iter().sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return 0;
     }
     let mean = s
@@ -87,7 +87,7 @@ fn principal(m: DMat3) -> (DVec3, f64) {
         for _ in 0..200 {
             let next = m * v;
             let len = next.length();
-            if !(len > 1e-300) {
+            if len.is_nan() || len <= 1e-300 {
                 return (v, 0.0);
             }
             v = next / len;

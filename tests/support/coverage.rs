@@ -33,7 +33,7 @@ pub fn coverage(
     for t in triangles {
         let [a, b, c] = t.map(|v| positions[v as usize]);
         let area = 0.5 * (b - a).cross(c - a).length();
-        if !(area > 0.0) {
+        if area.is_nan() || area <= 0.0 {
             continue;
         }
         let longest = a.distance(b).max(b.distance(c)).max(c.distance(a));
