@@ -4,8 +4,9 @@
 //! refused with a message saying where to put a seam. Every round workable, every point of
 //! the surface within a stitch of a stitch.
 
-#[path = "support/coverage.rs"]
-mod coverage;
+mod support;
+
+use support::coverage;
 
 use std::f64::consts::PI;
 use std::path::PathBuf;

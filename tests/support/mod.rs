@@ -9,6 +9,8 @@
 //! Include it with `mod support;` (benches with `#[path = "../tests/support/mod.rs"]`).
 #![allow(dead_code)]
 
+pub mod coverage;
+
 use std::path::{Path, PathBuf};
 
 /// The directory of the public models: `KNIT3D_MODELS`, else `../shared/models` beside the crate.
