@@ -467,3 +467,115 @@ fn the_limits_of_a_seam_file_name_themselves() {
         ],
     );
 }
+
+/// tmux on a private socket, for the tests that need a real terminal; killed on drop.
+struct Tmux(String);
+
+impl Tmux {
+    fn cmd(&self, args: &[&str]) -> Output {
+        Command::new("tmux")
+            .args(["-L", &self.0, "-f", "/dev/null"])
+            .args(args)
+            .output()
+            .expect("tmux runs")
+    }
+
+    fn wait_for(&self, what: &str, ok: impl Fn(&str) -> bool) -> String {
+        let start = Instant::now();
+        loop {
+            let out = self.cmd(&["capture-pane", "-p", "-t", "k"]);
+            let screen = String::from_utf8_lossy(&out.stdout).into_owned();
+            if ok(&screen) {
+                return screen;
+            }
+            assert!(
+                start.elapsed() < Duration::from_secs(20),
+                "never saw {what}:\n{screen}"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+impl Drop for Tmux {
+    fn drop(&mut self) {
+        let _ = self.cmd(&["kill-server"]);
+    }
+}
+
+#[test]
+fn a_second_follower_is_refused_and_a_signal_restores_the_terminal() {
+    if Command::new("tmux").arg("-V").output().is_err() {
+        eprintln!("skipped: tmux is not installed, so the two-followers test cannot run");
+        return;
+    }
+    let dir = workdir("followers");
+    let t = Tmux(format!("knit3d-harden-{}", std::process::id()));
+    let command = format!(
+        "'{BIN}' open '{}'; echo EXIT $?; sleep 60",
+        dir.join("ball.knit.ron").display()
+    );
+    let out = t.cmd(&[
+        "new-session",
+        "-d",
+        "-s",
+        "k",
+        "-x",
+        "100",
+        "-y",
+        "30",
+        &command,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    t.wait_for("the chart", |s| s.contains("Round 1/"));
+    t.cmd(&["send-keys", "-t", "k", "Space", "Space"]);
+    t.wait_for("two stitches made", |s| s.contains("Stitch 3/"));
+
+    // B: refused at once, before it touches the terminal or the progress.
+    let out = run(&dir, &["open", "ball.knit.ron"]);
+    fails(
+        &out,
+        1,
+        &["ball.knit.ron", "already open in another knit3d"],
+    );
+
+    // A polite kill: the terminal comes back (normal screen, no mouse reporting), the progress
+    // is there.
+    let shell = String::from_utf8_lossy(
+        &t.cmd(&["display-message", "-p", "-t", "k", "#{pane_pid}"])
+            .stdout,
+    )
+    .trim()
+    .to_string();
+    let child = Command::new("pgrep").args(["-P", &shell]).output().unwrap();
+    let pid = String::from_utf8_lossy(&child.stdout)
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .to_string();
+    assert!(!pid.is_empty(), "knit3d runs under the pane's shell");
+    assert!(
+        Command::new("kill")
+            .args(["-TERM", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    t.wait_for("the exit status", |s| s.contains("EXIT 143"));
+    let flags = t.cmd(&[
+        "display-message",
+        "-p",
+        "-t",
+        "k",
+        "#{alternate_on} #{mouse_any_flag}",
+    ]);
+    assert_eq!(String::from_utf8_lossy(&flags.stdout).trim(), "0 0");
+    let progress = std::fs::read_to_string(dir.join("ball.knit.progress.ron")).unwrap();
+    assert!(progress.contains("made: [(0, 2)]"), "{progress}");
+    // The lock went with the process: a new follower may take it.
+    knit3d::tui::progress::Saver::lock(&dir.join("ball.knit.ron")).unwrap();
+}

@@ -107,7 +107,11 @@ pub fn open(path: &Path, options: Options) -> Result<()> {
         .map_err(|e| Error::io(path, e))?;
     std::thread::spawn(move || {
         if let Some(signal) = signals.forever().next() {
-            let _ = execute!(stdout(), event::DisableMouseCapture);
+            let _ = execute!(
+                stdout(),
+                event::DisableMouseCapture,
+                crossterm::cursor::Show
+            );
             ratatui::restore();
             std::process::exit(128 + signal);
         }
