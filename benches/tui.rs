@@ -6,8 +6,9 @@
 mod support;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use knit3d::fixtures::samples;
 use knit3d::project::Project;
-use knit3d::tui::{Action, App, Colours, Look, Progress, sample, ui};
+use knit3d::tui::{Action, App, Colours, Look, Progress, ui};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 
@@ -30,7 +31,7 @@ fn bunny() -> Option<Project> {
 }
 
 fn frame(c: &mut Criterion) {
-    let mut projects = vec![("3000-stitch patch", sample::large_project(3000))];
+    let mut projects = vec![("3000-stitch patch", samples::large_project(3000))];
     if let Some(b) = bunny() {
         projects.push(("Bunny's largest patch", b));
     }

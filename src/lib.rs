@@ -14,12 +14,19 @@
 //! * [`colour`] and [`yarn`] carry the model's paint onto the stitches and count the yarn.
 //! * [`project`] is the saved file the front end ([`tui`]) opens; [`export`] writes other formats.
 //! * [`pipeline`] runs the stages in order and times them; the binary is a thin shell over it.
+//!
+//! Test scaffolding is behind the `fixtures` feature (on for the crate's tests, benches and
+//! examples): `fixtures` (sample projects, the written pattern's parser) and `examples` (the
+//! teddy and ball models in code).
 
 pub mod colour;
 pub mod error;
+#[cfg(feature = "fixtures")]
 pub mod examples;
 pub mod export;
 pub mod files;
+#[cfg(any(test, feature = "fixtures"))]
+pub mod fixtures;
 pub mod mesh;
 pub mod pattern;
 pub mod pipeline;

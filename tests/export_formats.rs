@@ -4,7 +4,8 @@
 
 use std::process::Command;
 
-use knit3d::export::{Export, TextFormat, export, obj, samples, svg, written_pattern};
+use knit3d::export::{Export, TextFormat, export, obj, svg, written_pattern};
+use knit3d::fixtures::samples;
 use knit3d::pattern::Terms;
 use knit3d::project::Project;
 

@@ -2,7 +2,8 @@
 
 use std::process::Command;
 
-use knit3d::export::{json, samples};
+use knit3d::export::json;
+use knit3d::fixtures::samples;
 use knit3d::pattern::Start;
 use knit3d::project::Project;
 use serde_json::Value;

@@ -2,7 +2,7 @@
 
 use std::process::Command;
 
-use knit3d::export::samples;
+use knit3d::fixtures::samples;
 
 fn run(args: &[&str]) -> (Option<i32>, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_knit3d"))

@@ -6,8 +6,10 @@
 //! Set `KNIT3D_WRITE_PROJECTS=DIR` to keep the example projects made here (to print or export
 //! them by hand).
 
-use knit3d::export::written::{ParsedPiece, display_name, parse_written_pattern};
-use knit3d::export::{TextFormat, samples, written_pattern};
+use knit3d::export::written::display_name;
+use knit3d::export::{TextFormat, written_pattern};
+use knit3d::fixtures::parse::{ParsedPiece, parse_written_pattern};
+use knit3d::fixtures::samples;
 use knit3d::pattern::{StitchKind, Terms};
 use knit3d::pipeline;
 use knit3d::project::Project;

@@ -115,7 +115,9 @@ fn progress_survives_sigkill_and_sighup() {
     let dir = std::env::temp_dir().join(format!("knit3d-tui-pty-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let project = dir.join("ball.knit.ron");
-    knit3d::tui::sample::ball_project().save(&project).unwrap();
+    knit3d::fixtures::samples::ball_project()
+        .save(&project)
+        .unwrap();
     let t = Tmux {
         socket: format!("knit3d-test-{}", std::process::id()),
         dir,

@@ -1,7 +1,8 @@
 //! Whole-screen snapshots of the front end through ratatui's `TestBackend`: the text and every
 //! cell's colours and modifiers (the buffer's `Debug` form lists style changes).
 
-use knit3d::tui::{Action, App, Colours, Look, Progress, sample, ui};
+use knit3d::fixtures::samples;
+use knit3d::tui::{Action, App, Colours, Look, Progress, ui};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 
@@ -86,21 +87,21 @@ fn teddy_120x40_body() {
 
 #[test]
 fn ball_80x24_256_colours() {
-    let mut a = app(sample::ball_project(), Colours::Palette256, (80, 24));
+    let mut a = app(samples::ball_project(), Colours::Palette256, (80, 24));
     working(&mut a);
     insta::assert_snapshot!(screen(&a));
 }
 
 #[test]
 fn ball_120x40_true_colour() {
-    let mut a = app(sample::ball_project(), Colours::True, (120, 40));
+    let mut a = app(samples::ball_project(), Colours::True, (120, 40));
     working(&mut a);
     insta::assert_snapshot!(screen(&a));
 }
 
 #[test]
 fn ball_80x24_no_colour_ascii() {
-    let project = sample::ball_project();
+    let project = samples::ball_project();
     let progress = Progress::new(&project);
     let mut a = App::new(
         project,
@@ -122,7 +123,7 @@ fn ball_80x24_no_colour_ascii() {
 
 #[test]
 fn how_to_window_uk_terms() {
-    let mut a = app(sample::ball_project(), Colours::True, (80, 24));
+    let mut a = app(samples::ball_project(), Colours::True, (80, 24));
     working(&mut a);
     a.update(Action::ToggleTerms);
     a.update(Action::HowTo);
@@ -131,21 +132,21 @@ fn how_to_window_uk_terms() {
 
 #[test]
 fn keys_window_120x40() {
-    let mut a = app(sample::ball_project(), Colours::True, (120, 40));
+    let mut a = app(samples::ball_project(), Colours::True, (120, 40));
     a.update(Action::Keys);
     insta::assert_snapshot!(screen(&a));
 }
 
 #[test]
 fn narrow_panel_behind_a_key() {
-    let mut a = app(sample::ball_project(), Colours::Palette256, (80, 24));
+    let mut a = app(samples::ball_project(), Colours::Palette256, (80, 24));
     a.update(Action::TogglePanel);
     insta::assert_snapshot!(screen(&a));
 }
 
 #[test]
 fn large_patch_scrolls_to_follow_the_cursor() {
-    let mut a = app(sample::large_project(3000), Colours::None, (80, 24));
+    let mut a = app(samples::large_project(3000), Colours::None, (80, 24));
     for _ in 0..1500 {
         a.update(Action::Made);
     }
@@ -155,7 +156,7 @@ fn large_patch_scrolls_to_follow_the_cursor() {
 
 #[test]
 fn clicking_a_drawn_stitch_puts_the_cursor_there() {
-    let mut a = app(sample::ball_project(), Colours::None, (80, 24));
+    let mut a = app(samples::ball_project(), Colours::None, (80, 24));
     let text = screen(&a);
     // Find round 3's row (the line starting "│3") and click its fourth stitch.
     let lines: Vec<&str> = text

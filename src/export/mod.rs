@@ -9,7 +9,6 @@
 pub mod json;
 pub mod obj;
 mod report;
-pub mod samples;
 pub mod svg;
 pub mod written;
 

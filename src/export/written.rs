@@ -2,14 +2,13 @@
 //! published ones — title, finished size, materials, gauge, abbreviations, every piece round by
 //! round, where to stuff and close, and how the pieces go together — as plain text or Markdown.
 //!
-//! Entry point: [`written_pattern`]. [`parse_written_pattern`] reads the rounds back (the
-//! round-trip test uses it to check that the text is exactly the project's stitches).
+//! Entry point: [`written_pattern`]. `crate::fixtures::parse::parse_written_pattern` reads the
+//! rounds back (the round-trip test uses it to check that the text is exactly the project's
+//! stitches).
 
 use std::fmt::Write;
 
-use crate::pattern::written::{
-    self, ParseError, ParsedRound, Terms, colour_name, round_instructions_coloured,
-};
+use crate::pattern::written::{Terms, colour_name, round_instructions_coloured};
 use crate::pattern::{PatchPattern, Start, StitchKind};
 use crate::project::Project;
 
@@ -753,73 +752,10 @@ fn assembly_step(
     }
 }
 
-/// A piece read back from a written pattern: the heading's names and every round, with
-/// merged lines expanded.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParsedPiece {
-    /// The display names in the heading (see [`display_name`]), in order.
-    pub names: Vec<String>,
-    pub rounds: Vec<ParsedRound>,
-}
-
-/// Reads every piece's rounds back from a pattern written by [`written_pattern`] (either
-/// format). Round lines must number their rounds 1, 2, … without gaps.
-pub fn parse_written_pattern(text: &str, terms: Terms) -> Result<Vec<ParsedPiece>, ParseError> {
-    let mut pieces: Vec<ParsedPiece> = Vec::new();
-    for raw in text.lines() {
-        let line = raw.trim();
-        let line = line.strip_prefix("## ").unwrap_or(line);
-        if let Some(head) = line.strip_suffix(')')
-            && let Some(open) = head.rfind("(make ")
-            && head[open + 6..].trim().parse::<usize>().is_ok()
-        {
-            let names = head[..open].trim().split(", ").map(display_name).collect();
-            pieces.push(ParsedPiece {
-                names,
-                rounds: Vec::new(),
-            });
-            continue;
-        }
-        let line = line.strip_prefix("- ").unwrap_or(line);
-        let line = line.strip_prefix("**").unwrap_or(line);
-        let Some(rest) = line.strip_prefix("Rnd ") else {
-            continue;
-        };
-        let err = |reason: &str| ParseError {
-            text: raw.to_string(),
-            reason: reason.into(),
-        };
-        let colon = rest
-            .find(':')
-            .ok_or_else(|| err("no ':' after the round"))?;
-        let label = &rest[..colon];
-        let body = rest[colon + 1..].trim_start_matches('*').trim();
-        let (first, last) = match label.split_once(['–', '-']) {
-            Some((a, b)) => (a.trim().parse::<usize>(), b.trim().parse::<usize>()),
-            None => (label.trim().parse::<usize>(), label.trim().parse::<usize>()),
-        };
-        let (Ok(first), Ok(last)) = (first, last) else {
-            return Err(err("the round number is not a number"));
-        };
-        let piece = pieces
-            .last_mut()
-            .ok_or_else(|| err("a round before any piece"))?;
-        if first != piece.rounds.len() + 1 || last < first {
-            return Err(err("rounds out of order"));
-        }
-        let body = body.strip_prefix(CHAIN_ROUND_PREFIX).unwrap_or(body).trim();
-        let parsed = written::parse_round(body, terms)?;
-        for _ in first..=last {
-            piece.rounds.push(parsed.clone());
-        }
-    }
-    Ok(pieces)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::export::samples;
+    use crate::fixtures::samples;
 
     #[test]
     fn the_ball_reads_like_a_pattern() {

@@ -666,7 +666,8 @@ fn drop_unused(mesh: &mut Mesh) {
     }
 }
 
-/// Topology counts of a mesh, for tests and reports.
+/// Topology counts of a mesh, for tests (behind the `fixtures` feature).
+#[cfg(any(test, feature = "fixtures"))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MeshStats {
     pub vertices: usize,
@@ -681,6 +682,7 @@ pub struct MeshStats {
     pub components: usize,
 }
 
+#[cfg(any(test, feature = "fixtures"))]
 impl Mesh {
     /// Counts vertices, faces, boundary edges and loops, non-manifold edges and components.
     pub fn stats(&self) -> MeshStats {

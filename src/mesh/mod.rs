@@ -10,7 +10,9 @@ mod load;
 mod scan;
 mod write;
 
-pub use clean::{MeshStats, WELD_TOLERANCE, clean};
+#[cfg(any(test, feature = "fixtures"))]
+pub use clean::MeshStats;
+pub use clean::{WELD_TOLERANCE, clean};
 pub use load::{MAX_OBJ_BYTES, load_obj, load_obj_bytes};
 pub use write::obj_string;
 

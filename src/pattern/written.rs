@@ -1,10 +1,10 @@
-//! The written form of a round, as published amigurumi patterns print it, and its parser.
+//! The written form of a round, as published amigurumi patterns print it.
 //!
 //! * [`round_instructions`]: one round → `[sc 3, inc] x6 (30)`; repeats folded to their
 //!   shortest true form, starting where the round starts (folding never reorders stitches).
 //! * [`round_instructions_coloured`]: the same with `change to NAME` where the yarn changes.
-//! * [`parse_round`]: the text back to the stitch kinds, in order, with colour changes and the
-//!   count, so tests can check that the written pattern is exactly the project's stitches.
+//!
+//! The parser that reads rounds back is test scaffolding: `crate::fixtures::parse`.
 //!
 //! US terms by default; UK terms write the same stitches with UK names (US sc = UK dc,
 //! sc2tog = dc2tog).
@@ -317,165 +317,10 @@ pub fn colour_name(names: &[String], i: u16) -> String {
         .unwrap_or_else(|| format!("colour {i}"))
 }
 
-/// A round read back from its written form.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct ParsedRound {
-    /// The stitch kinds, in working order.
-    pub stitches: Vec<StitchKind>,
-    /// `(index of the first stitch in the new colour, colour name)` for every `change to`.
-    pub colour_changes: Vec<(usize, String)>,
-    /// Worked into a magic ring.
-    pub magic_ring: bool,
-    /// The total in parentheses at the end.
-    pub count: Option<u32>,
-}
-
-/// Why a written round could not be read.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("cannot read {text:?}: {reason}")]
-pub struct ParseError {
-    pub text: String,
-    pub reason: String,
-}
-
-fn parse_error(text: &str, reason: impl Into<String>) -> ParseError {
-    ParseError {
-        text: text.to_string(),
-        reason: reason.into(),
-    }
-}
-
-/// Reads a written round back (the inverse of [`round_instructions`] and
-/// [`round_instructions_coloured`]): the text after `Rnd N:`, in the given terms. Accepts
-/// `sc`, `sc 3`, `3 sc`, `inc x2`, `[sc 2, inc] x6`, `N sc in magic ring`, `in magic ring: ...`,
-/// `sc in each st around` (which needs the count), `change to NAME`, and a final `(N)`.
-pub fn parse_round(text: &str, terms: Terms) -> Result<ParsedRound, ParseError> {
-    let mut out = ParsedRound::default();
-    let mut body = text.trim();
-    // The count: a trailing "(N)".
-    if let Some(open) = body.rfind('(')
-        && body.ends_with(')')
-        && let Ok(n) = body[open + 1..body.len() - 1].trim().parse::<u32>()
-    {
-        out.count = Some(n);
-        body = body[..open].trim_end();
-    }
-    for token in split_top(body).map_err(|r| parse_error(text, r))? {
-        let token = token.trim();
-        if token.is_empty() {
-            return Err(parse_error(text, "an empty item"));
-        }
-        if let Some(name) = token.strip_prefix("change to ") {
-            out.colour_changes
-                .push((out.stitches.len(), name.trim().to_string()));
-            continue;
-        }
-        let mut token = token;
-        if let Some(rest) = token.strip_prefix("in magic ring:") {
-            out.magic_ring = true;
-            token = rest.trim();
-        }
-        if let Some(rest) = token.strip_suffix(" in magic ring") {
-            out.magic_ring = true;
-            token = rest.trim();
-        }
-        if let Some(rest) = token.strip_suffix(" in each st around") {
-            let kind = parse_kind(rest.trim(), terms).map_err(|r| parse_error(text, r))?;
-            let n = out
-                .count
-                .ok_or_else(|| parse_error(text, "\"in each st around\" without a count"))?;
-            if kind != StitchKind::Sc {
-                return Err(parse_error(text, "only sc is worked in each st around"));
-            }
-            out.stitches.extend(std::iter::repeat_n(kind, n as usize));
-            continue;
-        }
-        parse_item(token, terms)
-            .map_err(|r| parse_error(text, r))?
-            .expand(&mut out.stitches);
-    }
-    Ok(out)
-}
-
-/// Splits at commas outside brackets.
-fn split_top(s: &str) -> Result<Vec<&str>, String> {
-    let mut out = Vec::new();
-    let mut depth = 0i32;
-    let mut start = 0;
-    for (i, c) in s.char_indices() {
-        match c {
-            '[' => depth += 1,
-            ']' => {
-                depth -= 1;
-                if depth < 0 {
-                    return Err("an unopened ]".into());
-                }
-            }
-            ',' if depth == 0 => {
-                out.push(&s[start..i]);
-                start = i + 1;
-            }
-            _ => {}
-        }
-    }
-    if depth != 0 {
-        return Err("an unclosed [".into());
-    }
-    out.push(&s[start..]);
-    Ok(out)
-}
-
-fn parse_item(token: &str, terms: Terms) -> Result<Item, String> {
-    if let Some(rest) = token.strip_prefix('[') {
-        let close = rest.rfind(']').ok_or("an unclosed [")?;
-        let times = parse_times(rest[close + 1..].trim())?;
-        let mut unit = Vec::new();
-        for part in split_top(&rest[..close])? {
-            match parse_item(part.trim(), terms)? {
-                Item::Run(k, n) => unit.push((k, n)),
-                Item::Repeat(..) => return Err("a repeat inside a repeat".into()),
-            }
-        }
-        return Ok(Item::Repeat(unit, times));
-    }
-    let words: Vec<&str> = token.split_whitespace().collect();
-    match words.as_slice() {
-        [k] => Ok(Item::Run(parse_kind(k, terms)?, 1)),
-        [a, b] => {
-            if let Ok(n) = a.parse::<u32>() {
-                Ok(Item::Run(parse_kind(b, terms)?, n))
-            } else {
-                Ok(Item::Run(parse_kind(a, terms)?, parse_times(b)?))
-            }
-        }
-        _ => Err(format!("not a stitch: {token:?}")),
-    }
-}
-
-/// `x6` or `6`.
-fn parse_times(s: &str) -> Result<u32, String> {
-    let digits = s.strip_prefix('x').unwrap_or(s).trim();
-    match digits.parse::<u32>() {
-        Ok(n) if n > 0 => Ok(n),
-        _ => Err(format!("not a count: {s:?}")),
-    }
-}
-
-fn parse_kind(word: &str, terms: Terms) -> Result<StitchKind, String> {
-    for kind in [StitchKind::Sc, StitchKind::Inc, StitchKind::Dec] {
-        if word == terms.name(kind) {
-            return Ok(kind);
-        }
-    }
-    if word == "dec" {
-        return Ok(StitchKind::Dec);
-    }
-    Err(format!("not a {} stitch: {word:?}", terms.label()))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fixtures::parse::{ParsedRound, parse_round};
     use crate::pattern::Stitch;
     use StitchKind::{Dec, Inc, Sc};
 

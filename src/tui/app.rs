@@ -450,11 +450,11 @@ impl App {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tui::sample;
+    use crate::fixtures::samples;
     use crate::tui::style::Colours;
 
     fn app() -> App {
-        let project = sample::ball_project();
+        let project = samples::ball_project();
         let progress = Progress::new(&project);
         App::new(
             project,
@@ -645,7 +645,7 @@ mod tests {
 
     #[test]
     fn empty_project_does_not_panic() {
-        let mut project = sample::ball_project();
+        let mut project = samples::ball_project();
         project.patches.clear();
         let progress = Progress::new(&project);
         let mut a = App::new(

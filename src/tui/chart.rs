@@ -213,9 +213,9 @@ fn stitch_style(colours: Colours, rgb: [u8; 3], made: bool, cursor: bool) -> Sty
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fixtures::samples;
     use crate::tui::keymap::Action;
     use crate::tui::progress::Progress;
-    use crate::tui::sample;
     use crate::tui::style::Look;
 
     fn app(project: crate::project::Project) -> App {
@@ -241,7 +241,7 @@ mod tests {
 
     #[test]
     fn click_maps_back_to_the_drawn_stitch() {
-        let mut a = app(sample::large_project(3000));
+        let mut a = app(samples::large_project(3000));
         let area = Rect::new(0, 1, 70, 20);
         for _ in 0..400 {
             a.update(Action::Made);
@@ -265,7 +265,7 @@ mod tests {
 
     #[test]
     fn round_one_is_at_the_bottom() {
-        let a = app(sample::ball_project());
+        let a = app(samples::ball_project());
         let area = Rect::new(0, 0, 60, 20);
         let view = View::new(&a, area);
         assert_eq!(view.line_of(0), Some(19));

@@ -257,11 +257,11 @@ fn capitalise(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tui::sample;
+    use crate::fixtures::samples;
 
     #[test]
     fn topics_follow_the_stitch() {
-        let p = sample::ball_project();
+        let p = samples::ball_project();
         assert_eq!(topics(&p, 0, 0, 0), [Topic::Sc, Topic::MagicRing]);
         assert_eq!(topics(&p, 0, 1, 3), [Topic::Inc]);
         // Round 3 starts in the second yarn.
@@ -294,7 +294,7 @@ mod tests {
 
     #[test]
     fn terms_change_the_words() {
-        let p = sample::ball_project();
+        let p = samples::ball_project();
         let (us, _) = explain(Topic::Sc, Terms::Us, &p);
         let (uk, lines) = explain(Topic::Sc, Terms::Uk, &p);
         assert!(us.contains("single crochet (sc)"));

@@ -9,7 +9,8 @@
 //! * after every action the progress is saved beside the project
 //!   ([`progress::path_for`]), atomically, so a `kill -9` loses nothing.
 //!
-//! [`open`] runs it on the real terminal; [`sample`] makes small projects in code.
+//! [`open`] runs it on the real terminal (small projects made in code for its tests are in
+//! `crate::fixtures::samples`).
 
 pub mod app;
 pub mod chart;
@@ -17,7 +18,6 @@ pub mod howto;
 pub mod keymap;
 pub mod panel;
 pub mod progress;
-pub mod sample;
 pub mod style;
 pub mod toy3d;
 pub mod ui;

@@ -199,14 +199,14 @@ fn truncate(s: &str, n: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fixtures::samples;
     use crate::tui::keymap::Action;
     use crate::tui::progress::Progress;
-    use crate::tui::sample;
     use crate::tui::style::{Colours, Look};
 
     #[test]
     fn yarn_left_shrinks_as_stitches_are_made() {
-        let project = sample::ball_project();
+        let project = samples::ball_project();
         let progress = Progress::new(&project);
         let mut app = App::new(
             project,

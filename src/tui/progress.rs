@@ -487,7 +487,7 @@ pub fn starts(shape: &[u32]) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tui::sample;
+    use crate::fixtures::samples;
 
     #[test]
     fn path_beside_project() {
@@ -505,7 +505,7 @@ mod tests {
 
     #[test]
     fn unchanged_project_keeps_everything() {
-        let project = sample::ball_project();
+        let project = samples::ball_project();
         let mut p = Progress::new(&project);
         p.patches[0].cursor = (3, 5);
         p.patches[0].made = vec![(0, 20)];
@@ -521,7 +521,7 @@ mod tests {
 
     #[test]
     fn changed_patch_is_carried_over_by_name_and_clamped() {
-        let project = sample::ball_project();
+        let project = samples::ball_project();
         let mut p = Progress::new(&project);
         p.patches[0].cursor = (7, 5); // last round, stitch 6
         p.patches[0].made = vec![(0, 18)]; // rounds 1 and 2 (6 + 12)
@@ -537,7 +537,7 @@ mod tests {
         });
         // The ball is regenerated smaller: 6, 12, 12, 6.
         let mut smaller = project.clone();
-        smaller.patches[0] = sample::patch(
+        smaller.patches[0] = samples::patch(
             "ball",
             crate::pattern::Start::MagicRing,
             &[6, 12, 12, 6],
@@ -564,7 +564,7 @@ mod tests {
 
     #[test]
     fn round_trips_through_ron() {
-        let project = sample::ball_project();
+        let project = samples::ball_project();
         let mut p = Progress::new(&project);
         p.patches[1].made = vec![(2, 9)];
         let back: Progress = ron::from_str(&p.to_ron()).unwrap();

@@ -141,11 +141,11 @@ fn marked_pixel(p: [u8; 3]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tui::sample;
+    use crate::fixtures::samples;
 
     #[test]
     fn the_stuffed_toy_fills_the_middle_and_the_cursor_round_stands_out() {
-        let project = sample::ball_project();
+        let project = samples::ball_project();
         let toy = Toy3d::new(&project);
         let area = Rect::new(0, 0, 40, 20);
         let mut plain = Buffer::empty(area);
