@@ -6,20 +6,19 @@
 mod support;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use knit3d::mesh::{Mesh, load_obj};
+use knit3d::mesh::Mesh;
 use knit3d::seams::{self, SeamFile};
 use knit3d::segment::segment;
+use knit3d::settings::Scale;
 
 /// The public model at `model` with its seam file, or `None` when the model is not here.
 fn scaled(model: &str, seams_file: &str) -> Option<(Mesh, SeamFile)> {
-    let (mut mesh, _) = load_obj(&support::model(model)?).expect("model");
+    let loaded = knit3d::pipeline::load_scaled(&support::model(model)?, Scale::SizeMm(150.0))
+        .expect("model");
     let path = support::fixture(seams_file);
     let text = std::fs::read_to_string(&path).expect("seam file");
     let seams = seams::parse(&text, &path).expect("seam file parses");
-    let (lo, hi) = mesh.bounds();
-    let factor = 150.0 / (hi - lo).max_element();
-    mesh.scale(factor);
-    Some((mesh, seams.scaled(factor)))
+    Some((loaded.mesh, seams.scaled(loaded.model_unit_mm)))
 }
 
 fn bench(c: &mut Criterion) {

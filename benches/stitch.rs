@@ -41,12 +41,24 @@ fn bench(c: &mut Criterion) {
     let hemisphere = sphere(75.0, 5.0, PI / 2.0);
     let open_sphere = sphere(75.0, 5.0, 0.1);
     c.bench_function("stitch hemisphere 150 mm", |b| {
-        b.iter(|| stitch::stitch(std::hint::black_box(&hemisphere), &settings))
+        b.iter(|| {
+            stitch::stitch(
+                std::hint::black_box(&hemisphere),
+                settings.stitch_width_mm,
+                settings.seed,
+            )
+        })
     });
     c.bench_function("stitch sphere 150 mm", |b| {
-        b.iter(|| stitch::stitch(std::hint::black_box(&open_sphere), &settings))
+        b.iter(|| {
+            stitch::stitch(
+                std::hint::black_box(&open_sphere),
+                settings.stitch_width_mm,
+                settings.seed,
+            )
+        })
     });
-    let mesh = stitch::stitch(&open_sphere, &settings);
+    let mesh = stitch::stitch(&open_sphere, settings.stitch_width_mm, settings.seed);
     c.bench_function("pattern::build sphere 150 mm", |b| {
         b.iter(|| pattern::build(std::hint::black_box(&mesh), "sphere"))
     });

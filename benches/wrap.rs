@@ -20,12 +20,15 @@ fn model_patches(relative: &str, seams: &str) -> Vec<Patch> {
     };
     let seams_path = support::repo(seams);
     let run = || -> Option<Vec<Patch>> {
-        let (mut mesh, _) = std::panic::catch_unwind(|| knit3d::mesh::load_obj(&path))
-            .ok()?
-            .ok()?;
-        let (lo, hi) = mesh.bounds();
-        let mm = 150.0 / (hi - lo).max_element();
-        mesh.scale(mm);
+        let knit3d::pipeline::Loaded {
+            mesh,
+            model_unit_mm: mm,
+            ..
+        } = std::panic::catch_unwind(|| {
+            knit3d::pipeline::load_scaled(&path, knit3d::settings::Scale::SizeMm(150.0))
+        })
+        .ok()?
+        .ok()?;
         let text = std::fs::read_to_string(&seams_path).ok()?;
         let seam_file = knit3d::seams::parse(&text, &seams_path).ok()?.scaled(mm);
         let patches =
@@ -51,7 +54,13 @@ fn bench(c: &mut Criterion) {
         let patch = shapes::hemisphere(75.0, edge);
         let name = format!("hemisphere 150 mm, {} vertices", patch.positions.len());
         group.bench_function(name, |b| {
-            b.iter(|| wrap(std::hint::black_box(&patch), &settings))
+            b.iter(|| {
+                wrap(
+                    std::hint::black_box(&patch),
+                    settings.row_height_mm,
+                    settings.stitch_width_mm,
+                )
+            })
         });
     }
     for (name, file, seams) in [
@@ -75,7 +84,7 @@ fn bench(c: &mut Criterion) {
         group.bench_function(label, |b| {
             b.iter(|| {
                 for p in &patches {
-                    std::hint::black_box(wrap(p, &settings));
+                    std::hint::black_box(wrap(p, settings.row_height_mm, settings.stitch_width_mm));
                 }
             })
         });

@@ -3,7 +3,7 @@
 //! * [`Sampler`] tells the colour of the surface nearest to a point (vertex colours, a
 //!   material's `Kd`, or its texture at the interpolated UV).
 //! * [`paint`] gives every stitch a yarn: it samples the surface under each stitch, quantises
-//!   the colours to at most `settings.max_colours` yarns in CIELAB, merges specks smaller than
+//!   the colours to at most `max_colours` yarns in CIELAB, merges specks smaller than
 //!   [`MIN_SPECK`] stitches into what surrounds them, and names each yarn.
 //! * [`changes`] lists where the yarn changes in a pattern, in working order.
 //! * [`parse_colour`] reads a seam file's `"#rrggbb"` or colour name; [`name_of`] names an RGB.
@@ -25,7 +25,6 @@ use crate::mesh::Mesh;
 use crate::mesh::closest::SurfaceIndex;
 use crate::pattern::PatchPattern;
 use crate::project::Yarn;
-use crate::settings::Settings;
 
 /// Connected areas of one yarn with fewer stitches than this merge into the yarn around them:
 /// a crocheter would not change yarn for one or two stitches, and they are mostly texture
@@ -305,7 +304,7 @@ fn nearest(lab: Lab3, centres: &[Lab3]) -> usize {
 /// * `mesh`: the model, in the same units as the stitches' `pos` (millimetres in the pipeline).
 /// * `solid`: patch name → yarn colour from the seam file; those patches are worked in that one
 ///   yarn whatever the paint says.
-/// * `settings.max_colours`: the most yarns of the palette (solid colours count; when there are
+/// * `max_colours`: the most yarns of the palette (solid colours count; when there are
 ///   more solid colours than that, all are kept and a warning says so).
 ///
 /// The palette is ordered by stitches, most first, so yarn 0 is the main colour. A model
@@ -316,9 +315,9 @@ pub fn paint(
     mesh: &Mesh,
     patterns: &mut [PatchPattern],
     solid: &[(String, [u8; 3])],
-    settings: &Settings,
+    max_colours: usize,
 ) -> (Vec<Yarn>, Vec<Warning>) {
-    paint_patches(mesh, patterns, &[], solid, settings)
+    paint_patches(mesh, patterns, &[], solid, max_colours)
 }
 
 /// [`paint`], with `faces[i]` the mesh faces pattern `i` was made on (a patch's
@@ -329,7 +328,7 @@ pub fn paint_patches(
     patterns: &mut [PatchPattern],
     faces: &[Vec<u32>],
     solid: &[(String, [u8; 3])],
-    settings: &Settings,
+    max_colours: usize,
 ) -> (Vec<Yarn>, Vec<Warning>) {
     let mut warnings = Vec::new();
     for (name, _) in solid {
@@ -347,11 +346,11 @@ pub fn paint_patches(
             fixed.push(*rgb);
         }
     }
-    if fixed.len() > settings.max_colours {
+    if fixed.len() > max_colours {
         warnings.push(Warning::new(format!(
             "the seam file asks for {} solid colours, more than --colors {}: keeping them all",
             fixed.len(),
-            settings.max_colours
+            max_colours
         )));
     }
     let solid_of = |name: &str| {
@@ -392,7 +391,7 @@ pub fn paint_patches(
     }
     let bins: Vec<(Lab3, f64)> = histogram.iter().map(|(c, w)| (lab_of(*c), *w)).collect();
     let fixed_lab: Vec<Lab3> = fixed.iter().map(|c| lab_of(*c)).collect();
-    let total = settings.max_colours.max(fixed.len()).max(1);
+    let total = max_colours.max(fixed.len()).max(1);
     let mut centres = kmeans(&bins, &fixed_lab, total);
     let any_unpainted = patterns
         .iter()

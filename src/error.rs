@@ -39,6 +39,21 @@ fn location(path: &Path, line: Option<usize>, column: Option<usize>) -> String {
 }
 
 impl Error {
+    /// A RON file that does not parse: bad input at RON's line and column, the message made by
+    /// `describe` from RON's own (e.g. "damaged project file: …").
+    pub fn ron(
+        path: impl Into<PathBuf>,
+        e: &ron::error::SpannedError,
+        describe: impl FnOnce(&ron::Error) -> String,
+    ) -> Self {
+        Error::Input {
+            path: path.into(),
+            line: Some(e.span.start.line),
+            column: Some(e.span.start.col),
+            message: describe(&e.code),
+        }
+    }
+
     /// A bad-input error about a whole file.
     pub fn input(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
         Error::Input {

@@ -27,6 +27,8 @@ pub mod export;
 pub mod files;
 #[cfg(any(test, feature = "fixtures"))]
 pub mod fixtures;
+pub mod format;
+pub mod geom;
 pub mod mesh;
 pub mod pattern;
 pub mod pipeline;

@@ -3,6 +3,7 @@
 use std::path::Path;
 use std::time::Instant;
 
+use crate::mesh::Mesh;
 use crate::pattern::{PatchPattern, StitchKind};
 use crate::project::{self, ModelInfo, Project};
 use crate::segment::{Patches, Topology};
@@ -77,6 +78,57 @@ impl PatchCounts {
     }
 }
 
+/// A model read once, cleaned and scaled to millimetres.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// The cleaned surface, in millimetres.
+    pub mesh: Mesh,
+    /// Millimetres per model unit (the factor the mesh was scaled by).
+    pub model_unit_mm: f64,
+    /// Warnings of loading and cleaning.
+    pub warnings: Vec<Warning>,
+    /// SHA-256 of the file's bytes, as read.
+    pub sha256: String,
+}
+
+/// Reads the OBJ at `path` once, cleans it and scales it to millimetres by `scale` (the one
+/// place a model is brought to size: `generate`, the tests and the benches use it).
+///
+/// Errors: those of [`mesh::load_obj`], and bad input when `scale` asks for a size of a model
+/// with no extent.
+pub fn load_scaled(path: &Path, scale: Scale) -> Result<Loaded> {
+    let bytes = crate::files::read(path, mesh::MAX_OBJ_BYTES, "OBJ")?;
+    let sha256 = sha256_hex(&bytes);
+    let (mut mesh, warnings) = mesh::load_obj_bytes(path, bytes)?;
+    let model_unit_mm = scale_to_mm(&mut mesh, scale)
+        .ok_or_else(|| Error::input(path, "the model has no extent (all vertices coincide)"))?;
+    Ok(Loaded {
+        mesh,
+        model_unit_mm,
+        warnings,
+        sha256,
+    })
+}
+
+/// Scales `mesh` (in model units) to millimetres: by the given millimetres per unit, or so that
+/// its longest side is the given size. Returns the millimetres per unit, or `None` (the mesh
+/// untouched) when a size is asked of a mesh with no extent.
+pub fn scale_to_mm(mesh: &mut Mesh, scale: Scale) -> Option<f64> {
+    let model_unit_mm = match scale {
+        Scale::UnitMm(mm) => mm,
+        Scale::SizeMm(size) => {
+            let (lo, hi) = mesh.bounds();
+            let longest = (hi - lo).max_element();
+            if longest.is_nan() || longest <= 0.0 {
+                return None;
+            }
+            size / longest
+        }
+    };
+    mesh.scale(model_unit_mm);
+    Some(model_unit_mm)
+}
+
 /// Runs every stage. `progress` hears each stage as it begins.
 pub fn generate(
     input: &Input,
@@ -88,11 +140,14 @@ pub fn generate(
 
     progress(Stage::Load);
     let clock = Instant::now();
-    // Load first: it names a missing file, a directory or a huge one as bad input.
-    // Read once: the bytes that are loaded are the bytes that are hashed.
-    let bytes = crate::files::read(input.model, mesh::MAX_OBJ_BYTES, "OBJ")?;
-    let model_sha256 = sha256_hex(&bytes);
-    let (mut mesh, load_warnings) = mesh::load_obj_bytes(input.model, bytes)?;
+    // Load first: it names a missing file, a directory or a huge one as bad input. The model
+    // is read once: the bytes that are loaded are the bytes that are hashed.
+    let Loaded {
+        mut mesh,
+        model_unit_mm,
+        warnings: load_warnings,
+        sha256,
+    } = load_scaled(input.model, input.settings.scale)?;
     warnings.extend(load_warnings);
     // Names are data: a group or material name never reaches a terminal or a file raw.
     for name in mesh
@@ -109,21 +164,6 @@ pub fn generate(
         }
         None => None,
     };
-    let (lo, hi) = mesh.bounds();
-    let model_unit_mm = match input.settings.scale {
-        Scale::UnitMm(mm) => mm,
-        Scale::SizeMm(size) => {
-            let longest = (hi - lo).max_element();
-            if longest.is_nan() || longest <= 0.0 {
-                return Err(Error::input(
-                    input.model,
-                    "the model has no extent (all vertices coincide)",
-                ));
-            }
-            size / longest
-        }
-    };
-    mesh.scale(model_unit_mm);
     // A typo in a size (metres for millimetres) would otherwise run for minutes and take
     // gigabytes before producing a pattern nobody could make.
     let stitches = mesh.area() / (input.settings.stitch_width_mm * input.settings.row_height_mm);
@@ -172,14 +212,22 @@ pub fn generate(
             continue;
         }
         let clock = Instant::now();
-        let pieces = wrap::wrap_pieces(patch, &input.settings);
+        let pieces = wrap::wrap_pieces(
+            patch,
+            input.settings.row_height_mm,
+            input.settings.stitch_width_mm,
+        );
         wrapping += clock.elapsed().as_secs_f64();
         let names = piece_names(&patch.name, &pieces);
         for (k, piece) in pieces.iter().enumerate() {
             let contours = &piece.contours;
             warnings.extend(contours.warnings.iter().cloned());
             let clock = Instant::now();
-            let stitch_mesh = stitch::stitch(contours, &input.settings);
+            let stitch_mesh = stitch::stitch(
+                contours,
+                input.settings.stitch_width_mm,
+                input.settings.seed,
+            );
             // The stitch stage does not know which patch it is working on.
             warnings.extend(stitch_mesh.warnings.iter().map(|w| Warning {
                 patch: Some(names[k].clone()),
@@ -220,7 +268,7 @@ pub fn generate(
         &mut patterns,
         &pattern_faces,
         &solid,
-        &input.settings,
+        input.settings.max_colours,
     );
     warnings.extend(colour_warnings);
     timings.push(("colour".to_string(), clock.elapsed().as_secs_f64()));
@@ -240,7 +288,7 @@ pub fn generate(
         settings: input.settings.clone(),
         model: ModelInfo {
             path: input.model.display().to_string(),
-            sha256: model_sha256,
+            sha256,
             vertices: mesh.positions.len(),
             faces: mesh.triangles.len(),
             seams: input.seams.map(|p| p.display().to_string()),
@@ -329,9 +377,8 @@ pub fn simulate(project: &mut Project, project_path: &Path) -> Option<Warning> {
     let mut warning = None;
     let mut reference = None;
     for path in candidates {
-        match mesh::load_obj(&path) {
-            Ok((mut mesh, _)) => {
-                mesh.scale(project.model_unit_mm);
+        match load_scaled(&path, Scale::UnitMm(project.model_unit_mm)) {
+            Ok(Loaded { mesh, .. }) => {
                 reference = Some(crate::mesh::closest::SurfaceIndex::new(
                     &mesh.positions,
                     &mesh.triangles,

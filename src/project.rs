@@ -36,7 +36,7 @@ pub struct Project {
     pub timings: Vec<(String, f64)>,
     /// The stuffed shape from the simulation, if it has been run.
     #[serde(default)]
-    pub stuffed: Option<crate::sim::Stuffed>,
+    pub stuffed: Option<Stuffed>,
 }
 
 /// Which model the project was made from.
@@ -128,12 +128,36 @@ impl Project {
 }
 
 fn ron_error(path: &Path, e: &ron::error::SpannedError) -> Error {
-    Error::Input {
-        path: path.to_path_buf(),
-        line: Some(e.span.start.line),
-        column: Some(e.span.start.col),
-        message: format!("damaged project file: {}", e.code),
-    }
+    Error::ron(path, e, |code| format!("damaged project file: {code}"))
+}
+
+/// The simulated stuffed shape (`sim::stuff`) and how faithful it is to the model; saved in
+/// the project so that opening it needs no simulation.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Stuffed {
+    /// One position per stitch, patch by patch, round by round, in the project's order, in mm.
+    pub positions: Vec<[f32; 3]>,
+    /// Simulation steps taken.
+    pub steps: usize,
+    /// Distance from the input model, if it was available to measure against.
+    pub fidelity: Option<Fidelity>,
+}
+
+/// Distance between the stuffed shape and the input model.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Fidelity {
+    pub overall: Deviation,
+    pub patches: Vec<(String, Deviation)>,
+}
+
+/// Mean and 95th-percentile distance, in mm and as a percentage of the toy's size (the longest
+/// side of its bounding box).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Deviation {
+    pub mean_mm: f64,
+    pub p95_mm: f64,
+    pub mean_percent: f64,
+    pub p95_percent: f64,
 }
 
 /// The most patches a project may have (a toy has tens).

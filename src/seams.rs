@@ -114,12 +114,9 @@ pub struct NamedPatch {
 pub fn parse(text: &str, path: &Path) -> Result<SeamFile> {
     let options =
         ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-    let file: SeamFile = options.from_str(text).map_err(|e| Error::Input {
-        path: path.to_path_buf(),
-        line: Some(e.span.start.line),
-        column: Some(e.span.start.col),
-        message: e.code.to_string(),
-    })?;
+    let file: SeamFile = options
+        .from_str(text)
+        .map_err(|e| Error::ron(path, &e, |code| code.to_string()))?;
     let lines = EntryLines::find(text);
     let at = |line: Option<usize>, message: String| Error::Input {
         path: path.to_path_buf(),

@@ -236,16 +236,6 @@ pub fn skeins(length_m: f64, skein_m: f64) -> u32 {
     (length_m / skein_m).ceil().min(u32::MAX as f64) as u32
 }
 
-/// `minutes` as "2 h 05 min" (or "45 min").
-pub fn format_minutes(minutes: f64) -> String {
-    let m = minutes.max(0.0).round() as u64;
-    if m < 60 {
-        format!("{m} min")
-    } else {
-        format!("{} h {:02} min", m / 60, m % 60)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -263,11 +253,5 @@ mod tests {
         assert_eq!(skeins(0.1, 100.0), 1);
         assert_eq!(skeins(100.0, 100.0), 1);
         assert_eq!(skeins(100.1, 100.0), 2);
-    }
-
-    #[test]
-    fn minutes_read_as_hours() {
-        assert_eq!(format_minutes(45.2), "45 min");
-        assert_eq!(format_minutes(125.0), "2 h 05 min");
     }
 }

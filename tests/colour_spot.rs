@@ -13,7 +13,7 @@ use glam::{DVec2, DVec3};
 use knit3d::colour;
 use knit3d::mesh::Mesh;
 use knit3d::pattern::{PatchPattern, Round, Start, Stitch, StitchKind};
-use knit3d::settings::Settings;
+use knit3d::settings::{Scale, Settings};
 
 const SIZE_MM: f64 = 150.0;
 const STITCH: f64 = 5.0;
@@ -21,13 +21,14 @@ const STITCH: f64 = 5.0;
 /// Spot scaled so its longest side is 150 mm (as `generate` does by default), or `None` when
 /// the public models are not here.
 fn spot() -> Option<Mesh> {
-    let (mut mesh, warnings) =
-        knit3d::mesh::load_obj(&support::model("spot/spot_textured.obj")?).unwrap();
-    assert!(warnings.is_empty(), "{warnings:?}");
-    assert!(mesh.materials.iter().any(|m| m.texture.is_some()));
-    let (lo, hi) = mesh.bounds();
-    mesh.scale(SIZE_MM / (hi - lo).max_element());
-    Some(mesh)
+    let spot = knit3d::pipeline::load_scaled(
+        &support::model("spot/spot_textured.obj")?,
+        Scale::SizeMm(SIZE_MM),
+    )
+    .unwrap();
+    assert!(spot.warnings.is_empty(), "{:?}", spot.warnings);
+    assert!(spot.mesh.materials.iter().any(|m| m.texture.is_some()));
+    Some(spot.mesh)
 }
 
 /// About one surface point per 5 mm cell, grouped into rounds by height and ordered around.
@@ -187,7 +188,8 @@ fn spot_gets_its_spots_and_muzzle_in_their_yarns() {
         return;
     };
     let mut patterns = vec![stitches_on(&mesh)];
-    let (palette, warnings) = colour::paint(&mesh, &mut patterns, &[], &Settings::default());
+    let (palette, warnings) =
+        colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
     assert!(warnings.is_empty(), "{warnings:?}");
     check_spot(&mesh, &patterns, &palette);
 }
@@ -205,8 +207,9 @@ fn spot_generated_with_its_seams_has_its_yarns() {
     };
     let (project, _) = knit3d::pipeline::generate(&input, &mut |_| {}).unwrap();
     // The mesh as the pipeline painted it: in millimetres.
-    let (mut mesh, _) = knit3d::mesh::load_obj(&spot_path).unwrap();
-    mesh.scale(project.model_unit_mm);
+    let mesh = knit3d::pipeline::load_scaled(&spot_path, Scale::UnitMm(project.model_unit_mm))
+        .unwrap()
+        .mesh;
     check_spot(&mesh, &project.patches, &project.palette);
     // Every stitch indexes the palette, and the yarn adds up.
     assert!(
@@ -228,10 +231,10 @@ fn the_teddy_is_brown_with_beige_paws_muzzle_and_ears() {
     // The example teddy is painted per vertex: fur, a lighter muzzle / inner ears / foot pads,
     // and eyes and a nose smaller than four stitches at 150 mm (they merge into the fur).
     let mut mesh = knit3d::examples::teddy();
-    let (lo, hi) = mesh.bounds();
-    mesh.scale(SIZE_MM / (hi - lo).max_element());
+    knit3d::pipeline::scale_to_mm(&mut mesh, Scale::SizeMm(SIZE_MM)).unwrap();
     let mut patterns = vec![stitches_on(&mesh)];
-    let (palette, warnings) = colour::paint(&mesh, &mut patterns, &[], &Settings::default());
+    let (palette, warnings) =
+        colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
     assert!(warnings.is_empty(), "{warnings:?}");
     let names: Vec<&str> = palette.iter().map(|y| y.name.as_str()).collect();
     assert_eq!(names, ["light brown", "beige"]);

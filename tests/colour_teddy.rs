@@ -8,9 +8,8 @@ use knit3d::{colour, examples, pattern, seams, segment, stitch, wrap, yarn};
 /// The teddy in millimetres, its patterns, and the mesh faces each pattern was made on.
 fn teddy_patterns(settings: &Settings) -> (knit3d::mesh::Mesh, Vec<PatchPattern>, Vec<Vec<u32>>) {
     let mut mesh = examples::teddy();
-    let (lo, hi) = mesh.bounds();
-    let mm = 150.0 / (hi - lo).max_element();
-    mesh.scale(mm);
+    let mm =
+        knit3d::pipeline::scale_to_mm(&mut mesh, knit3d::settings::Scale::SizeMm(150.0)).unwrap();
     let seams = seams::parse(
         &examples::teddy_seams(),
         std::path::Path::new("teddy.seams.ron"),
@@ -26,8 +25,11 @@ fn teddy_patterns(settings: &Settings) -> (knit3d::mesh::Mesh, Vec<PatchPattern>
     let patterns = workable
         .iter()
         .map(|p| {
-            let contours = wrap::wrap(p, settings);
-            pattern::build(&stitch::stitch(&contours, settings), &p.name)
+            let contours = wrap::wrap(p, settings.row_height_mm, settings.stitch_width_mm);
+            pattern::build(
+                &stitch::stitch(&contours, settings.stitch_width_mm, settings.seed),
+                &p.name,
+            )
         })
         .collect();
     let faces = workable
@@ -52,7 +54,8 @@ fn the_teddy_pattern_is_brown_with_a_beige_muzzle() {
     let settings = Settings::default();
     let (mesh, mut patterns, faces) = teddy_patterns(&settings);
     assert!(patterns.len() >= 9);
-    let (palette, warnings) = colour::paint_patches(&mesh, &mut patterns, &faces, &[], &settings);
+    let (palette, warnings) =
+        colour::paint_patches(&mesh, &mut patterns, &faces, &[], settings.max_colours);
     assert!(warnings.is_empty(), "{warnings:?}");
     let names: Vec<&str> = palette.iter().map(|y| y.name.as_str()).collect();
     assert_eq!(names, ["light brown", "beige"]);
@@ -82,7 +85,8 @@ fn a_solid_colour_for_the_muzzle() {
     let (mesh, mut patterns, faces) = teddy_patterns(&settings);
     let black = colour::parse_colour("black").unwrap();
     let solid = [("muzzle".to_string(), black)];
-    let (palette, _) = colour::paint_patches(&mesh, &mut patterns, &faces, &solid, &settings);
+    let (palette, _) =
+        colour::paint_patches(&mesh, &mut patterns, &faces, &solid, settings.max_colours);
     let muzzle = patterns.iter().find(|p| p.name == "muzzle").unwrap();
     let c = muzzle.rounds[0].stitches[0].colour;
     assert_eq!(palette[c as usize].name, "black");

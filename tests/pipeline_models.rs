@@ -115,7 +115,7 @@ fn damaged_and_newer_projects_are_refused_clearly() {
 }
 
 /// The stuffed shape stays close to the model: the number to improve when the pattern improves.
-fn stuffed_fidelity(model: &Path, seams: &str) -> knit3d::sim::Fidelity {
+fn stuffed_fidelity(model: &Path, seams: &str) -> knit3d::project::Fidelity {
     let mut project = generate_at(model, Some(seams));
     let warning = pipeline::simulate(&mut project, &repo("patterns/x.knit.ron"));
     assert!(warning.is_none(), "{warning:?}");

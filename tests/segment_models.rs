@@ -20,9 +20,8 @@ fn load(rel: &str) -> Option<Mesh> {
 
 /// Cuts `mesh` with `seams`, both scaled to a 150 mm toy as the pipeline does.
 fn cut(mut mesh: Mesh, seams: SeamFile) -> Patches {
-    let (lo, hi) = mesh.bounds();
-    let factor = 150.0 / (hi - lo).max_element();
-    mesh.scale(factor);
+    let factor =
+        knit3d::pipeline::scale_to_mm(&mut mesh, knit3d::settings::Scale::SizeMm(150.0)).unwrap();
     segment(&mesh, Some(&seams.scaled(factor))).unwrap()
 }
 

@@ -16,9 +16,8 @@ fn patterns(
     seam_text: &str,
     settings: &Settings,
 ) -> Vec<(StitchMesh, PatchPattern)> {
-    let (lo, hi) = mesh.bounds();
-    let mm = 150.0 / (hi - lo).max_element();
-    mesh.scale(mm);
+    let mm =
+        knit3d::pipeline::scale_to_mm(&mut mesh, knit3d::settings::Scale::SizeMm(150.0)).unwrap();
     let seams = seams::parse(seam_text, std::path::Path::new("model.seams.ron"))
         .unwrap()
         .scaled(mm);
@@ -28,8 +27,8 @@ fn patterns(
         .iter()
         .filter(|p| p.topology.is_workable())
         .map(|p| {
-            let contours = wrap::wrap(p, settings);
-            let mesh = stitch::stitch(&contours, settings);
+            let contours = wrap::wrap(p, settings.row_height_mm, settings.stitch_width_mm);
+            let mesh = stitch::stitch(&contours, settings.stitch_width_mm, settings.seed);
             let pattern = pattern::build(&mesh, &p.name);
             (mesh, pattern)
         })

@@ -80,7 +80,7 @@ fn hemisphere(r: f64, h: f64) -> Contours {
 }
 
 fn run(c: &Contours) -> (StitchMesh, PatchPattern) {
-    let mesh = stitch::stitch(c, &settings());
+    let mesh = stitch::stitch(c, settings().stitch_width_mm, settings().seed);
     let pattern = pattern::build(&mesh, "test");
     check_workable(&pattern).unwrap_or_else(|e| panic!("unworkable: {e}"));
     (mesh, pattern)
@@ -352,7 +352,7 @@ fn a_seed_moves_the_start_reproducibly() {
     let c = disk(30.0, W);
     let with = |seed| {
         let s = Settings { seed, ..settings() };
-        stitch::stitch(&c, &s).rounds[0].points[0]
+        stitch::stitch(&c, s.stitch_width_mm, s.seed).rounds[0].points[0]
     };
     assert_eq!(with(None), with(None));
     assert_eq!(with(Some(7)), with(Some(7)));

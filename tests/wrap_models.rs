@@ -39,7 +39,7 @@ fn check(patches: &[Patch]) {
     let h = settings.row_height_mm;
     assert!(!patches.is_empty());
     for patch in patches {
-        let mut pieces = wrap_pieces(patch, &settings);
+        let mut pieces = wrap_pieces(patch, settings.row_height_mm, settings.stitch_width_mm);
         let name = &patch.name;
         assert_eq!(pieces.len(), 1, "{name}: the rounds split");
         let c = pieces.remove(0).contours;

@@ -10,16 +10,7 @@ mod shapes;
 
 use glam::DVec3;
 use knit3d::segment::Patch;
-use knit3d::settings::Settings;
 use knit3d::wrap::{Centre, Contours, wrap, wrap_pieces};
-
-fn settings(h: f64) -> Settings {
-    Settings {
-        row_height_mm: h,
-        stitch_width_mm: h,
-        ..Settings::default()
-    }
-}
 
 fn length(l: &[DVec3]) -> f64 {
     (0..l.len())
@@ -90,7 +81,7 @@ fn hemisphere_contours_follow_latitude_circles() {
     let (r, h) = (50.0, 5.0);
     for edge in [1.5, 6.0] {
         let patch = hemisphere(r, edge);
-        let c = wrap(&patch, &settings(h));
+        let c = wrap(&patch, h, h);
         let expected = FRAC_PI_2 * r / h;
         let n = c.loops.len() as f64;
         assert!(
@@ -125,7 +116,7 @@ fn flat_disk_contours_are_offset_circles() {
     let (r, h) = (40.0, 5.0);
     for edge in [1.0, 8.0] {
         let patch = disk(r, r, edge);
-        let c = wrap(&patch, &settings(h));
+        let c = wrap(&patch, h, h);
         assert_eq!(c.loops.len(), 8, "edge {edge}: R/h contours");
         // The boundary is a polygon: the rows are offsets of its mean radius.
         let b = &c.loops[0];
@@ -179,7 +170,7 @@ fn cup_wall_contours_keep_their_length() {
         },
         DVec3::new(0.0, 0.0, 0.5 * height),
     );
-    let c = wrap(&patch, &settings(h));
+    let c = wrap(&patch, h, h);
     let wall: Vec<&Vec<DVec3>> = c
         .loops
         .iter()
@@ -225,7 +216,7 @@ fn a_peanut_splits_into_two_pieces() {
         },
         DVec3::new(0.0, 0.0, -1.0),
     );
-    let pieces = wrap_pieces(&patch, &settings(h));
+    let pieces = wrap_pieces(&patch, h, h);
     assert_eq!(pieces.len(), 2);
     let (main, lobe) = (&pieces[0], &pieces[1]);
     assert_eq!(main.parent, None);
@@ -267,7 +258,7 @@ fn a_peanut_splits_into_two_pieces() {
 #[test]
 fn an_ellipse_ends_in_a_chain_and_a_circle_in_a_point() {
     let h = 5.0;
-    let c = wrap(&disk(40.0, 17.0, 1.5), &settings(h));
+    let c = wrap(&disk(40.0, 17.0, 1.5), h, h);
     let Centre::Chain(chain) = &c.centre else {
         panic!("an elongated patch ends in a chain, not {:?}", c.centre);
     };
@@ -288,7 +279,7 @@ fn an_ellipse_ends_in_a_chain_and_a_circle_in_a_point() {
         "offsets 0, 5, 10, 15 of a 17 mm half-width"
     );
 
-    let c = wrap(&disk(30.0, 28.0, 1.5), &settings(h));
+    let c = wrap(&disk(30.0, 28.0, 1.5), h, h);
     assert!(matches!(c.centre, Centre::Point(_)), "{:?}", c.centre);
 }
 
@@ -297,27 +288,27 @@ fn degenerate_patches_do_not_panic() {
     let h = 5.0;
     // Smaller than a row: only the boundary.
     let tiny = disk(2.0, 2.0, 0.5);
-    let c = wrap(&tiny, &settings(h));
+    let c = wrap(&tiny, h, h);
     assert_eq!(c.loops.len(), 1);
     assert!(matches!(c.centre, Centre::Point(p) if p.length() < 1.0));
     // No boundary listed: wrapped from a pole, as a closed patch is.
     let mut closed = disk(10.0, 10.0, 2.0);
     closed.boundaries.clear();
-    let c = wrap(&closed, &settings(h));
+    let c = wrap(&closed, h, h);
     assert!(!c.loops.is_empty());
     // Nothing at all.
     let mut empty = disk(10.0, 10.0, 2.0);
     empty.boundaries.clear();
     empty.triangles.clear();
-    let _ = wrap(&empty, &settings(h));
+    let _ = wrap(&empty, h, h);
     // Bad indices and NaNs are skipped.
     let mut bad = disk(20.0, 20.0, 2.0);
     bad.triangles.push([0, 1, 99_999]);
     bad.positions[1] = DVec3::NAN;
     bad.boundaries[0].vertices.push(123_456);
-    let _ = wrap(&bad, &settings(h));
+    let _ = wrap(&bad, h, h);
     // Absurd settings.
-    let _ = wrap(&disk(20.0, 20.0, 2.0), &settings(0.0));
-    let _ = wrap(&disk(20.0, 20.0, 2.0), &settings(f64::NAN));
+    let _ = wrap(&disk(20.0, 20.0, 2.0), 0.0, 0.0);
+    let _ = wrap(&disk(20.0, 20.0, 2.0), f64::NAN, f64::NAN);
     let _ = PI;
 }

@@ -77,14 +77,8 @@ fn nearest_on(path: &[P], q: P) -> P {
     let mut best_d = f64::INFINITY;
     for w in path.windows(2) {
         let (a, b) = (w[0], w[1]);
-        let ab = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-        let aq = [q[0] - a[0], q[1] - a[1], q[2] - a[2]];
-        let len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
-        let t = if len2 > 0.0 {
-            ((aq[0] * ab[0] + aq[1] * ab[1] + aq[2] * ab[2]) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
+        let v = |x: P| glam::DVec3::from_array(x);
+        let t = crate::geom::segment_param(v(q), v(a), v(b));
         let p = lerp(a, b, t);
         let d = (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>();
         if d < best_d {

@@ -101,7 +101,7 @@ pub fn fidelity_report(project: &Project, seconds: f64) -> String {
 
 /// The yarn table: one line per colour, then the totals and the rate used.
 pub fn yarn_summary(estimate: &crate::yarn::YarnEstimate) -> String {
-    use crate::yarn::{RateSource, format_minutes};
+    use crate::yarn::RateSource;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -136,7 +136,7 @@ pub fn yarn_summary(estimate: &crate::yarn::YarnEstimate) -> String {
         "{:.2} cm of yarn per stitch ({source}), {} colour changes; about {} of crochet",
         estimate.cm_per_stitch,
         t.colour_changes,
-        format_minutes(t.minutes)
+        crate::format::duration(t.minutes)
     );
     out
 }

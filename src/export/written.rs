@@ -396,7 +396,7 @@ fn title_and_intro(doc: &mut Doc, ctx: &Context) {
         intro.push(format!(
             "About {:.0} m of yarn and {} of crochet at {:.0} stitches a minute.",
             estimate.totals.yarn_m.ceil(),
-            duration(estimate.totals.minutes),
+            crate::format::duration(estimate.totals.minutes),
             project.settings.yarn.stitches_per_minute
         ));
     }
@@ -674,16 +674,6 @@ fn depth_ratio(p: &PatchPattern) -> f64 {
         depth / (2.0 * radius)
     } else {
         0.0
-    }
-}
-
-/// `1 h 20 min`, `45 min`.
-fn duration(minutes: f64) -> String {
-    let m = minutes.round() as u64;
-    match (m / 60, m % 60) {
-        (0, m) => format!("{m} min"),
-        (h, 0) => format!("{h} h"),
-        (h, m) => format!("{h} h {m} min"),
     }
 }
 

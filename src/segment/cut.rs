@@ -445,8 +445,7 @@ impl CutMesh {
             // On the edge opposite corner i: split it in every triangle that has it.
             let (u, v) = (tri[(i + 1) % 3], tri[(i + 2) % 3]);
             let (pu, pv) = (self.positions[u as usize], self.positions[v as usize]);
-            let along = ((p - pu).dot(pv - pu) / (pv - pu).length_squared().max(f64::MIN_POSITIVE))
-                .clamp(0.0, 1.0);
+            let along = crate::geom::segment_param(p, pu, pv);
             self.positions[w as usize] = pu.lerp(pv, along);
             let faces: Vec<u32> = (0..self.triangles.len() as u32)
                 .filter(|&f| {

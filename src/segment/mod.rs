@@ -461,8 +461,7 @@ fn nearest_cut_or_boundary(cm: &CutMesh, p: DVec3) -> Option<(usize, [f64; 3], f
                 continue;
             }
             let (pu, pv) = (cm.positions[u as usize], cm.positions[v as usize]);
-            let s = ((p - pu).dot(pv - pu) / (pv - pu).length_squared().max(f64::MIN_POSITIVE))
-                .clamp(0.0, 1.0);
+            let s = crate::geom::segment_param(p, pu, pv);
             let d = pu.lerp(pv, s).distance(p);
             if best.is_none_or(|b| d < b.2) {
                 let mut bary = [0.0; 3];

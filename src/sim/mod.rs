@@ -14,40 +14,13 @@
 mod skin;
 
 use glam::DVec3;
-use serde::{Deserialize, Serialize};
 
 pub use skin::{Skin, skin};
 
 use crate::mesh::closest::SurfaceIndex;
 use crate::project::Project;
-
-/// The simulated stuffed shape and how faithful it is to the model.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Stuffed {
-    /// One position per stitch, patch by patch, round by round, in the project's order, in mm.
-    pub positions: Vec<[f32; 3]>,
-    /// Simulation steps taken.
-    pub steps: usize,
-    /// Distance from the input model, if it was available to measure against.
-    pub fidelity: Option<Fidelity>,
-}
-
-/// Distance between the stuffed shape and the input model.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Fidelity {
-    pub overall: Deviation,
-    pub patches: Vec<(String, Deviation)>,
-}
-
-/// Mean and 95th-percentile distance, in mm and as a percentage of the toy's size (the longest
-/// side of its bounding box).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Deviation {
-    pub mean_mm: f64,
-    pub p95_mm: f64,
-    pub mean_percent: f64,
-    pub p95_percent: f64,
-}
+/// The simulation's results are saved in the project, so their types live there.
+pub use crate::project::{Deviation, Fidelity, Stuffed};
 
 /// How hard to push and when to stop.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -328,10 +328,6 @@ fn distance_to_polyline(p: DVec3, pts: &[DVec3]) -> f64 {
         return p.distance(pts[0]);
     }
     pts.windows(2)
-        .map(|s| {
-            let d = s[1] - s[0];
-            let t = ((p - s[0]).dot(d) / d.length_squared().max(1e-18)).clamp(0.0, 1.0);
-            p.distance(s[0] + d * t)
-        })
+        .map(|s| p.distance(crate::geom::closest_on_segment(p, s[0], s[1])))
         .fold(f64::INFINITY, f64::min)
 }

@@ -11,7 +11,7 @@
 
 use glam::DVec3;
 
-use crate::pattern::StitchKind;
+use super::StitchKind;
 
 /// A monotone map from the `m` points of a round to fractional indices of the `n` points of
 /// the round below: `t[0] = 0`, `t[m] = n`, non-decreasing. `raw[j]` is the fractional index
@@ -98,14 +98,8 @@ fn refine_on_segments(half: &dyn Fn(usize) -> DVec3, n: usize, k: usize, p: DVec
     let mut result = (f64::INFINITY, k as f64 / 2.0);
     for (a, b) in [(k + 2 * n - 1, k), (k, k + 1)] {
         let (pa, pb) = (half(a), half(b));
-        let ab = pb - pa;
-        let l2 = ab.length_squared();
-        let s = if l2 > 0.0 {
-            ((p - pa).dot(ab) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let d = p.distance_squared(pa + ab * s);
+        let s = crate::geom::segment_param(p, pa, pb);
+        let d = p.distance_squared(pa + (pb - pa) * s);
         if d < result.0 {
             result = (d, ((a as f64 + s) / 2.0).rem_euclid(n as f64));
         }

@@ -13,16 +13,18 @@
 //! 4. link each round to the one below ([`link`]): increases or decreases spread by the
 //!    geometry, evenly and staggered from round to round.
 
+mod kind;
 mod link;
 mod polyline;
 
 use glam::DVec3;
 
 use crate::Warning;
-use crate::pattern::StitchKind;
 use crate::settings::Settings;
 use crate::wrap::{Centre, Contours};
 use polyline::{Closed, Open};
+
+pub use kind::StitchKind;
 
 /// The fewest stitches of a round worked into a magic ring.
 pub const MIN_RING: usize = 6;
@@ -114,13 +116,14 @@ pub struct StitchCell {
 /// Resamples a patch's contours into stitches and links every round to the one below.
 ///
 /// Input: the contours (`loops[0]` the outer boundary, then inward; the centre a point or a
-/// chain) and the settings (`stitch_width_mm`, `seed`). Output: rounds in working order whose
+/// chain), the stitch width `w` in mm and the `seed` of a random start (`None`: the start is
+/// chosen deterministically). Output: rounds in working order whose
 /// stitches are only sc / inc / dec and consume exactly what the round below makes. Never
 /// panics: unusable contours are skipped with a warning, and a patch with no usable contour
 /// becomes a single round at its centre.
-pub fn stitch(contours: &Contours, settings: &Settings) -> StitchMesh {
-    let w = if settings.stitch_width_mm.is_finite() && settings.stitch_width_mm > 0.0 {
-        settings.stitch_width_mm
+pub fn stitch(contours: &Contours, w: f64, seed: Option<u64>) -> StitchMesh {
+    let w = if w.is_finite() && w > 0.0 {
+        w
     } else {
         Settings::default().stitch_width_mm
     };
@@ -270,7 +273,7 @@ pub fn stitch(contours: &Contours, settings: &Settings) -> StitchMesh {
     // 4. Starts and resampling.
     let (first_points, first_mids) = {
         let c = &loops[0].1;
-        let s0 = match (&start, settings.seed) {
+        let s0 = match (&start, seed) {
             (StitchStart::Chain { path, .. }, _) => c.project(path[0]),
             (_, Some(seed)) => unit_random(seed) * c.length(),
             (_, None) => {

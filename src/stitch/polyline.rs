@@ -2,6 +2,8 @@
 
 use glam::DVec3;
 
+use crate::geom::segment_param;
+
 /// A closed polyline (first point not repeated) with its cumulative arc length.
 #[derive(Clone, Debug)]
 pub(crate) struct Closed {
@@ -96,14 +98,8 @@ impl Closed {
         for i in 0..n {
             let a = self.points[i];
             let b = self.points[(i + 1) % n];
-            let ab = b - a;
-            let l2 = ab.length_squared();
-            let t = if l2 > 0.0 {
-                ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let d = p.distance_squared(a + ab * t);
+            let t = segment_param(p, a, b);
+            let d = p.distance_squared(a + (b - a) * t);
             if d < best.0 {
                 best = (d, self.cum[i] + t * (self.cum[i + 1] - self.cum[i]));
             }
@@ -201,15 +197,9 @@ impl Open {
     pub fn project(&self, p: DVec3) -> f64 {
         let mut best = (f64::INFINITY, 0.0);
         for i in 0..self.points.len() - 1 {
-            let a = self.points[i];
-            let ab = self.points[i + 1] - a;
-            let l2 = ab.length_squared();
-            let t = if l2 > 0.0 {
-                ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let d = p.distance_squared(a + ab * t);
+            let (a, b) = (self.points[i], self.points[i + 1]);
+            let t = segment_param(p, a, b);
+            let d = p.distance_squared(a + (b - a) * t);
             if d < best.0 {
                 best = (d, self.cum[i] + t * (self.cum[i + 1] - self.cum[i]));
             }

@@ -1,6 +1,7 @@
 //! The side panel: the current round written out, yarn (per colour, total, and what remains
 //! from the cursor on), the time estimate, and the project's warnings.
 
+use crate::format::duration;
 use ratatui::style::{Modifier, Style, Stylize};
 use ratatui::text::{Line, Span};
 
@@ -59,11 +60,6 @@ pub fn totals(app: &App) -> Totals {
         minutes: est.totals.minutes,
         minutes_left,
     }
-}
-
-/// "2 h 05 min", "40 min".
-pub fn duration(minutes: f64) -> String {
-    crate::yarn::format_minutes(minutes)
 }
 
 /// The current round and the next, written out: `Rnd 3: [sc, inc] x6 (18)`.

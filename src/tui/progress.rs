@@ -129,14 +129,10 @@ impl Progress {
             _ => {}
         }
         let text = crate::files::read_text(path, crate::files::MAX_PROGRESS_BYTES, "progress")?;
-        let p: Progress = ron::from_str(&text).map_err(|e| Error::Input {
-            path: path.to_path_buf(),
-            line: Some(e.span.start.line),
-            column: Some(e.span.start.col),
-            message: format!(
-                "damaged progress file ({}); move it away to start the project afresh",
-                e.code
-            ),
+        let p: Progress = ron::from_str(&text).map_err(|e| {
+            Error::ron(path, &e, |code| {
+                format!("damaged progress file ({code}); move it away to start the project afresh")
+            })
         })?;
         if p.format != FORMAT || p.version > VERSION {
             return Err(Error::input(

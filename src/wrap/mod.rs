@@ -20,7 +20,6 @@ use glam::DVec3;
 
 use crate::Warning;
 use crate::segment::Patch;
-use crate::settings::Settings;
 
 use march::{EdgePoint, loop_length};
 use nearest::PolylineDistance;
@@ -86,8 +85,8 @@ const BRANCH_MIN_STITCHES: f64 = 3.0;
 
 /// Wraps a workable patch into contours: the patch's own piece only (see [`wrap_pieces`] for
 /// the branches).
-pub fn wrap(patch: &Patch, settings: &Settings) -> Contours {
-    wrap_pieces(patch, settings)
+pub fn wrap(patch: &Patch, h: f64, w: f64) -> Contours {
+    wrap_pieces(patch, h, w)
         .into_iter()
         .next()
         .map(|p| p.contours)
@@ -100,8 +99,8 @@ pub fn wrap(patch: &Patch, settings: &Settings) -> Contours {
 /// Input: `patch.positions` in mm, `patch.triangles` (holes already filled),
 /// `patch.boundaries[0]` the outer boundary (none for a closed patch, which starts from a
 /// small circle around its closing pole: see `poles`), `patch.start` the magic ring's pole for
-/// a closed patch; `settings.row_height_mm` (h) is the spacing of the contours,
-/// `settings.stitch_width_mm` (w) decides what is too small to be a round and how long a
+/// a closed patch; `h` (the row height, mm) is the spacing of the contours, `w` (the stitch
+/// width, mm) decides what is too small to be a round and how long a
 /// centre must be to become a chain.
 ///
 /// Output: the patch's own piece first, then every branch, each with its [`Contours`]:
@@ -111,9 +110,7 @@ pub fn wrap(patch: &Patch, settings: &Settings) -> Contours {
 /// largest remaining area goes on and every other becomes a branch piece of its own, wrapped
 /// from that loop to its tip (branches of branches too); only nubs smaller than
 /// `BRANCH_MIN_STITCHES` stitches are left to the rounds around them.
-pub fn wrap_pieces(patch: &Patch, settings: &Settings) -> Vec<WrappedPiece> {
-    let h = settings.row_height_mm;
-    let w = settings.stitch_width_mm;
+pub fn wrap_pieces(patch: &Patch, h: f64, w: f64) -> Vec<WrappedPiece> {
     let n = patch.positions.len() as u32;
     let outer = patch.boundaries.first();
     let boundary: Vec<DVec3> = outer

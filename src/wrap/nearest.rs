@@ -160,14 +160,7 @@ fn build(points: &[DVec3], order: &mut [u32], axis: &mut [u8]) {
 
 /// Squared distance from `q` to the segment `a`–`b`.
 pub(crate) fn segment_distance_squared(q: DVec3, a: DVec3, b: DVec3) -> f64 {
-    let ab = b - a;
-    let len2 = ab.length_squared();
-    let t = if len2 > 0.0 {
-        ((q - a).dot(ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a + ab * t).distance_squared(q)
+    crate::geom::closest_on_segment(q, a, b).distance_squared(q)
 }
 
 #[cfg(test)]
