@@ -299,6 +299,13 @@ fn nearest(lab: Lab3, centres: &[Lab3]) -> usize {
     best.0
 }
 
+/// What the colour stage returns: the palette the stitches' `colour` indexes, and its warnings.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Painted {
+    pub palette: Vec<Yarn>,
+    pub warnings: Vec<Warning>,
+}
+
 /// Gives every stitch of `patterns` a yarn and returns the palette its `colour` indexes.
 ///
 /// * `mesh`: the model, in the same units as the stitches' `pos` (millimetres in the pipeline).
@@ -316,7 +323,7 @@ pub fn paint(
     patterns: &mut [PatchPattern],
     solid: &[(String, [u8; 3])],
     max_colours: usize,
-) -> (Vec<Yarn>, Vec<Warning>) {
+) -> Painted {
     paint_patches(mesh, patterns, &[], solid, max_colours)
 }
 
@@ -329,7 +336,7 @@ pub fn paint_patches(
     faces: &[Vec<u32>],
     solid: &[(String, [u8; 3])],
     max_colours: usize,
-) -> (Vec<Yarn>, Vec<Warning>) {
+) -> Painted {
     let mut warnings = Vec::new();
     for (name, _) in solid {
         if !patterns.iter().any(|p| &p.name == name) {
@@ -502,7 +509,7 @@ pub fn paint_patches(
             Yarn { name, rgb }
         })
         .collect();
-    (palette, warnings)
+    Painted { palette, warnings }
 }
 
 /// A yarn whose colour lies within this ΔE of a mix of two other yarns may be a blend

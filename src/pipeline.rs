@@ -263,7 +263,10 @@ pub fn generate(
     progress(Stage::Colour);
     let clock = Instant::now();
     let solid = solid_colours(seam_file.as_ref(), input.seams)?;
-    let (palette, colour_warnings) = colour::paint_patches(
+    let colour::Painted {
+        palette,
+        warnings: colour_warnings,
+    } = colour::paint_patches(
         &mesh,
         &mut patterns,
         &pattern_faces,

@@ -128,7 +128,7 @@ fn stitches(p: &PatchPattern) -> impl Iterator<Item = &Stitch> {
 fn red_above_and_blue_below() {
     let mesh = red_above_blue_below(hemisphere());
     let mut patterns = vec![latitude_pattern()];
-    let (palette, warnings) =
+    let colour::Painted { palette, warnings } =
         colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
     assert!(warnings.is_empty(), "{warnings:?}");
     let names: Vec<&str> = palette.iter().map(|y| y.name.as_str()).collect();
@@ -178,7 +178,8 @@ fn a_coarse_mesh_blends_red_into_blue_but_no_purple_yarn_comes_of_it() {
     // wide between red and blue. It is a blend, not a yarn.
     let mesh = red_above_blue_below(hemisphere_of(8, 24));
     let mut patterns = vec![latitude_pattern()];
-    let (palette, _) = colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
+    let colour::Painted { palette, .. } =
+        colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
     let mut names: Vec<&str> = palette.iter().map(|y| y.name.as_str()).collect();
     names.sort();
     assert_eq!(names, ["blue", "red"], "{palette:?}");
@@ -210,7 +211,8 @@ fn a_texture_is_read_with_v_zero_at_the_bottom() {
     }];
     mesh.face_material = Some(vec![0; mesh.triangles.len()]);
     let mut patterns = vec![latitude_pattern()];
-    let (palette, _) = colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
+    let colour::Painted { palette, .. } =
+        colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
     let name_at = |s: &Stitch| palette[s.colour as usize].name.as_str();
     let top = &patterns[0].rounds[0].stitches[0];
     let bottom = patterns[0].rounds.last().unwrap().stitches.last().unwrap();
@@ -243,7 +245,8 @@ fn a_material_colour_paints_its_faces() {
         .collect();
     mesh.face_material = Some(faces);
     let mut patterns = vec![latitude_pattern()];
-    let (palette, _) = colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
+    let colour::Painted { palette, .. } =
+        colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
     assert_eq!(palette.len(), 2, "{palette:?}");
     for s in stitches(&patterns[0]) {
         let x = s.pos[0] as f64;
@@ -270,7 +273,7 @@ fn a_solid_patch_colour_overrides_the_paint() {
     let mut patterns = vec![latitude_pattern()];
     let green = colour::parse_colour("green").unwrap();
     let solid = vec![("dome".to_string(), green)];
-    let (palette, warnings) = colour::paint(
+    let colour::Painted { palette, warnings } = colour::paint(
         &mesh,
         &mut patterns,
         &solid,
@@ -290,7 +293,8 @@ fn a_model_without_paint_gets_one_default_yarn() {
     for s in patterns[0].rounds.iter_mut().flat_map(|r| &mut r.stitches) {
         s.colour = 7;
     }
-    let (palette, _) = colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
+    let colour::Painted { palette, .. } =
+        colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
     assert_eq!(palette.len(), 1);
     assert_eq!(palette[0].name, "cream");
     assert!(stitches(&patterns[0]).all(|s| s.colour == 0));
@@ -312,7 +316,8 @@ fn a_speck_merges_into_what_surrounds_it() {
     let mut patterns = vec![latitude_pattern()];
     let p = mesh.positions[dot].as_vec3().to_array();
     patterns[0].rounds[2].stitches[0].pos = p;
-    let (palette, _) = colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
+    let colour::Painted { palette, .. } =
+        colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
     assert_eq!(palette.len(), 1, "{palette:?}");
     assert_eq!(palette[0].name, "red");
 }
@@ -340,16 +345,19 @@ fn fewer_colours_when_asked() {
     );
     let mut settings = Settings::default();
     let mut six = vec![latitude_pattern()];
-    let (palette, _) = colour::paint(&mesh, &mut six, &[], settings.max_colours);
+    let colour::Painted { palette, .. } = colour::paint(&mesh, &mut six, &[], settings.max_colours);
     assert_eq!(palette.len(), 6, "{palette:?}");
     settings.max_colours = 3;
     let mut three = vec![latitude_pattern()];
-    let (palette, _) = colour::paint(&mesh, &mut three, &[], settings.max_colours);
+    let colour::Painted { palette, .. } =
+        colour::paint(&mesh, &mut three, &[], settings.max_colours);
     assert_eq!(palette.len(), 3, "{palette:?}");
     assert!(stitches(&three[0]).all(|s| (s.colour as usize) < 3));
     // Deterministic.
     let mut again = vec![latitude_pattern()];
-    let (palette2, _) = colour::paint(&mesh, &mut again, &[], settings.max_colours);
+    let colour::Painted {
+        palette: palette2, ..
+    } = colour::paint(&mesh, &mut again, &[], settings.max_colours);
     assert_eq!(palette, palette2);
     assert_eq!(three, again);
     let _ = PI;

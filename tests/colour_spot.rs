@@ -188,7 +188,7 @@ fn spot_gets_its_spots_and_muzzle_in_their_yarns() {
         return;
     };
     let mut patterns = vec![stitches_on(&mesh)];
-    let (palette, warnings) =
+    let colour::Painted { palette, warnings } =
         colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
     assert!(warnings.is_empty(), "{warnings:?}");
     check_spot(&mesh, &patterns, &palette);
@@ -233,7 +233,7 @@ fn the_teddy_is_brown_with_beige_paws_muzzle_and_ears() {
     let mut mesh = knit3d::examples::teddy();
     knit3d::pipeline::scale_to_mm(&mut mesh, Scale::SizeMm(SIZE_MM)).unwrap();
     let mut patterns = vec![stitches_on(&mesh)];
-    let (palette, warnings) =
+    let colour::Painted { palette, warnings } =
         colour::paint(&mesh, &mut patterns, &[], Settings::default().max_colours);
     assert!(warnings.is_empty(), "{warnings:?}");
     let names: Vec<&str> = palette.iter().map(|y| y.name.as_str()).collect();

@@ -54,7 +54,7 @@ fn the_teddy_pattern_is_brown_with_a_beige_muzzle() {
     let settings = Settings::default();
     let (mesh, mut patterns, faces) = teddy_patterns(&settings);
     assert!(patterns.len() >= 9);
-    let (palette, warnings) =
+    let colour::Painted { palette, warnings } =
         colour::paint_patches(&mesh, &mut patterns, &faces, &[], settings.max_colours);
     assert!(warnings.is_empty(), "{warnings:?}");
     let names: Vec<&str> = palette.iter().map(|y| y.name.as_str()).collect();
@@ -85,7 +85,7 @@ fn a_solid_colour_for_the_muzzle() {
     let (mesh, mut patterns, faces) = teddy_patterns(&settings);
     let black = colour::parse_colour("black").unwrap();
     let solid = [("muzzle".to_string(), black)];
-    let (palette, _) =
+    let colour::Painted { palette, .. } =
         colour::paint_patches(&mesh, &mut patterns, &faces, &solid, settings.max_colours);
     let muzzle = patterns.iter().find(|p| p.name == "muzzle").unwrap();
     let c = muzzle.rounds[0].stitches[0].colour;
