@@ -569,7 +569,7 @@ mod tests {
 
     #[test]
     fn a_patch_that_disappears_keeps_its_progress_and_gets_it_back() {
-        let project = sample::ball_project();
+        let project = samples::ball_project();
         let mut p = Progress::new(&project);
         p.patches[1].made = vec![(0, 8)];
         p.patches[1].cursor = (1, 0);
@@ -601,7 +601,7 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         let project_path = dir.join("ball.knit.ron");
-        let project = sample::ball_project();
+        let project = samples::ball_project();
         let mut old = Progress::new(&project);
         old.patches[0].name = "gone".into();
         old.patches[0].made = vec![(0, 3)];
@@ -629,7 +629,7 @@ mod tests {
 
     #[test]
     fn damaged_progress_is_refused_with_the_place() {
-        let project = sample::ball_project();
+        let project = samples::ball_project();
         let good = Progress::new(&project);
         assert!(good.check().is_ok());
         let total = good.patches[0].rounds.iter().sum::<u32>() as usize;
