@@ -291,7 +291,7 @@ fn damaged_projects_are_read_and_usable_or_refused_cleanly() {
 #[test]
 fn damaged_progress_is_read_and_usable_or_refused_cleanly() {
     let dir = scratch("progress");
-    let project = knit3d::tui::sample::ball_project();
+    let project = knit3d::fixtures::samples::ball_project();
     let mut good = Progress::new(&project);
     good.patches[0].made = vec![(0, 20), (25, 30)];
     good.patches[0].cursor = (3, 2);
