@@ -225,6 +225,56 @@ fn malformed_lines() {
     );
 }
 
+/// A polygon of more corners than any model has is refused at its line, naming the limit,
+/// before it is fanned into triangles.
+#[test]
+fn huge_polygon_is_refused_naming_the_limit() {
+    let n = knit3d::mesh::MAX_FACE_CORNERS + 1;
+    let mut text = String::new();
+    for i in 0..n {
+        let a = i as f64 / n as f64 * std::f64::consts::TAU;
+        text.push_str(&format!("v {} {} 0\n", a.cos(), a.sin()));
+    }
+    text.push('f');
+    for i in 1..=n {
+        text.push_str(&format!(" {i}"));
+    }
+    text.push('\n');
+    bad_text(
+        "huge_polygon",
+        &text,
+        Some(n + 1),
+        &format!("more than {} corners", knit3d::mesh::MAX_FACE_CORNERS),
+    );
+}
+
+/// Many materials, each named by its own `usemtl`, load (each face its own part).
+#[test]
+fn many_materials_load() {
+    let dir = temp_dir("many_materials");
+    let n = 2000;
+    let mut mtl = String::new();
+    let mut obj = String::from("mtllib many.mtl\n");
+    for i in 0..n {
+        mtl.push_str(&format!("newmtl m{i}\nKd 0.5 0.5 0.5\n"));
+        let x = i as f64;
+        obj.push_str(&format!("v {x} 0 0\nv {x} 1 0\nv {} 0 0\n", x + 0.5));
+        obj.push_str(&format!(
+            "usemtl m{i}\nf {} {} {}\n",
+            3 * i + 1,
+            3 * i + 2,
+            3 * i + 3
+        ));
+    }
+    std::fs::write(dir.join("many.mtl"), mtl).unwrap();
+    let path = dir.join("many.obj");
+    std::fs::write(&path, obj).unwrap();
+    let (mesh, warnings) = load_obj(&path).unwrap();
+    assert_eq!(mesh.triangles.len(), n);
+    assert_eq!(mesh.materials.len(), n);
+    assert!(warnings.is_empty(), "{warnings:?}");
+}
+
 #[test]
 fn no_faces() {
     bad_text("vertices_only", TRI, None, "no faces");

@@ -120,7 +120,8 @@ fn weld(mut mesh: Mesh) -> Mesh {
             let c = ((p - lo) / tol).floor();
             (c.x as i64, c.y as i64, c.z as i64)
         };
-        let mut grid: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::with_capacity(n);
+        let mut grid: HashMap<(i64, i64, i64), Vec<u32>, foldhash::fast::FixedState> =
+            HashMap::with_capacity_and_hasher(n, foldhash::fast::FixedState::default());
         for (i, p) in mesh.positions.iter().enumerate() {
             let (x, y, z) = cell(*p);
             let mut found = None;
@@ -202,7 +203,8 @@ fn drop_degenerate(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
     let tol = WELD_TOLERANCE * diagonal(mesh);
     let (mut repeated, mut thin, mut duplicate) = (0usize, 0usize, 0usize);
     let mut keep = vec![true; mesh.triangles.len()];
-    let mut sorted: Vec<([u32; 3], u32)> = Vec::with_capacity(mesh.triangles.len());
+    // The sorted corners and the face, packed so that sorting compares one number.
+    let mut sorted: Vec<u128> = Vec::with_capacity(mesh.triangles.len());
     for (t, kept) in keep.iter_mut().enumerate() {
         let [a, b, c] = mesh.triangles[t];
         if a == b || b == c || a == c {
@@ -220,9 +222,11 @@ fn drop_degenerate(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
         }
         let mut key = [a, b, c];
         key.sort_unstable();
-        sorted.push((key, t as u32));
+        let [a, b, c] = key.map(u128::from);
+        sorted.push(a << 96 | b << 64 | c << 32 | t as u128);
     }
     sorted.sort_unstable();
+    let sorted: Vec<(u128, u32)> = sorted.iter().map(|&k| (k >> 32, k as u32)).collect();
     let mut fins = Vec::new();
     for run in runs(&sorted, |e| e.0).filter(|r| r.len() > 1) {
         let first = mesh.triangles[run[0].1 as usize];
@@ -297,17 +301,35 @@ type Pairing = (Vec<(u32, u32)>, Vec<u32>);
 /// The faces around each undirected edge: `(face, k)` where edge `k` of a face runs from its
 /// corner `k` to corner `k + 1`. Sorted by edge, so each edge is one run.
 fn edge_runs(triangles: &[[u32; 3]]) -> Vec<EdgeFace> {
-    let mut edges: Vec<EdgeFace> = triangles
+    // A counting sort on the smaller vertex, then a sort of each vertex's few edges: the same
+    // order as sorting the whole list, in linear time.
+    let vertices = triangles
         .iter()
-        .enumerate()
-        .flat_map(|(f, t)| {
-            (0..3u8).map(move |k| {
-                let (a, b) = (t[k as usize], t[(k as usize + 1) % 3]);
-                ((a.min(b), a.max(b)), f as u32, k)
-            })
-        })
-        .collect();
-    edges.sort_unstable();
+        .flatten()
+        .max()
+        .map_or(0, |&v| v as usize + 1);
+    let mut start = vec![0u32; vertices + 1];
+    for t in triangles {
+        for k in 0..3 {
+            start[t[k].min(t[(k + 1) % 3]) as usize + 1] += 1;
+        }
+    }
+    for v in 0..vertices {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut edges: Vec<EdgeFace> = vec![((0, 0), 0, 0); 3 * triangles.len()];
+    for (f, t) in triangles.iter().enumerate() {
+        for k in 0..3u8 {
+            let (a, b) = (t[k as usize], t[(k as usize + 1) % 3]);
+            let slot = &mut fill[a.min(b) as usize];
+            edges[*slot as usize] = ((a.min(b), a.max(b)), f as u32, k);
+            *slot += 1;
+        }
+    }
+    for v in 0..vertices {
+        edges[start[v] as usize..start[v + 1] as usize].sort_unstable();
+    }
     edges
 }
 
@@ -392,7 +414,7 @@ fn make_manifold(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
         .collect();
     // Faces left unpaired on a non-manifold edge may still be tied to their old neighbours
     // around a vertex, so the split could not separate them: detach them outright.
-    for _ in 0..4 {
+    for _ in 0..if edge_places.is_empty() { 0 } else { 4 } {
         let edges = edge_runs(&mesh.triangles);
         let mut detached = false;
         for run in runs(&edges, |e| e.0).filter(|r| r.len() > 2) {

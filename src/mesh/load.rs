@@ -1,12 +1,10 @@
-//! Reading OBJ files with `tobj`, their MTL files and `map_Kd` textures with `image`.
+//! Reading OBJ files (in one pass, [`read`]), their MTL files with `tobj` and `map_Kd`
+//! textures with `image`.
 
-use std::cell::RefCell;
-use std::collections::HashMap;
+use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
-use glam::DVec3;
-
-use super::scan::{Scan, binary_line, scan};
+use super::scan::{Found, binary_line, read};
 use super::{Material, Mesh, Texture, clean};
 use crate::{Error, Result, Warning};
 
@@ -41,66 +39,45 @@ pub fn load_obj_bytes(path: &Path, bytes: Vec<u8>) -> Result<(Mesh, Vec<Warning>
     let text = checked_text(path, bytes, "OBJ")?;
     // A byte-order mark would glue itself to the first keyword.
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    let mut warnings = Vec::new();
-    let found = scan(text, path, &mut warnings)?;
     let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
 
     // MTL files are read here rather than by `tobj::load_mtl`, so that a missing or broken one
     // is a warning naming the file, and its directory is kept to find the textures.
-    let mtl_warnings = RefCell::new(Vec::new());
-    let mtl_dirs: RefCell<Vec<(usize, PathBuf)>> = RefCell::new(Vec::new());
-    let loaded = RefCell::new(0usize);
-    let options = tobj::LoadOptions {
-        triangulate: true,
-        single_index: false,
-        ignore_points: true,
-        ignore_lines: true,
-    };
-    let result = tobj::load_obj_buf(&mut text.as_bytes(), &options, |name| {
-        // `mtllib a.mtl b.mtl` names several files; tobj passes the whole rest of the line
-        // (a file name may hold spaces), so fall back to the words when that is not a file.
+    let mut mtl_warnings = Vec::new();
+    let mut materials: Vec<(tobj::Material, PathBuf)> = Vec::new();
+    let mut read_files: HashSet<PathBuf> = HashSet::new();
+    let mut mtllib = |name: &str| -> Vec<String> {
+        // `mtllib a.mtl b.mtl` names several files; a file name may hold spaces, so the
+        // whole rest of the line is tried first.
         let whole = dir.join(name);
-        let files: Vec<PathBuf> = match name.to_str() {
-            Some(words) if !whole.exists() && words.split_whitespace().count() > 1 => {
-                words.split_whitespace().map(|w| dir.join(w)).collect()
-            }
-            _ => vec![whole],
+        let files: Vec<PathBuf> = if !whole.exists() && name.split_whitespace().count() > 1 {
+            name.split_whitespace().map(|w| dir.join(w)).collect()
+        } else {
+            vec![whole]
         };
-        let mut all: Vec<tobj::Material> = Vec::new();
-        let mut map = HashMap::new();
+        let mut names = Vec::new();
         for mtl_path in files {
-            let (materials, names) = read_mtl(&mtl_path, &mut mtl_warnings.borrow_mut())?;
-            let start = *loaded.borrow() + all.len();
-            mtl_dirs.borrow_mut().push((
-                start,
-                mtl_path.parent().unwrap_or(Path::new("")).to_path_buf(),
-            ));
-            map.extend(names.into_iter().map(|(n, i)| (n, i + all.len())));
-            all.extend(materials);
+            // A file named again adds nothing (and is not read again).
+            if !read_files.insert(mtl_path.clone()) {
+                continue;
+            }
+            let mtl_dir = mtl_path.parent().unwrap_or(Path::new("")).to_path_buf();
+            for m in read_mtl(&mtl_path, &mut mtl_warnings) {
+                names.push(m.name.clone());
+                materials.push((m, mtl_dir.clone()));
+            }
         }
-        *loaded.borrow_mut() += all.len();
-        Ok((all, map.into_iter().collect()))
-    });
-    // The scan has checked every line tobj reads, so this is unexpected, but still no panic.
-    let (models, materials) =
-        result.map_err(|e| Error::input(path, format!("cannot read as OBJ: {e}")))?;
-    warnings.extend(mtl_warnings.into_inner());
-    let tobj_materials = materials.unwrap_or_default();
-
+        names
+    };
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "model".into());
-    let mut mesh = assemble(&models, &found, &stem);
-    if !tobj_materials.is_empty() || !found.usemtl.is_empty() {
-        attach_materials(
-            &mut mesh,
-            &tobj_materials,
-            &mtl_dirs.into_inner(),
-            &found,
-            path,
-            &mut warnings,
-        );
+    let mut warnings = Vec::new();
+    let (mut mesh, found) = read(text, path, &stem, &mut warnings, &mut mtllib)?;
+    warnings.extend(mtl_warnings);
+    if !materials.is_empty() || !found.usemtl.is_empty() {
+        attach_materials(&mut mesh, &materials, &found, path, &mut warnings);
     }
     if found.colour_255 {
         warnings.push(Warning::new(format!(
@@ -146,14 +123,14 @@ fn checked_text(path: &Path, bytes: Vec<u8>, what: &str) -> Result<String> {
 }
 
 /// Reads one MTL file. Whatever goes wrong is a warning and no materials.
-fn read_mtl(path: &Path, warnings: &mut Vec<Warning>) -> tobj::MTLLoadResult {
+fn read_mtl(path: &Path, warnings: &mut Vec<Warning>) -> Vec<tobj::Material> {
     let text = match read_text(path, MAX_MTL_BYTES, "MTL") {
         Ok(text) => text,
         Err(e) => {
             warnings.push(Warning::new(format!(
                 "{e}; the material colours and textures are not used"
             )));
-            return Ok(Default::default());
+            return Vec::new();
         }
     };
     // tobj panics on `Kd` with fewer than three numbers and fails without a line on other bad
@@ -180,106 +157,27 @@ fn read_mtl(path: &Path, warnings: &mut Vec<Warning>) -> tobj::MTLLoadResult {
         kept.push('\n');
     }
     match tobj::load_mtl_buf(&mut kept.as_bytes()) {
-        Ok(m) => Ok(m),
+        Ok((materials, _)) => materials,
         Err(e) => {
             warnings.push(Warning::new(format!(
                 "{}: cannot read as MTL ({e}); the material colours and textures are not used",
                 path.display()
             )));
-            Ok(Default::default())
+            Vec::new()
         }
     }
-}
-
-/// Merges tobj's models (one per group and material) into one mesh.
-fn assemble(models: &[tobj::Model], found: &Scan, stem: &str) -> Mesh {
-    let mut mesh = Mesh::default();
-    let mut group_index: HashMap<String, u32> = HashMap::new();
-    let any_uv = models.iter().any(|m| !m.mesh.texcoord_indices.is_empty());
-    let any_material = models.iter().any(|m| m.mesh.material_id.is_some());
-    let mut colours = Vec::new();
-    let mut uvs = Vec::new();
-    let mut face_material = Vec::new();
-    let colour_scale = if found.colour_255 { 1.0 / 255.0 } else { 1.0 };
-    for model in models {
-        let m = &model.mesh;
-        let base = mesh.positions.len() as u32;
-        mesh.positions.extend(
-            m.positions
-                .chunks_exact(3)
-                .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)),
-        );
-        if found.coloured {
-            colours.extend(m.vertex_color.chunks_exact(3).map(|c| {
-                [
-                    (c[0] * colour_scale).clamp(0.0, 1.0),
-                    (c[1] * colour_scale).clamp(0.0, 1.0),
-                    (c[2] * colour_scale).clamp(0.0, 1.0),
-                ]
-            }));
-            // tobj gives a colour for every position it keeps when the file colours all.
-            colours.resize(mesh.positions.len(), [1.0; 3]);
-        }
-        let name = match model.name.as_str() {
-            "unnamed_object" | "" => stem.to_string(),
-            n => n.to_string(),
-        };
-        let next = group_index.len() as u32;
-        let group = *group_index.entry(name.clone()).or_insert_with(|| {
-            mesh.groups.push(name);
-            next
-        });
-        let triangles = m.indices.len() / 3;
-        for t in 0..triangles {
-            let i = &m.indices[3 * t..3 * t + 3];
-            mesh.triangles.push([base + i[0], base + i[1], base + i[2]]);
-            mesh.face_group.push(group);
-            if any_material {
-                // Faces without a material get one past the MTL's: see attach_materials.
-                face_material.push(m.material_id.map_or(u32::MAX, |id| id as u32));
-            }
-            if any_uv {
-                let uv = |k: usize| -> [f32; 2] {
-                    m.texcoord_indices
-                        .get(3 * t + k)
-                        .and_then(|&j| {
-                            let j = j as usize;
-                            Some([*m.texcoords.get(2 * j)?, *m.texcoords.get(2 * j + 1)?])
-                        })
-                        .unwrap_or([0.0, 0.0])
-                };
-                uvs.push([uv(0), uv(1), uv(2)]);
-            }
-        }
-    }
-    if found.coloured {
-        mesh.vertex_colour = Some(colours);
-    }
-    if any_uv {
-        mesh.corner_uv = Some(uvs);
-    }
-    if any_material {
-        mesh.face_material = Some(face_material);
-    }
-    mesh
 }
 
 /// Converts tobj's materials, loads their textures and gives faces without a known material a
 /// plain default one.
 fn attach_materials(
     mesh: &mut Mesh,
-    materials: &[tobj::Material],
-    mtl_dirs: &[(usize, PathBuf)],
-    found: &Scan,
+    materials: &[(tobj::Material, PathBuf)],
+    found: &Found,
     path: &Path,
     warnings: &mut Vec<Warning>,
 ) {
-    for (index, m) in materials.iter().enumerate() {
-        let dir = mtl_dirs
-            .iter()
-            .rev()
-            .find(|(start, _)| *start <= index)
-            .map_or(Path::new(""), |(_, d)| d.as_path());
+    for (m, dir) in materials {
         let texture = m
             .diffuse_texture
             .as_deref()
@@ -290,8 +188,9 @@ fn attach_materials(
             texture,
         });
     }
+    let defined: HashSet<&str> = materials.iter().map(|(m, _)| m.name.as_str()).collect();
     for (name, line) in &found.usemtl {
-        if !materials.iter().any(|m| &m.name == name) {
+        if !defined.contains(name.as_str()) {
             warnings.push(Warning::new(format!(
                 "{}:{line}: material `{name}` is not in any MTL file; its faces get a plain colour",
                 path.display()

@@ -14,6 +14,7 @@ mod write;
 pub use clean::MeshStats;
 pub use clean::{WELD_TOLERANCE, clean};
 pub use load::{MAX_OBJ_BYTES, load_obj, load_obj_bytes};
+pub use scan::MAX_FACE_CORNERS;
 pub use write::obj_string;
 
 use glam::DVec3;

@@ -1,29 +1,37 @@
-//! A one-pass check of an OBJ's text before `tobj` reads it.
+//! Reading an OBJ's text in one pass: every line is checked and what it says is built into a
+//! [`Mesh`] at once.
 //!
 //! Hand-written because `tobj` is lenient (it accepts `nan`, skips bad colour values, keeps
-//! faces with zero or out-of-range indices until it fails without saying where) and its errors
-//! carry no line numbers. Here every line that `tobj` would read is checked with the same
-//! tokenisation, so the user hears the file and the line of the first problem.
+//! faces with zero or out-of-range indices until it fails without saying where), its errors
+//! carry no line numbers, and checking the text first and letting `tobj` parse it again read
+//! every line twice. The mesh is built as `tobj` builds it (so patterns do not change with the
+//! reader): one part per `o`/`g` group and material, each part's vertices in the order its
+//! faces first use them, polygons fanned from their first corner, `v x y z w` divided by `w`,
+//! numbers read as `f32`.
 
+use std::collections::HashMap;
 use std::path::Path;
 
+use glam::DVec3;
+
+use super::Mesh;
 use crate::{Error, Result, Warning};
 
-/// What the scan learnt about the file, for the loader's warnings.
+/// What the reader learnt about the file besides the mesh, for the loader's warnings.
 #[derive(Debug, Default)]
-pub(crate) struct Scan {
-    pub vertices: usize,
-    pub texcoords: usize,
-    pub faces: usize,
-    /// Vertices that carry `r g b` (all or none, checked).
-    pub coloured: bool,
-    /// Some colour component is above 1: the file uses 0..255.
+pub(crate) struct Found {
+    /// Some colour component is above 1: the file uses 0..255 (the mesh's colours are scaled).
     pub colour_255: bool,
     /// `usemtl` names and the line (1-based) each first appears on.
     pub usemtl: Vec<(String, usize)>,
     /// Face corners without a `vt` index in a file that has texture coordinates.
     pub corners_without_uv: usize,
 }
+
+/// The most corners one face may have. A polygon is fanned into `corners - 2` triangles, all
+/// sharing its first vertex; a toy's faces have a handful of corners, and a face of a million
+/// is a broken or hostile file, refused before it costs time and memory downstream.
+pub const MAX_FACE_CORNERS: usize = 100_000;
 
 /// Statements of the OBJ format that carry nothing we use (free-form geometry, display and
 /// rendering attributes); they are skipped without a word, as `tobj` skips them.
@@ -60,226 +68,559 @@ const IGNORED: &[&str] = &[
     "usemap",
 ];
 
-/// Checks `text` (the whole OBJ, already known to be UTF-8 without control characters).
-pub(crate) fn scan(text: &str, path: &Path, warnings: &mut Vec<Warning>) -> Result<Scan> {
-    let mut s = Scan::default();
-    let mut normals = 0usize;
-    let mut first_coloured: Option<usize> = None;
-    let mut first_plain: Option<usize> = None;
-    // The largest positive index of each kind and the first line it appears on: checked
-    // against the final counts at the end (positive indices may refer forward).
-    let mut max_ref = [(0u64, 0usize); 3];
-    let mut unknown: Option<(String, usize)> = None;
-    let mut unknown_count = 0usize;
-    let mut freeform = false;
+/// A texture coordinate index that the corner does not have.
+const NO_UV: u32 = u32::MAX;
 
+/// The names of the index kinds, as the messages say them.
+const KINDS: [&str; 3] = ["vertex", "texture coordinate", "normal"];
+
+/// One run of faces with one group name and one material (`tobj`'s "model").
+struct Part {
+    name: String,
+    material: Option<usize>,
+    /// Range into `Reader::corners` (three per triangle).
+    corners: std::ops::Range<usize>,
+    /// Texture coordinates defined when the part ended: a part ended before any `vt` has none.
+    texcoords: usize,
+}
+
+/// The reader's state between lines.
+struct Reader<'p, 'm> {
+    path: &'p Path,
+    /// Loads an MTL file named by `mtllib` (the rest of the line) and returns the names of its
+    /// materials, in order.
+    mtllib: &'m mut dyn FnMut(&str) -> Vec<String>,
+    positions: Vec<[f32; 3]>,
+    colours: Vec<[f32; 3]>,
+    texcoords: Vec<[f32; 2]>,
+    normals: usize,
+    /// `(vertex, texture coordinate or NO_UV)` of every triangle corner, 0-based.
+    corners: Vec<(u32, u32)>,
+    parts: Vec<Part>,
+    /// The current part: its name, material and first corner.
+    name: String,
+    material: Option<usize>,
+    part_start: usize,
+    faces: usize,
+    /// Every material name of the MTL files read so far (a later definition wins).
+    materials: HashMap<String, usize>,
+    material_count: usize,
+    first_coloured: Option<usize>,
+    first_plain: Option<usize>,
+    /// The largest positive index of each kind and the first line it appears on: checked
+    /// against the final counts at the end (positive indices may refer forward).
+    max_ref: [(u64, usize); 3],
+    unknown: Option<(String, usize)>,
+    unknown_count: usize,
+    freeform: bool,
+    usemtl_seen: HashMap<String, ()>,
+    found: Found,
+}
+
+/// Reads `text` (the whole OBJ, already known to be UTF-8 without control characters) into a
+/// mesh that is not yet cleaned (faces outside any group in the group `stem`). `mtllib` is called for every `mtllib` line with the rest of
+/// the line and returns the names of the materials it loaded; materials are numbered in the
+/// order they were loaded, and a face's material is the one its `usemtl` named when it was read.
+///
+/// Errors: [`Error::Input`] naming `path` and the line of the first problem.
+pub(crate) fn read(
+    text: &str,
+    path: &Path,
+    stem: &str,
+    warnings: &mut Vec<Warning>,
+    mtllib: &mut dyn FnMut(&str) -> Vec<String>,
+) -> Result<(Mesh, Found)> {
+    let mut r = Reader {
+        path,
+        mtllib,
+        positions: Vec::new(),
+        colours: Vec::new(),
+        texcoords: Vec::new(),
+        normals: 0,
+        corners: Vec::new(),
+        parts: Vec::new(),
+        name: "unnamed_object".into(),
+        material: None,
+        part_start: 0,
+        faces: 0,
+        materials: HashMap::new(),
+        material_count: 0,
+        first_coloured: None,
+        first_plain: None,
+        max_ref: [(0, 0); 3],
+        unknown: None,
+        unknown_count: 0,
+        freeform: false,
+        usemtl_seen: HashMap::new(),
+        found: Found::default(),
+    };
+    let ascii = text.is_ascii();
     for (i, line) in text.lines().enumerate() {
-        let n = i + 1;
-        let at = |message: String| Error::input_at(path, n, message);
-        let mut words = line.split_whitespace();
-        let Some(keyword) = words.next() else {
-            continue;
-        };
-        if keyword.starts_with('#') {
-            continue;
+        r.line(line, i + 1, ascii)?;
+    }
+    r.finish(stem, warnings)
+}
+
+/// The words of a line: the ASCII splitter is the faster, and on ASCII text the same.
+enum Words<'a> {
+    Ascii(std::str::SplitAsciiWhitespace<'a>),
+    Unicode(std::str::SplitWhitespace<'a>),
+}
+
+impl<'a> Iterator for Words<'a> {
+    type Item = &'a str;
+    fn next(&mut self) -> Option<&'a str> {
+        match self {
+            Words::Ascii(w) => w.next(),
+            Words::Unicode(w) => w.next(),
         }
+    }
+}
+
+/// Up to `N` words into an array; returns how many there were in all.
+fn take<'a, const N: usize>(words: Words<'a>, out: &mut [&'a str; N]) -> usize {
+    let mut count = 0;
+    for w in words {
+        if count < N {
+            out[count] = w;
+        }
+        count += 1;
+    }
+    count
+}
+
+impl Reader<'_, '_> {
+    fn at(&self, n: usize, message: String) -> Error {
+        Error::input_at(self.path, n, message)
+    }
+
+    fn line(&mut self, line: &str, n: usize, ascii: bool) -> Result<()> {
+        let mut words = if ascii {
+            Words::Ascii(line.split_ascii_whitespace())
+        } else {
+            Words::Unicode(line.split_whitespace())
+        };
+        let Some(keyword) = words.next() else {
+            return Ok(());
+        };
         match keyword {
-            "v" => {
-                let rest: Vec<&str> = words.collect();
-                if rest.len() < 3 {
-                    return Err(at(format!(
-                        "a vertex needs three coordinates (`v x y z`), found {}",
-                        rest.len()
-                    )));
-                }
-                for w in &rest[..3] {
-                    finite(w).map_err(|m| at(format!("vertex coordinate {m}")))?;
-                }
-                match rest.len() {
-                    3 => {}
-                    4 => {
-                        let w = finite(rest[3]).map_err(|m| at(format!("vertex weight {m}")))?;
-                        if w == 0.0 {
-                            return Err(at("vertex weight w is 0".into()));
-                        }
-                    }
-                    6 => {
-                        for c in &rest[3..] {
-                            let c = finite(c).map_err(|m| at(format!("vertex colour {m}")))?;
-                            if c < 0.0 {
-                                return Err(at(format!("vertex colour {c} is negative")));
-                            }
-                            s.colour_255 |= c > 1.0;
-                        }
-                    }
-                    k => {
-                        return Err(at(format!(
-                            "a vertex is `v x y z`, `v x y z w` or `v x y z r g b`; \
-                             found {k} numbers"
-                        )));
-                    }
-                }
-                if rest.len() == 6 {
-                    first_coloured.get_or_insert(n);
-                } else {
-                    first_plain.get_or_insert(n);
-                }
-                if let (Some(c), Some(p)) = (first_coloured, first_plain) {
-                    return Err(at(format!(
-                        "vertex colours are given on some vertices but not others \
-                         (line {c} has one, line {p} has none)"
-                    )));
-                }
-                s.vertices += 1;
+            k if k.starts_with('#') => Ok(()),
+            "v" => self.vertex(words, n),
+            "vt" => self.texcoord(words, n),
+            "vn" => self.normal(words, n),
+            "f" => self.face(words, n),
+            "l" => self.polyline(words, n),
+            "o" | "g" => {
+                self.group(line);
+                Ok(())
             }
-            "vt" => {
-                let rest: Vec<&str> = words.collect();
-                if !(2..=3).contains(&rest.len()) {
-                    return Err(at(format!(
-                        "a texture coordinate is `vt u v`, found {} numbers",
-                        rest.len()
-                    )));
+            "mtllib" => {
+                let rest = line.split_once(' ').unwrap_or_default().1.trim();
+                for name in (self.mtllib)(rest) {
+                    self.materials.insert(name, self.material_count);
+                    self.material_count += 1;
                 }
-                for w in &rest {
-                    finite(w).map_err(|m| at(format!("texture coordinate {m}")))?;
-                }
-                s.texcoords += 1;
+                Ok(())
             }
-            "vn" => {
-                let rest: Vec<&str> = words.collect();
-                if rest.len() != 3 {
-                    return Err(at(format!(
-                        "a normal is `vn x y z`, found {} numbers",
-                        rest.len()
-                    )));
-                }
-                for w in &rest {
-                    finite(w).map_err(|m| at(format!("normal {m}")))?;
-                }
-                normals += 1;
-            }
-            "f" | "l" => {
-                let mut corners = 0usize;
-                for word in words {
-                    corners += 1;
-                    let mut parts = word.split('/');
-                    let counts = [s.vertices, s.texcoords, normals];
-                    let names = ["vertex", "texture coordinate", "normal"];
-                    let mut has_uv = false;
-                    for (kind, part) in parts.by_ref().take(3).enumerate() {
-                        if part.is_empty() {
-                            if kind == 0 {
-                                return Err(at(format!(
-                                    "face corner `{word}` has no vertex index"
-                                )));
-                            }
-                            continue;
-                        }
-                        has_uv |= kind == 1;
-                        let index: i64 = part.parse().map_err(|_| {
-                            at(format!("face corner `{word}`: `{part}` is not an index"))
-                        })?;
-                        if index == 0 {
-                            return Err(at(format!(
-                                "face corner `{word}`: {} index 0 (OBJ counts from 1)",
-                                names[kind]
-                            )));
-                        }
-                        if index < 0 {
-                            if index.unsigned_abs() > counts[kind] as u64 {
-                                return Err(at(format!(
-                                    "face corner `{word}`: relative {} index {index} is out of \
-                                     range ({} defined so far)",
-                                    names[kind], counts[kind]
-                                )));
-                            }
-                        } else if index as u64 > max_ref[kind].0 {
-                            max_ref[kind] = (index as u64, n);
-                        }
-                    }
-                    if parts.next().is_some() {
-                        return Err(at(format!(
-                            "face corner `{word}` has more than three indices (v/vt/vn)"
-                        )));
-                    }
-                    if keyword == "f" && !has_uv && s.texcoords > 0 {
-                        s.corners_without_uv += 1;
-                    }
-                }
-                if keyword == "l" {
-                    continue;
-                }
-                if corners < 3 {
-                    return Err(at(format!(
-                        "a face needs at least three corners, found {corners}"
-                    )));
-                }
-                s.faces += 1;
-            }
-            "o" | "g" | "mtllib" => {}
-            "usemtl" => {
-                let name = line.split_once(' ').unwrap_or_default().1.trim();
-                if name.is_empty() {
-                    return Err(at("`usemtl` needs a material name (after one space)".into()));
-                }
-                if !s.usemtl.iter().any(|(m, _)| m == name) {
-                    s.usemtl.push((name.to_string(), n));
-                }
-            }
+            "usemtl" => self.usemtl(line, n),
             k if IGNORED.contains(&k) => {
-                freeform |= matches!(k, "curv" | "curv2" | "surf");
+                self.freeform |= matches!(k, "curv" | "curv2" | "surf");
+                Ok(())
             }
             k => {
-                unknown_count += 1;
-                if unknown.is_none() {
-                    unknown = Some((k.chars().take(40).collect(), n));
+                self.unknown_count += 1;
+                if self.unknown.is_none() {
+                    self.unknown = Some((k.chars().take(40).collect(), n));
                 }
+                Ok(())
             }
         }
     }
 
-    let counts = [s.vertices, s.texcoords, normals];
-    let names = ["vertex", "texture coordinate", "normal"];
-    for kind in 0..3 {
-        let (index, line) = max_ref[kind];
-        if index > counts[kind] as u64 {
-            return Err(Error::input_at(
-                path,
-                line,
+    /// `v x y z`, `v x y z w` or `v x y z r g b`.
+    fn vertex(&mut self, words: Words, n: usize) -> Result<()> {
+        let mut rest = [""; 6];
+        let count = take(words, &mut rest);
+        if count < 3 {
+            return Err(self.at(
+                n,
+                format!("a vertex needs three coordinates (`v x y z`), found {count}"),
+            ));
+        }
+        let mut p = [0f32; 3];
+        for (x, w) in p.iter_mut().zip(&rest) {
+            *x = finite(w).map_err(|m| self.at(n, format!("vertex coordinate {m}")))?;
+        }
+        match count {
+            3 => {}
+            4 => {
+                let w = finite(rest[3]).map_err(|m| self.at(n, format!("vertex weight {m}")))?;
+                if w == 0.0 {
+                    return Err(self.at(n, "vertex weight w is 0".into()));
+                }
+                p = p.map(|x| x / w);
+            }
+            6 => {
+                let mut c = [0f32; 3];
+                for (x, w) in c.iter_mut().zip(&rest[3..]) {
+                    *x = finite(w).map_err(|m| self.at(n, format!("vertex colour {m}")))?;
+                    if *x < 0.0 {
+                        return Err(self.at(n, format!("vertex colour {x} is negative")));
+                    }
+                    self.found.colour_255 |= *x > 1.0;
+                }
+                self.colours.push(c);
+            }
+            k => {
+                return Err(self.at(
+                    n,
+                    format!(
+                        "a vertex is `v x y z`, `v x y z w` or `v x y z r g b`; \
+                         found {k} numbers"
+                    ),
+                ));
+            }
+        }
+        if count == 6 {
+            self.first_coloured.get_or_insert(n);
+        } else {
+            self.first_plain.get_or_insert(n);
+        }
+        if let (Some(c), Some(p)) = (self.first_coloured, self.first_plain) {
+            return Err(self.at(
+                n,
                 format!(
-                    "face {} index {index} is out of range (the file has {})",
-                    names[kind], counts[kind]
+                    "vertex colours are given on some vertices but not others \
+                     (line {c} has one, line {p} has none)"
                 ),
             ));
         }
+        self.positions.push(p);
+        Ok(())
     }
-    if s.faces == 0 {
-        return Err(Error::input(
-            path,
-            format!(
-                "no faces: not a surface ({} vertices, 0 `f` lines)",
-                s.vertices
-            ),
-        ));
+
+    /// `vt u v [w]`.
+    fn texcoord(&mut self, words: Words, n: usize) -> Result<()> {
+        let mut rest = [""; 3];
+        let count = take(words, &mut rest);
+        if !(2..=3).contains(&count) {
+            return Err(self.at(
+                n,
+                format!("a texture coordinate is `vt u v`, found {count} numbers"),
+            ));
+        }
+        let mut uv = [0f32; 3];
+        for (x, w) in uv.iter_mut().zip(&rest[..count]) {
+            *x = finite(w).map_err(|m| self.at(n, format!("texture coordinate {m}")))?;
+        }
+        self.texcoords.push([uv[0], uv[1]]);
+        Ok(())
     }
-    s.coloured = first_coloured.is_some();
-    if let Some((word, line)) = unknown {
-        let more = match unknown_count - 1 {
-            0 => String::new(),
-            k => format!(" (and {k} more unknown lines)"),
+
+    /// `vn x y z`: checked and counted (normals are not used).
+    fn normal(&mut self, words: Words, n: usize) -> Result<()> {
+        let mut rest = [""; 3];
+        let count = take(words, &mut rest);
+        if count != 3 {
+            return Err(self.at(n, format!("a normal is `vn x y z`, found {count} numbers")));
+        }
+        for w in &rest {
+            finite(w).map_err(|m| self.at(n, format!("normal {m}")))?;
+        }
+        self.normals += 1;
+        Ok(())
+    }
+
+    /// One corner `v`, `v/vt`, `v//vn` or `v/vt/vn`: its 0-based vertex and texture
+    /// coordinate (or [`NO_UV`]).
+    fn corner(&mut self, word: &str, n: usize) -> Result<(u32, u32)> {
+        let counts = [self.positions.len(), self.texcoords.len(), self.normals];
+        let mut resolved = [u32::MAX; 3];
+        let mut parts = word.split('/');
+        for (kind, part) in parts.by_ref().take(3).enumerate() {
+            if part.is_empty() {
+                if kind == 0 {
+                    return Err(self.at(n, format!("face corner `{word}` has no vertex index")));
+                }
+                continue;
+            }
+            let index: i64 = part.parse().map_err(|_| {
+                self.at(n, format!("face corner `{word}`: `{part}` is not an index"))
+            })?;
+            if index == 0 {
+                return Err(self.at(
+                    n,
+                    format!(
+                        "face corner `{word}`: {} index 0 (OBJ counts from 1)",
+                        KINDS[kind]
+                    ),
+                ));
+            }
+            if index < 0 {
+                if index.unsigned_abs() > counts[kind] as u64 {
+                    return Err(self.at(
+                        n,
+                        format!(
+                            "face corner `{word}`: relative {} index {index} is out of \
+                             range ({} defined so far)",
+                            KINDS[kind], counts[kind]
+                        ),
+                    ));
+                }
+                resolved[kind] = (counts[kind] as i64 + index) as u32;
+            } else {
+                if index as u64 > self.max_ref[kind].0 {
+                    self.max_ref[kind] = (index as u64, n);
+                }
+                // Beyond u32 it is out of range anyway: the end of the file says so.
+                resolved[kind] = u32::try_from(index - 1).unwrap_or(u32::MAX - 1);
+            }
+        }
+        if parts.next().is_some() {
+            return Err(self.at(
+                n,
+                format!("face corner `{word}` has more than three indices (v/vt/vn)"),
+            ));
+        }
+        Ok((resolved[0], resolved[1]))
+    }
+
+    /// `f c1 c2 c3 ...`: fanned into triangles from the first corner.
+    fn face(&mut self, words: Words, n: usize) -> Result<()> {
+        let start = self.corners.len();
+        let mut first = (0, 0);
+        let mut previous = (0, 0);
+        let mut count = 0usize;
+        for word in words {
+            let corner = self.corner(word, n)?;
+            if corner.1 == NO_UV && !self.texcoords.is_empty() {
+                self.found.corners_without_uv += 1;
+            }
+            count += 1;
+            if count > MAX_FACE_CORNERS {
+                return Err(self.at(
+                    n,
+                    format!(
+                        "a face with more than {MAX_FACE_CORNERS} corners (the limit for one \
+                         polygon)"
+                    ),
+                ));
+            }
+            match count {
+                1 => first = corner,
+                2 => {}
+                _ => self.corners.extend([first, previous, corner]),
+            }
+            previous = corner;
+        }
+        if count < 3 {
+            self.corners.truncate(start);
+            return Err(self.at(
+                n,
+                format!("a face needs at least three corners, found {count}"),
+            ));
+        }
+        self.faces += 1;
+        Ok(())
+    }
+
+    /// `l v1 v2 ...`: a polyline, checked like a face's corners and not used.
+    fn polyline(&mut self, words: Words, n: usize) -> Result<()> {
+        for word in words {
+            self.corner(word, n)?;
+        }
+        Ok(())
+    }
+
+    /// Ends the current part if it has faces (as `tobj` does on `o`, `g` and a new material).
+    fn end_part(&mut self) {
+        if self.corners.len() > self.part_start {
+            self.parts.push(Part {
+                name: self.name.clone(),
+                material: self.material,
+                corners: self.part_start..self.corners.len(),
+                texcoords: self.texcoords.len(),
+            });
+            self.part_start = self.corners.len();
+        }
+    }
+
+    /// `o name` or `g name`: the rest of the line after its first character is the name.
+    fn group(&mut self, line: &str) {
+        self.end_part();
+        let size = line.chars().next().map_or(0, char::len_utf8);
+        self.name = line[size..].trim().to_owned();
+        if self.name.is_empty() {
+            self.name = "unnamed_object".to_owned();
+        }
+    }
+
+    /// `usemtl name` (the rest of the line after one space).
+    fn usemtl(&mut self, line: &str, n: usize) -> Result<()> {
+        let name = line.split_once(' ').unwrap_or_default().1.trim();
+        if name.is_empty() {
+            return Err(self.at(n, "`usemtl` needs a material name (after one space)".into()));
+        }
+        if !self.usemtl_seen.contains_key(name) {
+            self.usemtl_seen.insert(name.to_string(), ());
+            self.found.usemtl.push((name.to_string(), n));
+        }
+        let material = self.materials.get(name).copied();
+        if material != self.material {
+            self.end_part();
+        }
+        self.material = material;
+        Ok(())
+    }
+
+    /// The checks only the whole file can answer, the warnings, and the mesh.
+    fn finish(mut self, stem: &str, warnings: &mut Vec<Warning>) -> Result<(Mesh, Found)> {
+        let counts = [self.positions.len(), self.texcoords.len(), self.normals];
+        for kind in 0..3 {
+            let (index, line) = self.max_ref[kind];
+            if index > counts[kind] as u64 {
+                return Err(Error::input_at(
+                    self.path,
+                    line,
+                    format!(
+                        "face {} index {index} is out of range (the file has {})",
+                        KINDS[kind], counts[kind]
+                    ),
+                ));
+            }
+        }
+        if self.faces == 0 {
+            return Err(Error::input(
+                self.path,
+                format!(
+                    "no faces: not a surface ({} vertices, 0 `f` lines)",
+                    self.positions.len()
+                ),
+            ));
+        }
+        if let Some((word, line)) = &self.unknown {
+            let more = match self.unknown_count - 1 {
+                0 => String::new(),
+                k => format!(" (and {k} more unknown lines)"),
+            };
+            warnings.push(Warning::new(format!(
+                "{}:{line}: unknown statement `{word}` ignored{more}",
+                self.path.display()
+            )));
+        }
+        if self.freeform {
+            warnings.push(Warning::new(format!(
+                "{}: free-form curves and surfaces are ignored; only polygon faces are read",
+                self.path.display()
+            )));
+        }
+        // The last part is kept even without faces: its name is a group, its material counts.
+        self.parts.push(Part {
+            name: std::mem::take(&mut self.name),
+            material: self.material,
+            corners: self.part_start..self.corners.len(),
+            texcoords: self.texcoords.len(),
+        });
+        let mesh = self.build(stem);
+        Ok((mesh, self.found))
+    }
+
+    /// Builds the mesh part by part: each part gets its own copy of the vertices it uses, in
+    /// the order it first uses them (the cleaning welds them back together).
+    /// Faces outside any named group take `stem` (the file's) as their group.
+    fn build(&self, stem: &str) -> Mesh {
+        let mut mesh = Mesh::default();
+        let coloured = self.first_coloured.is_some();
+        let any_uv = self
+            .parts
+            .iter()
+            .any(|p| p.texcoords > 0 && !p.corners.is_empty());
+        let any_material = self.parts.iter().any(|p| p.material.is_some());
+        let colour_scale = if self.found.colour_255 {
+            1.0 / 255.0
+        } else {
+            1.0
         };
-        warnings.push(Warning::new(format!(
-            "{}:{line}: unknown statement `{word}` ignored{more}",
-            path.display()
-        )));
+        let triangles = self.corners.len() / 3;
+        mesh.triangles.reserve(triangles);
+        mesh.face_group.reserve(triangles);
+        let mut colours = Vec::new();
+        let mut uvs = Vec::with_capacity(if any_uv { triangles } else { 0 });
+        let mut face_material = Vec::new();
+        let mut group_index: HashMap<&str, u32> = HashMap::new();
+        // The part's index of each file vertex (u32::MAX: not used yet in this part).
+        let mut local = vec![u32::MAX; self.positions.len()];
+        let mut used: Vec<u32> = Vec::new();
+        for part in &self.parts {
+            let base = mesh.positions.len() as u32;
+            let name = match part.name.as_str() {
+                "unnamed_object" => stem,
+                n => n,
+            };
+            let next = group_index.len() as u32;
+            let group = *group_index.entry(name).or_insert_with(|| {
+                mesh.groups.push(name.to_string());
+                next
+            });
+            let corners = &self.corners[part.corners.clone()];
+            let mut last_uv = None;
+            for tri in corners.chunks_exact(3) {
+                let mut t = [0u32; 3];
+                let mut uv = [[0f32; 2]; 3];
+                for (k, &(v, vt)) in tri.iter().enumerate() {
+                    let slot = &mut local[v as usize];
+                    if *slot == u32::MAX {
+                        *slot = used.len() as u32;
+                        used.push(v);
+                        let p = self.positions[v as usize];
+                        mesh.positions
+                            .push(DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64));
+                        if coloured {
+                            colours.push(
+                                self.colours[v as usize]
+                                    .map(|c| (c * colour_scale).clamp(0.0, 1.0)),
+                            );
+                        }
+                    }
+                    t[k] = base + *slot;
+                    if any_uv && part.texcoords > 0 {
+                        // A corner without `vt` reuses the previous corner's (the first
+                        // corner of a part, the file's first).
+                        let j = if vt == NO_UV {
+                            last_uv.unwrap_or(0)
+                        } else {
+                            vt as usize
+                        };
+                        last_uv = Some(j);
+                        uv[k] = self.texcoords[j];
+                    }
+                }
+                mesh.triangles.push(t);
+                mesh.face_group.push(group);
+                if any_material {
+                    // Faces without a material get one past the MTL's: see attach_materials.
+                    face_material.push(part.material.map_or(u32::MAX, |id| id as u32));
+                }
+                if any_uv {
+                    uvs.push(uv);
+                }
+            }
+            for &v in &used {
+                local[v as usize] = u32::MAX;
+            }
+            used.clear();
+        }
+        if coloured {
+            mesh.vertex_colour = Some(colours);
+        }
+        if any_uv {
+            mesh.corner_uv = Some(uvs);
+        }
+        if any_material {
+            mesh.face_material = Some(face_material);
+        }
+        mesh
     }
-    if freeform {
-        warnings.push(Warning::new(format!(
-            "{}: free-form curves and surfaces are ignored; only polygon faces are read",
-            path.display()
-        )));
-    }
-    Ok(s)
 }
 
 /// Parses a number as `tobj` does (as `f32`) and insists it is finite there.
