@@ -186,6 +186,13 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
         Ok(meta) if !meta.file_type().is_file() => return write_special(path, &meta, bytes),
         Ok(_) => path.to_path_buf(),
     };
+    let dir = target.parent().filter(|d| !d.as_os_str().is_empty());
+    if dir.is_some_and(|d| !d.is_dir()) {
+        return Err(Error::input(
+            path,
+            "cannot be written: its directory does not exist",
+        ));
+    }
     replace(&target, bytes).map_err(|e| Error::io(path, e))
 }
 

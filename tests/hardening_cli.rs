@@ -579,3 +579,49 @@ fn a_second_follower_is_refused_and_a_signal_restores_the_terminal() {
     // The lock went with the process: a new follower may take it.
     knit3d::tui::progress::Saver::lock(&dir.join("ball.knit.ron")).unwrap();
 }
+
+#[test]
+fn quitting_after_a_failed_save_asks_first() {
+    if Command::new("tmux").arg("-V").output().is_err() {
+        eprintln!("skipped: tmux is not installed, so the failed-save test cannot run");
+        return;
+    }
+    let dir = workdir("failedsave");
+    let t = Tmux(format!("knit3d-harden-save-{}", std::process::id()));
+    let command = format!(
+        "'{BIN}' open '{}'; echo EXIT $?; sleep 60",
+        dir.join("ball.knit.ron").display()
+    );
+    let out = t.cmd(&[
+        "new-session",
+        "-d",
+        "-s",
+        "k",
+        "-x",
+        "100",
+        "-y",
+        "30",
+        &command,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    t.wait_for("the chart", |s| s.contains("Round 1/"));
+    // The progress file can no longer be written (a directory stands in its way, as a full
+    // disk would: even root cannot replace it).
+    let progress = dir.join("ball.knit.progress.ron");
+    std::fs::remove_file(&progress).unwrap();
+    std::fs::create_dir(&progress).unwrap();
+    t.cmd(&["send-keys", "-t", "k", "Space"]);
+    t.wait_for("the failed save", |s| {
+        s.contains("could not save your progress")
+    });
+    t.cmd(&["send-keys", "-t", "k", "q"]);
+    t.wait_for("the question", |s| {
+        s.contains("NOT saved") && s.contains("q again")
+    });
+    t.cmd(&["send-keys", "-t", "k", "q"]);
+    t.wait_for("the exit", |s| s.contains("EXIT 0"));
+}

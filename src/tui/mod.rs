@@ -165,8 +165,9 @@ fn run(
         if app.quit && saver.failed.is_some() && !warned {
             app.quit = false;
             warned = true;
+            // The key facts first: a status line is cut at the terminal's width.
             app.message = Some(format!(
-                "Your progress is NOT saved ({}). Free some space and go on, or press q again to quit without it.",
+                "Progress NOT saved: q again quits without it ({})",
                 saver.failed.as_deref().unwrap_or_default()
             ));
         } else if saver.failed.is_none() {
