@@ -1,0 +1,24 @@
+//! Colour: from the model's paint to the yarns of the pattern.
+//!
+//! * [`Sampler`] (in [`sample`]) tells the colour of the surface nearest to a point (vertex
+//!   colours, a material's `Kd`, or its texture at the interpolated UV).
+//! * [`paint`] gives every stitch a yarn: it samples the surface under each stitch, quantises
+//!   the colours to at most `max_colours` yarns in CIELAB ([`palette`]), merges specks
+//!   smaller than [`MIN_SPECK`] stitches into what surrounds them ([`specks`]), and names each
+//!   yarn ([`names`]).
+//! * [`changes`] lists where the yarn changes in a pattern, in working order.
+//! * [`parse_colour`] reads a seam file's `"#rrggbb"` or colour name; [`name_of`] names an RGB.
+
+mod changes;
+mod names;
+mod paint;
+mod palette;
+pub mod sample;
+mod specks;
+
+pub use changes::{ColourChange, changes};
+pub use names::{DEFAULT_YARN, NAMES, name_of, parse_colour};
+pub use paint::{Painted, paint, paint_patches};
+pub use palette::{BLEND_DELTA_E, MIN_YARN_DELTA_E};
+pub use sample::{Sampler, face_colour, has_paint, sample_texture};
+pub use specks::MIN_SPECK;

@@ -1,0 +1,177 @@
+//! Sampling the model's paint: the colour of the surface nearest to a point.
+//!
+//! Which paint wins on a face (decided here, for every model): its material's texture when the
+//! face has UVs, else the vertex colours, else its material's `Kd`. Vertex colours beat `Kd`
+//! because exporters write a default material (Blender's `Kd 0.8 0.8 0.8`) beside vertex
+//! colours, so the vertex colours are the finer, deliberate paint. A texture is not multiplied
+//! by `Kd` for the same reason: `Kd` beside a `map_Kd` is usually a placeholder.
+
+use glam::DVec3;
+
+use crate::mesh::Mesh;
+use crate::mesh::closest::SurfaceIndex;
+
+/// The colour of a mesh's surface at the nearest point to a query.
+pub struct Sampler<'a> {
+    mesh: &'a Mesh,
+    index: SurfaceIndex,
+    /// The mesh face of each indexed triangle, when only some faces are indexed.
+    faces: Option<Vec<u32>>,
+}
+
+impl<'a> Sampler<'a> {
+    /// `None` when the model has no paint (no vertex colours, no materials).
+    pub fn new(mesh: &'a Mesh) -> Option<Sampler<'a>> {
+        if !has_paint(mesh) {
+            return None;
+        }
+        Some(Sampler {
+            mesh,
+            index: SurfaceIndex::new(&mesh.positions, &mesh.triangles),
+            faces: None,
+        })
+    }
+
+    /// A sampler over only the mesh faces `faces` (a patch's own surface, so stitches where a
+    /// hole was filled take the colour around the hole, not that of the limb sewn on there).
+    /// `None` when the model has no paint or none of `faces` exists.
+    pub fn on_faces(mesh: &'a Mesh, faces: &[u32]) -> Option<Sampler<'a>> {
+        if !has_paint(mesh) {
+            return None;
+        }
+        let n = mesh.positions.len();
+        // Keep only faces whose corners exist, so index i of the SurfaceIndex is faces[i].
+        let faces: Vec<u32> = faces
+            .iter()
+            .copied()
+            .filter(|&f| {
+                mesh.triangles
+                    .get(f as usize)
+                    .is_some_and(|t| t.iter().all(|&v| (v as usize) < n))
+            })
+            .collect();
+        if faces.is_empty() {
+            return None;
+        }
+        let triangles: Vec<[u32; 3]> = faces.iter().map(|&f| mesh.triangles[f as usize]).collect();
+        Some(Sampler {
+            mesh,
+            index: SurfaceIndex::new(&mesh.positions, &triangles),
+            faces: Some(faces),
+        })
+    }
+
+    /// The surface colour nearest to `p` (same units as the mesh), or `None` where the face
+    /// there has no paint.
+    pub fn colour_at(&self, p: DVec3) -> Option<[u8; 3]> {
+        let hit = self.index.closest(p)?;
+        let face = match &self.faces {
+            Some(faces) => *faces.get(hit.triangle as usize)? as usize,
+            None => hit.triangle as usize,
+        };
+        face_colour(self.mesh, face, hit.bary)
+    }
+}
+
+/// Whether the mesh carries any paint: vertex colours or a material on some face.
+pub fn has_paint(mesh: &Mesh) -> bool {
+    let vertex = mesh
+        .vertex_colour
+        .as_ref()
+        .is_some_and(|c| !c.is_empty() && c.len() == mesh.positions.len());
+    let material = mesh
+        .face_material
+        .as_ref()
+        .is_some_and(|m| m.iter().any(|&i| (i as usize) < mesh.materials.len()));
+    vertex || material
+}
+
+/// The colour of triangle `t` at barycentric coordinates `bary` (see the module doc for which
+/// paint wins).
+pub fn face_colour(mesh: &Mesh, t: usize, bary: [f64; 3]) -> Option<[u8; 3]> {
+    let material = mesh
+        .face_material
+        .as_ref()
+        .and_then(|m| m.get(t))
+        .and_then(|&i| mesh.materials.get(i as usize));
+    if let (Some(texture), Some(uv)) = (
+        material.and_then(|m| m.texture.as_ref()),
+        mesh.corner_uv.as_ref().and_then(|c| c.get(t)),
+    ) {
+        let u: f64 = (0..3).map(|k| bary[k] * uv[k][0] as f64).sum();
+        let v: f64 = (0..3).map(|k| bary[k] * uv[k][1] as f64).sum();
+        if let Some(c) = sample_texture(texture, u, v) {
+            return Some(c);
+        }
+    }
+    if let Some(colours) = &mesh.vertex_colour {
+        let tri = mesh.triangles.get(t)?;
+        let corner = |k: usize| colours.get(tri[k] as usize);
+        if let (Some(a), Some(b), Some(c)) = (corner(0), corner(1), corner(2)) {
+            let mix = [0, 1, 2]
+                .map(|ch| bary[0] * a[ch] as f64 + bary[1] * b[ch] as f64 + bary[2] * c[ch] as f64);
+            return Some(mix.map(unit_to_byte));
+        }
+    }
+    material.map(|m| m.diffuse.map(|c| unit_to_byte(c as f64)))
+}
+
+/// Bilinear lookup of `texture` at `(u, v)`; v = 0 is the bottom row of the image (OBJ).
+/// Coordinates outside 0..1 repeat. `None` for an empty or malformed texture.
+pub fn sample_texture(texture: &crate::mesh::Texture, u: f64, v: f64) -> Option<[u8; 3]> {
+    let (w, h) = (texture.width as usize, texture.height as usize);
+    if w == 0 || h == 0 || texture.rgb.len() < w * h * 3 || !u.is_finite() || !v.is_finite() {
+        return None;
+    }
+    // Repeat outside 0..1 but keep 1.0 itself at the right/top edge, where atlases put it.
+    let wrap = |t: f64| {
+        if (0.0..=1.0).contains(&t) {
+            t
+        } else {
+            t.rem_euclid(1.0)
+        }
+    };
+    let x = wrap(u) * w as f64 - 0.5;
+    let y = (1.0 - wrap(v)) * h as f64 - 0.5;
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let clampi = |i: f64, n: usize| (i.max(0.0) as usize).min(n - 1);
+    let (xa, xb) = (clampi(x0, w), clampi(x0 + 1.0, w));
+    let (ya, yb) = (clampi(y0, h), clampi(y0 + 1.0, h));
+    let px = |x: usize, y: usize, ch: usize| texture.rgb[(y * w + x) * 3 + ch] as f64;
+    Some([0, 1, 2].map(|ch| {
+        let top = px(xa, ya, ch) * (1.0 - fx) + px(xb, ya, ch) * fx;
+        let bottom = px(xa, yb, ch) * (1.0 - fx) + px(xb, yb, ch) * fx;
+        (top * (1.0 - fy) + bottom * fy).round().clamp(0.0, 255.0) as u8
+    }))
+}
+
+fn unit_to_byte(c: f64) -> u8 {
+    // NaN becomes 0 through the saturating cast.
+    (c.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn texture_v_zero_is_the_bottom_row() {
+        // 1 × 2 image: top row red, bottom row blue.
+        let t = crate::mesh::Texture {
+            width: 1,
+            height: 2,
+            rgb: vec![255, 0, 0, 0, 0, 255],
+        };
+        assert_eq!(sample_texture(&t, 0.5, 0.0), Some([0, 0, 255]));
+        assert_eq!(sample_texture(&t, 0.5, 1.0), Some([255, 0, 0]));
+        assert_eq!(sample_texture(&t, 0.5, 0.5), Some([128, 0, 128]));
+        assert_eq!(sample_texture(&t, f64::NAN, 0.5), None);
+        let broken = crate::mesh::Texture {
+            width: 4,
+            height: 4,
+            rgb: vec![0; 5],
+        };
+        assert_eq!(sample_texture(&broken, 0.5, 0.5), None);
+    }
+}
