@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use knit3d::pipeline::{self, Stage};
-use knit3d::settings::{Scale, Settings, Swatch, YarnSettings};
+use knit3d::settings::{ColourWork, Scale, Settings, Swatch, YarnSettings};
 use knit3d::{Error, Result, files};
 
 #[derive(Parser)]
@@ -87,6 +87,23 @@ enum TermsArg {
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
+enum ColourWorkArg {
+    Auto,
+    Rounds,
+    Tapestry,
+}
+
+impl From<ColourWorkArg> for ColourWork {
+    fn from(w: ColourWorkArg) -> Self {
+        match w {
+            ColourWorkArg::Auto => ColourWork::Auto,
+            ColourWorkArg::Rounds => ColourWork::Rounds,
+            ColourWorkArg::Tapestry => ColourWork::Tapestry,
+        }
+    }
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
 enum TextFormatArg {
     Text,
     Markdown,
@@ -137,6 +154,10 @@ struct GenerateArgs {
     /// The most yarn colours the pattern may use.
     #[arg(long = "colors", visible_alias = "colours", default_value_t = 6)]
     colours: usize,
+    /// How colour areas are worked: auto (bands at round starts, islands of 8+ stitches in
+    /// tapestry), rounds (changes only at round starts) or tapestry (every island).
+    #[arg(long = "colour-work", visible_alias = "color-work", value_enum, default_value_t = ColourWorkArg::Auto)]
+    colour_work: ColourWorkArg,
     /// Yarn one single crochet uses, in cm (default: from the stitch size, ≈ 3.1 cm at 5 mm).
     #[arg(long, conflicts_with = "swatch")]
     yarn_cm_per_stitch: Option<f64>,
@@ -152,6 +173,18 @@ struct GenerateArgs {
     /// Your pace, for the time estimate.
     #[arg(long, default_value_t = 20.0)]
     stitches_per_minute: f64,
+    /// Time estimate: minutes per colour change (joining, then securing or carrying the ends).
+    #[arg(long, default_value_t = 1.0)]
+    minutes_per_colour_change: f64,
+    /// Time estimate: minutes to fasten off a piece and weave in its ends.
+    #[arg(long, default_value_t = 3.0)]
+    minutes_per_piece: f64,
+    /// Time estimate: minutes of stuffing per 100 stitches of the toy.
+    #[arg(long, default_value_t = 1.5)]
+    stuffing_minutes_per_100_stitches: f64,
+    /// Time estimate: minutes of sewing per centimetre of seam.
+    #[arg(long, default_value_t = 0.5)]
+    sewing_minutes_per_cm: f64,
 }
 
 fn parse_swatch(text: &str) -> std::result::Result<Swatch, String> {
@@ -217,11 +250,16 @@ fn generate(args: GenerateArgs) -> Result<()> {
         row_height_mm: args.row_height_mm,
         seed: args.seed,
         max_colours: args.colours,
+        colour_work: args.colour_work.into(),
         yarn: YarnSettings {
             cm_per_stitch: args.yarn_cm_per_stitch,
             tail_cm: args.tail_cm,
             skein_m: args.skein_m,
             stitches_per_minute: args.stitches_per_minute,
+            minutes_per_colour_change: args.minutes_per_colour_change,
+            minutes_per_piece: args.minutes_per_piece,
+            stuffing_minutes_per_100_stitches: args.stuffing_minutes_per_100_stitches,
+            sewing_minutes_per_cm: args.sewing_minutes_per_cm,
             swatch: args.swatch,
         },
     };

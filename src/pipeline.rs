@@ -264,7 +264,7 @@ pub fn generate(
     let clock = Instant::now();
     let solid = solid_colours(seam_file.as_ref(), input.seams)?;
     let colour::Painted {
-        palette,
+        mut palette,
         warnings: colour_warnings,
     } = colour::paint_patches(
         &mesh,
@@ -274,9 +274,7 @@ pub fn generate(
         input.settings.max_colours,
     );
     warnings.extend(colour_warnings);
-    timings.push(("colour".to_string(), clock.elapsed().as_secs_f64()));
-
-    let seams = joins
+    let seams: Vec<project::Seam> = joins
         .iter()
         .map(|j| project::Seam {
             patches: j.patches.map(|i| patches[i].name.clone()),
@@ -284,6 +282,8 @@ pub fn generate(
         })
         .chain(branch_seams)
         .collect();
+    colour::plan(&mut patterns, &mut palette, &seams, &input.settings);
+    timings.push(("colour".to_string(), clock.elapsed().as_secs_f64()));
 
     let project = Project {
         format: project::FORMAT.to_string(),

@@ -27,7 +27,23 @@ pub struct Settings {
     pub seed: Option<u64>,
     /// The most yarn colours the palette may use.
     pub max_colours: usize,
+    /// How colour areas are worked (`--colour-work`).
+    pub colour_work: ColourWork,
     pub yarn: YarnSettings,
+}
+
+/// How the colour areas of a piece are worked (see [`crate::colour::plan`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ColourWork {
+    /// Bands change at round starts; islands of paint big enough to see are worked in
+    /// tapestry, smaller ones left out.
+    #[default]
+    Auto,
+    /// Colour changes only at round starts: every round is one colour.
+    Rounds,
+    /// Every island of paint is worked in, carrying the unused yarn inside the piece.
+    Tapestry,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -41,6 +57,16 @@ pub struct YarnSettings {
     pub skein_m: f64,
     /// Working pace.
     pub stitches_per_minute: f64,
+    /// Time of one colour change: joining the new yarn, and later securing or carrying the
+    /// old one and weaving in its ends.
+    pub minutes_per_colour_change: f64,
+    /// Time to fasten off one piece and weave in its ends.
+    pub minutes_per_piece: f64,
+    /// Stuffing, per 100 stitches of the toy's surface.
+    pub stuffing_minutes_per_100_stitches: f64,
+    /// Sewing pieces together, per centimetre of seam (pinning, whip stitch through both
+    /// pieces about every 5 mm).
+    pub sewing_minutes_per_cm: f64,
     /// A swatch the crocheter measured: the rate when `cm_per_stitch` is not given.
     pub swatch: Option<Swatch>,
 }
@@ -61,6 +87,7 @@ impl Default for Settings {
             row_height_mm: 5.0,
             seed: None,
             max_colours: 6,
+            colour_work: ColourWork::Auto,
             yarn: YarnSettings::default(),
         }
     }
@@ -73,6 +100,10 @@ impl Default for YarnSettings {
             tail_cm: 15.0,
             skein_m: 100.0,
             stitches_per_minute: 20.0,
+            minutes_per_colour_change: 1.0,
+            minutes_per_piece: 3.0,
+            stuffing_minutes_per_100_stitches: 1.5,
+            sewing_minutes_per_cm: 0.5,
             swatch: None,
         }
     }
@@ -96,6 +127,9 @@ pub mod limits {
     pub const SKEIN_M: (f64, f64) = (0.1, 100_000.0);
     /// `--stitches-per-minute`.
     pub const PACE: (f64, f64) = (0.1, 1000.0);
+    /// The time estimate's minutes per colour change, piece, 100 stitches of stuffing, cm of
+    /// seam.
+    pub const MINUTES: (f64, f64) = (0.0, 1000.0);
     /// `--colors`.
     pub const COLOURS: (usize, usize) = (1, 64);
     /// `--swatch` stitches and rounds.
@@ -131,6 +165,20 @@ impl Settings {
         within("--skein-m", self.yarn.skein_m, SKEIN_M)?;
         within("--stitches-per-minute", self.yarn.stitches_per_minute, PACE)?;
         within("--tail-cm", self.yarn.tail_cm, TAIL_CM)?;
+        for (name, value) in [
+            (
+                "--minutes-per-colour-change",
+                self.yarn.minutes_per_colour_change,
+            ),
+            ("--minutes-per-piece", self.yarn.minutes_per_piece),
+            (
+                "--stuffing-minutes-per-100-stitches",
+                self.yarn.stuffing_minutes_per_100_stitches,
+            ),
+            ("--sewing-minutes-per-cm", self.yarn.sewing_minutes_per_cm),
+        ] {
+            within(name, value, MINUTES)?;
+        }
         let (lo, hi) = COLOURS;
         if !(lo..=hi).contains(&self.max_colours) {
             return Err(Error::Usage(format!(

@@ -4,12 +4,23 @@
 //!   else from the crocheter's swatch (`--swatch`), else from the stitch size (DESIGN.md §1:
 //!   worsted sc fabric takes ≈ 12.4 cm of yarn per cm², ≈ 3.1 cm for a 5 mm × 5 mm stitch).
 //! * [`estimate`] counts a whole [`Project`]: per colour (stitches, metres, skeins), per patch,
-//!   and in total (stitches, metres, minutes).
+//!   and in total (stitches, metres, minutes), and the time ([`TimeEstimate`]).
 //!
 //! What counts: an inc is two stitches' worth of yarn and work, a dec (one sc over two) one; a
 //! foundation chain (oval start) is half a stitch per chain; a tail of `settings.yarn.tail_cm`
 //! at the start and the end of every patch and at every colour change (charged to the yarn
 //! joined there).
+//!
+//! **One yarn total everywhere.** Each colour's `length_m` is what to have of it: the exact
+//! figure (`exact_m`) rounded up to the whole metre. The total `yarn_m` is the sum of those, so
+//! the materials list, `generate`, the follower and the JSON all add up to the same number.
+//!
+//! **The time** is the crochet (stitches at `stitches_per_minute`) plus every colour change
+//! (`minutes_per_colour_change`: join the new yarn, and later secure or carry the old), and the
+//! finishing: every piece fastened off with its ends woven in (`minutes_per_piece`), the
+//! stuffing (`stuffing_minutes_per_100_stitches` of the toy's surface) and the sewing
+//! (`sewing_minutes_per_cm` of seam, from the project's seams). Each figure is a setting, so a
+//! crocheter who knows their pace can say so.
 
 use serde::{Deserialize, Serialize};
 
@@ -46,8 +57,10 @@ pub struct ColourYarn {
     pub rgb: [u8; 3],
     /// Stitches of the pattern in this colour (an inc is one stitch here).
     pub stitches: usize,
-    /// Yarn needed, tails included.
+    /// Yarn to have: `exact_m` rounded up to the whole metre.
     pub length_m: f64,
+    /// Yarn needed, tails included.
+    pub exact_m: f64,
     /// Skeins of `settings.yarn.skein_m` to buy (0 for an unused colour).
     pub skeins: u32,
 }
@@ -58,10 +71,11 @@ pub struct PatchYarn {
     pub name: String,
     pub stitches: usize,
     pub colour_changes: usize,
-    /// Metres of each palette colour, indexed like [`YarnEstimate::colours`].
+    /// Metres of each palette colour (exact), indexed like [`YarnEstimate::colours`].
     pub length_m: Vec<f64>,
-    /// All colours together.
+    /// All colours together (exact).
     pub yarn_m: f64,
+    /// Crocheting the piece: its stitches and its colour changes.
     pub minutes: f64,
 }
 
@@ -70,11 +84,34 @@ pub struct PatchYarn {
 pub struct YarnTotals {
     pub stitches: usize,
     pub colour_changes: usize,
-    /// Sum over the colours.
+    /// Sum over the colours' `length_m` (each rounded up to the metre).
     pub yarn_m: f64,
     /// Sum over the colours.
     pub skeins: u32,
+    /// The whole time: crochet and finishing ([`TimeEstimate::total`]).
     pub minutes: f64,
+}
+
+/// How long the toy takes, in minutes, part by part (see the module doc).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TimeEstimate {
+    /// The stitches at the crocheter's pace.
+    pub stitches: f64,
+    /// Every colour change.
+    pub colour_changes: f64,
+    /// Every piece fastened off and its ends woven in.
+    pub fasten_off: f64,
+    pub stuffing: f64,
+    /// Sewing the pieces together along every seam.
+    pub sewing: f64,
+    /// The centimetres of seam sewn.
+    pub seam_cm: f64,
+    /// Stitches and colour changes.
+    pub crochet: f64,
+    /// Fastening off, stuffing and sewing.
+    pub finishing: f64,
+    /// Crochet and finishing.
+    pub total: f64,
 }
 
 /// What [`estimate`] returns.
@@ -88,6 +125,7 @@ pub struct YarnEstimate {
     /// One entry per patch, in project order.
     pub patches: Vec<PatchYarn>,
     pub totals: YarnTotals,
+    pub time: TimeEstimate,
 }
 
 /// Yarn one single crochet uses, in centimetres, and where that figure came from.
@@ -120,11 +158,50 @@ pub fn stitch_units(kind: StitchKind) -> f64 {
 
 /// Counts the yarn of a project (see the module doc for what counts).
 pub fn estimate(project: &Project) -> YarnEstimate {
-    estimate_patterns(&project.patches, &project.palette, &project.settings)
+    let seam_mm: f64 = project.seams.iter().map(|s| curve_length(&s.curve)).sum();
+    let mut e = estimate_patterns(&project.patches, &project.palette, &project.settings);
+    e.time = time(&e, seam_mm / 10.0, &project.settings);
+    e.totals.minutes = e.time.total;
+    e
 }
 
-/// [`estimate`] for patterns not yet in a project. Stitches whose `colour` is outside
-/// `palette` get colours of their own ("colour N", grey) rather than being lost.
+/// The length of a seam curve (closed when its ends meet), in its own units.
+fn curve_length(curve: &[[f32; 3]]) -> f64 {
+    let d = |a: &[f32; 3], b: &[f32; 3]| {
+        (0..3)
+            .map(|k| (a[k] as f64 - b[k] as f64).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    };
+    curve.windows(2).map(|w| d(&w[0], &w[1])).sum()
+}
+
+/// The time of a project whose yarn is `e`, with `seam_cm` of seams to sew.
+fn time(e: &YarnEstimate, seam_cm: f64, settings: &Settings) -> TimeEstimate {
+    let y = &settings.yarn;
+    let colour_changes = e.totals.colour_changes as f64 * y.minutes_per_colour_change;
+    let crochet = total(e.patches.iter().map(|p| p.minutes));
+    let stitches = crochet - colour_changes;
+    let fasten_off = e.patches.len() as f64 * y.minutes_per_piece;
+    let stuffing = e.totals.stitches as f64 / 100.0 * y.stuffing_minutes_per_100_stitches;
+    let sewing = seam_cm * y.sewing_minutes_per_cm;
+    let finishing = fasten_off + stuffing + sewing;
+    TimeEstimate {
+        stitches,
+        colour_changes,
+        fasten_off,
+        stuffing,
+        sewing,
+        seam_cm,
+        crochet,
+        finishing,
+        total: crochet + finishing,
+    }
+}
+
+/// [`estimate`] for patterns not yet in a project: the crochet time only (no seams to sew,
+/// nothing to stuff or fasten off is counted). Stitches whose `colour` is outside `palette`
+/// get colours of their own ("colour N", grey) rather than being lost.
 pub fn estimate_patterns(
     patterns: &[PatchPattern],
     palette: &[Yarn],
@@ -182,14 +259,16 @@ pub fn estimate_patterns(
             stitches,
             colour_changes: changes,
             yarn_m: total(length_m.iter().copied()),
-            minutes: total(units.iter().copied()) / spm,
+            minutes: total(units.iter().copied()) / spm
+                + changes as f64 * settings.yarn.minutes_per_colour_change,
             length_m,
         });
     }
 
     let colours: Vec<ColourYarn> = (0..n)
         .map(|c| {
-            let length_m = total(patches.iter().map(|p| p.length_m[c]));
+            let exact_m = total(patches.iter().map(|p| p.length_m[c]));
+            let length_m = exact_m.ceil();
             let (name, rgb) = match palette.get(c) {
                 Some(y) => (y.name.clone(), y.rgb),
                 None => (format!("colour {}", c + 1), [128, 128, 128]),
@@ -200,6 +279,7 @@ pub fn estimate_patterns(
                 rgb,
                 stitches: stitches_by_colour[c],
                 length_m,
+                exact_m,
                 skeins: skeins(length_m, settings.yarn.skein_m),
             }
         })
@@ -211,12 +291,21 @@ pub fn estimate_patterns(
         skeins: colours.iter().map(|c| c.skeins).sum(),
         minutes: total(patches.iter().map(|p| p.minutes)),
     };
+    let crochet = totals.minutes;
+    let changes = totals.colour_changes as f64 * settings.yarn.minutes_per_colour_change;
     YarnEstimate {
         cm_per_stitch,
         rate_source,
         colours,
         patches,
         totals,
+        time: TimeEstimate {
+            stitches: crochet - changes,
+            colour_changes: changes,
+            crochet,
+            total: crochet,
+            ..TimeEstimate::default()
+        },
     }
 }
 

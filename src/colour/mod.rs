@@ -6,6 +6,8 @@
 //!   the colours to at most `max_colours` yarns in CIELAB ([`palette`]), merges specks
 //!   smaller than [`MIN_SPECK`] stitches into what surrounds them ([`specks`]), and names each
 //!   yarn ([`names`]).
+//! * [`plan`] turns the painted stitches into colour work a crocheter would do: runs of at
+//!   least three stitches, borders on round starts, nothing spent under pieces sewn on top.
 //! * [`changes`] lists where the yarn changes in a pattern, in working order.
 //! * [`parse_colour`] reads a seam file's `"#rrggbb"` or colour name; [`name_of`] names an RGB.
 
@@ -13,6 +15,7 @@ mod changes;
 mod names;
 mod paint;
 mod palette;
+pub mod plan;
 pub mod sample;
 mod specks;
 
@@ -20,5 +23,6 @@ pub use changes::{ColourChange, changes};
 pub use names::{DEFAULT_YARN, NAMES, name_of, parse_colour};
 pub use paint::{Painted, paint, paint_patches};
 pub use palette::{BLEND_DELTA_E, MIN_YARN_DELTA_E};
+pub use plan::plan;
 pub use sample::{Sampler, face_colour, has_paint, sample_texture};
 pub use specks::MIN_SPECK;

@@ -112,7 +112,7 @@ pub fn yarn_summary(estimate: &crate::yarn::YarnEstimate) -> String {
         let [r, g, b] = c.rgb;
         let _ = writeln!(
             out,
-            "{:<3} {:<14} #{r:02x}{g:02x}{b:02x} {:>8} {:>9.1} {:>6}",
+            "{:<3} {:<14} #{r:02x}{g:02x}{b:02x} {:>8} {:>9.0} {:>6}",
             c.index + 1,
             c.name,
             c.stitches,
@@ -123,8 +123,12 @@ pub fn yarn_summary(estimate: &crate::yarn::YarnEstimate) -> String {
     let t = &estimate.totals;
     let _ = writeln!(
         out,
-        "{:<3} {:<14} {:<8} {:>8} {:>9.1} {:>6}",
+        "{:<3} {:<14} {:<8} {:>8} {:>9.0} {:>6}",
         "", "total", "", t.stitches, t.yarn_m, t.skeins
+    );
+    let _ = writeln!(
+        out,
+        "(each colour rounded up to the metre; the total is their sum)"
     );
     let source = match estimate.rate_source {
         RateSource::Given => "as given",
@@ -133,10 +137,38 @@ pub fn yarn_summary(estimate: &crate::yarn::YarnEstimate) -> String {
     };
     let _ = writeln!(
         out,
-        "{:.2} cm of yarn per stitch ({source}), {} colour changes; about {} of crochet",
+        "{:.2} cm of yarn per stitch ({source}), {} colour changes ({})",
         estimate.cm_per_stitch,
         t.colour_changes,
-        crate::format::duration(t.minutes)
+        estimate
+            .patches
+            .iter()
+            .filter(|p| p.colour_changes > 0)
+            .map(|p| format!("{} {}", p.name, p.colour_changes))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    out.push_str(&time_summary(estimate));
+    out
+}
+
+/// The time estimate in one line per part, then the whole.
+pub fn time_summary(estimate: &crate::yarn::YarnEstimate) -> String {
+    use crate::format::duration as format_minutes;
+    let t = &estimate.time;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "time: crochet {} ({} stitching, {} colour changes) + finishing {} ({} fastening off, {} stuffing, {} sewing {:.0} cm of seams) = about {} in all",
+        format_minutes(t.crochet),
+        format_minutes(t.stitches),
+        format_minutes(t.colour_changes),
+        format_minutes(t.finishing),
+        format_minutes(t.fasten_off),
+        format_minutes(t.stuffing),
+        format_minutes(t.sewing),
+        t.seam_cm,
+        format_minutes(t.total)
     );
     out
 }

@@ -1,0 +1,441 @@
+//! The colour plan: the colour work a crocheter would do, made from the painted stitches of a
+//! piece after stitching.
+//!
+//! Entry point: [`plan`]. For every piece, in this order:
+//!
+//! 1. **Covered stitches.** Stitches inside a seam that is not the piece's own edge (where the
+//!    muzzle, an ear or the head is sewn on top) are hidden: they take the colour of the stitch
+//!    worked before them, so they never cost a change.
+//! 2. **Bands.** Each round's main colour is the colour most of its visible stitches have.
+//! 3. **Islands.** Stitches not in their round's main colour form islands (connected areas of one
+//!    colour). An island that is only the fringe of a band (it touches a round whose main colour
+//!    is its own and spans at most [`FRINGE_ROUNDS`] rounds) is a wandering border: it takes
+//!    the round's main colour, so the border falls on a round start. Other islands are kept or
+//!    dropped by the [`ColourWork`]:
+//!    * `rounds`: every island is dropped: colour changes only at round starts;
+//!    * `tapestry`: every island is kept (the unused yarn is carried inside the piece);
+//!    * `auto` (the default): islands of at least [`MIN_ISLAND`] stitches and on average at
+//!      least [`MIN_ISLAND_WIDTH`] stitches wide along their rounds are kept (they show), the
+//!      rest dropped (they would cost two changes a round for a sliver of paint).
+//! 4. **Runs.** No run of fewer than [`MIN_RUN`] stitches of a colour is left, in working order:
+//!    a short run takes the colour of the runs either side when they agree, else its round's
+//!    main colour when a neighbour has it, else the longer neighbour's.
+
+use std::collections::BTreeMap;
+
+use glam::Vec3;
+
+use super::specks::neighbours;
+use crate::pattern::PatchPattern;
+use crate::project::{Seam, Yarn};
+use crate::settings::{ColourWork, Settings};
+
+/// The shortest run of one colour a crocheter is asked to work.
+pub const MIN_RUN: usize = 3;
+
+/// The smallest island of a colour the default colour work keeps: about a 2 × 3 stitch patch.
+/// Smaller areas of paint (a speck of texture, the thin edge of a spot) are not worth two
+/// changes in every round they cross.
+pub const MIN_ISLAND: usize = 8;
+
+/// The default colour work keeps an island only when it is on average at least this many
+/// stitches wide along the rounds it crosses: it costs two changes in every one of them, and a
+/// sliver (a spot's thin edge, a streak of texture) does not show enough to be worth it.
+pub const MIN_ISLAND_WIDTH: usize = 4;
+
+/// A band's fringe spanning this many rounds or fewer is a wandering border, moved onto the
+/// nearest round start.
+pub const FRINGE_ROUNDS: usize = 2;
+
+/// Makes the colour plan of every piece (see the module doc) and drops the yarns it no longer
+/// uses from `palette` (renumbering the stitches; the order is kept). `seams` are the
+/// project's, in the same units as the stitches (millimetres). Returns how many stitches
+/// changed colour.
+pub fn plan(
+    patterns: &mut [PatchPattern],
+    palette: &mut Vec<Yarn>,
+    seams: &[Seam],
+    settings: &Settings,
+) -> usize {
+    let reach = (settings.stitch_width_mm.max(settings.row_height_mm) * 1.5) as f32;
+    let mut changed = 0;
+    for p in patterns.iter_mut() {
+        let covered = covered_stitches(p, seams, reach);
+        let before: Vec<u16> = colours(p);
+        let after = plan_piece(p, &covered, settings.colour_work);
+        changed += before.iter().zip(&after).filter(|(a, b)| a != b).count();
+        for (st, c) in p.rounds.iter_mut().flat_map(|r| &mut r.stitches).zip(after) {
+            st.colour = c;
+        }
+    }
+    drop_unused(patterns, palette);
+    changed
+}
+
+/// Removes the yarns no stitch uses (keeping at least one) and renumbers the stitches.
+fn drop_unused(patterns: &mut [PatchPattern], palette: &mut Vec<Yarn>) {
+    let mut used = vec![false; palette.len()];
+    for st in patterns
+        .iter()
+        .flat_map(|p| p.rounds.iter().flat_map(|r| &r.stitches))
+    {
+        if let Some(u) = used.get_mut(st.colour as usize) {
+            *u = true;
+        }
+    }
+    if used.iter().all(|u| *u) || !used.iter().any(|u| *u) {
+        return;
+    }
+    let mut remap = vec![0u16; palette.len()];
+    let mut next = 0u16;
+    for (i, u) in used.iter().enumerate() {
+        remap[i] = next;
+        next += u16::from(*u);
+    }
+    for st in patterns
+        .iter_mut()
+        .flat_map(|p| p.rounds.iter_mut().flat_map(|r| &mut r.stitches))
+    {
+        if let Some(&c) = remap.get(st.colour as usize) {
+            st.colour = c;
+        }
+    }
+    let mut i = 0;
+    palette.retain(|_| {
+        i += 1;
+        used[i - 1]
+    });
+}
+
+fn colours(p: &PatchPattern) -> Vec<u16> {
+    p.rounds
+        .iter()
+        .flat_map(|r| &r.stitches)
+        .map(|s| s.colour)
+        .collect()
+}
+
+/// The plan of one piece: every stitch's colour, in working order.
+pub fn plan_piece(p: &PatchPattern, covered: &[bool], work: ColourWork) -> Vec<u16> {
+    let mut colour = colours(p);
+    let n = colour.len();
+    if n == 0 {
+        return colour;
+    }
+    let round_of: Vec<usize> = p
+        .rounds
+        .iter()
+        .enumerate()
+        .flat_map(|(r, round)| std::iter::repeat_n(r, round.stitches.len()))
+        .collect();
+    let main = main_colours(p, &colour, covered);
+    let graph = neighbours(p);
+    settle_islands(&mut colour, covered, &round_of, &main, &graph, work);
+    fill_covered(&mut colour, covered);
+    merge_short_runs(&mut colour, &round_of, &main, MIN_RUN);
+    colour
+}
+
+/// Each round's main colour: the one most of its visible stitches have (ties: the previous
+/// round's, then the lower index). A round with no visible stitch takes the previous main
+/// colour (round 1: the piece's main colour).
+fn main_colours(p: &PatchPattern, colour: &[u16], covered: &[bool]) -> Vec<u16> {
+    let overall = majority(
+        colour
+            .iter()
+            .zip(covered)
+            .filter(|(_, c)| !**c)
+            .map(|x| *x.0),
+    )
+    .or_else(|| majority(colour.iter().copied()))
+    .unwrap_or(0);
+    let mut out: Vec<u16> = Vec::with_capacity(p.rounds.len());
+    let mut k = 0;
+    for round in &p.rounds {
+        let len = round.stitches.len();
+        let visible = (k..k + len).filter(|&i| !covered[i]).map(|i| colour[i]);
+        let mut count: BTreeMap<u16, usize> = BTreeMap::new();
+        for c in visible {
+            *count.entry(c).or_default() += 1;
+        }
+        let previous = out.last().copied().unwrap_or(overall);
+        let best = count
+            .iter()
+            .max_by(|a, b| {
+                a.1.cmp(b.1)
+                    .then((*a.0 == previous).cmp(&(*b.0 == previous)))
+                    .then(b.0.cmp(a.0))
+            })
+            .map(|(c, _)| *c)
+            .unwrap_or(previous);
+        out.push(best);
+        k += len;
+    }
+    out
+}
+
+fn majority(values: impl Iterator<Item = u16>) -> Option<u16> {
+    let mut count: BTreeMap<u16, usize> = BTreeMap::new();
+    for c in values {
+        *count.entry(c).or_default() += 1;
+    }
+    count
+        .iter()
+        .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
+        .map(|(c, _)| *c)
+}
+
+/// Step 3 of the module doc: islands kept, dropped or moved onto the round start.
+fn settle_islands(
+    colour: &mut [u16],
+    covered: &[bool],
+    round_of: &[usize],
+    main: &[u16],
+    graph: &[Vec<usize>],
+    work: ColourWork,
+) {
+    let n = colour.len();
+    let off = |i: usize, colour: &[u16]| !covered[i] && colour[i] != main[round_of[i]];
+    let mut seen = vec![false; n];
+    let mut drop: Vec<usize> = Vec::new();
+    for start in 0..n {
+        if seen[start] || !off(start, colour) {
+            continue;
+        }
+        let c = colour[start];
+        let mut island = vec![start];
+        seen[start] = true;
+        let mut k = 0;
+        let mut fringe = false;
+        while k < island.len() {
+            let s = island[k];
+            k += 1;
+            for &t in &graph[s] {
+                if colour[t] != c {
+                    continue;
+                }
+                if main[round_of[t]] == c {
+                    fringe = true;
+                } else if !seen[t] && !covered[t] {
+                    seen[t] = true;
+                    island.push(t);
+                }
+            }
+        }
+        let (lo, hi) = island.iter().fold((usize::MAX, 0), |(lo, hi), &s| {
+            (lo.min(round_of[s]), hi.max(round_of[s]))
+        });
+        let wandering_border = fringe && hi - lo < FRINGE_ROUNDS;
+        let keep = !wandering_border
+            && match work {
+                ColourWork::Rounds => false,
+                ColourWork::Tapestry => true,
+                ColourWork::Auto => {
+                    island.len() >= MIN_ISLAND && island.len() >= MIN_ISLAND_WIDTH * (hi - lo + 1)
+                }
+            };
+        if !keep {
+            drop.extend(island);
+        }
+    }
+    for s in drop {
+        colour[s] = main[round_of[s]];
+    }
+}
+
+/// Covered stitches take the colour of the visible stitch worked before them (at the start of
+/// the piece: the first visible stitch after them), so hiding costs no change.
+fn fill_covered(colour: &mut [u16], covered: &[bool]) {
+    let Some(first) = (0..colour.len()).find(|&i| !covered[i]) else {
+        return;
+    };
+    let mut previous = colour[first];
+    for i in 0..colour.len() {
+        if covered[i] {
+            colour[i] = previous;
+        } else {
+            previous = colour[i];
+        }
+    }
+}
+
+/// Step 4 of the module doc: no run shorter than `min_run` stitches (unless the piece is
+/// shorter than that).
+fn merge_short_runs(colour: &mut [u16], round_of: &[usize], main: &[u16], min_run: usize) {
+    loop {
+        let runs = runs(colour);
+        if runs.len() < 2 {
+            return;
+        }
+        // The shortest run (the first of equals) below the minimum.
+        let Some((k, &(c, start, len))) = runs
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.2 < min_run)
+            .min_by_key(|(k, r)| (r.2, *k))
+        else {
+            return;
+        };
+        let prev = k.checked_sub(1).map(|j| runs[j]);
+        let next = runs.get(k + 1).copied();
+        let round_main = main[round_of[start]];
+        let to = match (prev, next) {
+            (Some(a), Some(b)) if a.0 == b.0 => a.0,
+            (Some(a), Some(b)) => {
+                if a.0 == round_main {
+                    a.0
+                } else if b.0 == round_main {
+                    b.0
+                } else if b.2 > a.2 {
+                    b.0
+                } else {
+                    a.0
+                }
+            }
+            (Some(a), None) => a.0,
+            (None, Some(b)) => b.0,
+            (None, None) => c,
+        };
+        colour[start..start + len].fill(to);
+    }
+}
+
+/// The runs of one colour in working order: (colour, first stitch, length).
+pub fn runs(colour: &[u16]) -> Vec<(u16, usize, usize)> {
+    let mut out: Vec<(u16, usize, usize)> = Vec::new();
+    for (i, &c) in colour.iter().enumerate() {
+        match out.last_mut() {
+            Some(run) if run.0 == c => run.2 += 1,
+            _ => out.push((c, i, 1)),
+        }
+    }
+    out
+}
+
+/// The stitches of `p` hidden under pieces sewn on top: inside the curve of a seam of `p` that
+/// is not its own edge (its last round). A stitch is inside when it projects into the curve on
+/// the curve's best-fit plane and lies near that plane (within the curve's radius, so the far
+/// side of the piece is not counted). `reach`: how near (mm) the last round must be to a seam
+/// for it to be the piece's edge.
+pub fn covered_stitches(p: &PatchPattern, seams: &[Seam], reach: f32) -> Vec<bool> {
+    let stitches: Vec<Vec3> = p
+        .rounds
+        .iter()
+        .flat_map(|r| &r.stitches)
+        .map(|s| Vec3::from_array(s.pos))
+        .collect();
+    let mut covered = vec![false; stitches.len()];
+    let last: Vec<Vec3> = p
+        .rounds
+        .iter()
+        .rev()
+        .take(2)
+        .flat_map(|r| &r.stitches)
+        .map(|s| Vec3::from_array(s.pos))
+        .collect();
+    for seam in seams.iter().filter(|s| s.patches.contains(&p.name)) {
+        let curve: Vec<Vec3> = seam.curve.iter().map(|q| Vec3::from_array(*q)).collect();
+        if curve.len() < 3 || last.is_empty() {
+            continue;
+        }
+        let on_edge = curve
+            .iter()
+            .filter(|q| last.iter().any(|s| s.distance(**q) <= reach))
+            .count();
+        if on_edge * 10 >= curve.len() * 8 {
+            continue; // the piece's own edge: sewn onto something else
+        }
+        let Some(loop_) = Loop::new(&curve) else {
+            continue;
+        };
+        for (c, s) in covered.iter_mut().zip(&stitches) {
+            *c |= loop_.contains(*s);
+        }
+    }
+    covered
+}
+
+/// A closed seam curve on its best-fit plane.
+struct Loop {
+    centre: Vec3,
+    normal: Vec3,
+    u: Vec3,
+    v: Vec3,
+    radius: f32,
+    polygon: Vec<[f32; 2]>,
+}
+
+impl Loop {
+    fn new(curve: &[Vec3]) -> Option<Loop> {
+        let centre = curve.iter().copied().sum::<Vec3>() / curve.len() as f32;
+        // Newell's normal of the closed polygon.
+        let mut normal = Vec3::ZERO;
+        for (i, a) in curve.iter().enumerate() {
+            let b = curve[(i + 1) % curve.len()];
+            normal += (*a - centre).cross(b - centre);
+        }
+        let normal = normal.try_normalize()?;
+        let u = normal.any_orthonormal_vector();
+        let v = normal.cross(u);
+        let radius = curve.iter().map(|q| q.distance(centre)).sum::<f32>() / curve.len() as f32;
+        let polygon = curve
+            .iter()
+            .map(|q| [(*q - centre).dot(u), (*q - centre).dot(v)])
+            .collect();
+        Some(Loop {
+            centre,
+            normal,
+            u,
+            v,
+            radius,
+            polygon,
+        })
+    }
+
+    fn contains(&self, p: Vec3) -> bool {
+        let d = p - self.centre;
+        if d.dot(self.normal).abs() > self.radius * 0.6 {
+            return false;
+        }
+        let (x, y) = (d.dot(self.u), d.dot(self.v));
+        let mut inside = false;
+        let n = self.polygon.len();
+        for i in 0..n {
+            let [xa, ya] = self.polygon[i];
+            let [xb, yb] = self.polygon[(i + 1) % n];
+            if (ya > y) != (yb > y) && x < xa + (y - ya) / (yb - ya) * (xb - xa) {
+                inside = !inside;
+            }
+        }
+        inside
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_runs_take_the_colour_around_them() {
+        let round_of = vec![0; 12];
+        let main = vec![0];
+        let mut c = vec![0, 0, 0, 0, 1, 0, 0, 0, 2, 2, 0, 0];
+        merge_short_runs(&mut c, &round_of, &main, 3);
+        assert_eq!(c, vec![0; 12]);
+        // Between two different colours: the round's main colour wins.
+        let mut c = vec![1, 1, 1, 2, 0, 0, 0, 0];
+        merge_short_runs(&mut c, &vec![0; 8], &[0], 3);
+        assert_eq!(c, vec![1, 1, 1, 0, 0, 0, 0, 0]);
+        assert!(runs(&c).iter().all(|r| r.2 >= 3));
+    }
+
+    #[test]
+    fn covered_stitches_copy_the_stitch_before() {
+        let mut c = vec![1, 2, 2, 0, 0];
+        fill_covered(&mut c, &[false, true, true, false, false]);
+        assert_eq!(c, vec![1, 1, 1, 0, 0]);
+        let mut c = vec![2, 2, 0];
+        fill_covered(&mut c, &[true, true, false]);
+        assert_eq!(c, vec![0, 0, 0]);
+    }
+}
