@@ -86,6 +86,8 @@ pub struct YarnTotals {
     pub colour_changes: usize,
     /// Sum over the colours' `length_m` (each rounded up to the metre).
     pub yarn_m: f64,
+    /// Sum over the colours' `exact_m`.
+    pub exact_m: f64,
     /// Sum over the colours.
     pub skeins: u32,
     /// The whole time: crochet and finishing ([`TimeEstimate::total`]).
@@ -280,7 +282,7 @@ pub fn estimate_patterns(
                 stitches: stitches_by_colour[c],
                 length_m,
                 exact_m,
-                skeins: skeins(length_m, settings.yarn.skein_m),
+                skeins: skeins(exact_m, settings.yarn.skein_m),
             }
         })
         .collect();
@@ -288,6 +290,7 @@ pub fn estimate_patterns(
         stitches: patches.iter().map(|p| p.stitches).sum(),
         colour_changes: patches.iter().map(|p| p.colour_changes).sum(),
         yarn_m: total(colours.iter().map(|c| c.length_m)),
+        exact_m: total(colours.iter().map(|c| c.exact_m)),
         skeins: colours.iter().map(|c| c.skeins).sum(),
         minutes: total(patches.iter().map(|p| p.minutes)),
     };

@@ -62,13 +62,14 @@ fn no_tails() -> Settings {
 fn an_inc_counts_as_two_stitches() {
     let e = yarn::estimate_patterns(&[disk()], &palette(2), &no_tails());
     // Colour 0: 6 sc + 6 inc = 18 sc worth; colour 1: 6 sc + 6 inc = 18.
-    assert!((e.colours[0].length_m - 18.0 * 3.1 / 100.0).abs() < 1e-9);
-    assert!((e.colours[1].length_m - 18.0 * 3.1 / 100.0).abs() < 1e-9);
+    assert!((e.colours[0].exact_m - 18.0 * 3.1 / 100.0).abs() < 1e-9);
+    assert!((e.colours[1].exact_m - 18.0 * 3.1 / 100.0).abs() < 1e-9);
     assert_eq!(e.colours[0].stitches, 12);
     assert_eq!(e.colours[1].stitches, 12);
     assert_eq!(e.totals.stitches, 24);
-    // 36 sc worth at 20 a minute.
-    assert!((e.totals.minutes - 36.0 / 20.0).abs() < 1e-9);
+    // 36 sc worth at 20 a minute, and a minute for the one colour change.
+    assert_eq!(e.totals.colour_changes, 1);
+    assert!((e.totals.minutes - (36.0 / 20.0 + 1.0)).abs() < 1e-9);
 }
 
 #[test]
@@ -79,8 +80,8 @@ fn tails_at_every_patch_end_and_colour_change() {
     assert_eq!(e.totals.colour_changes, 1);
     assert_eq!(e.patches[0].colour_changes, 1);
     // Colour 0: start tail; colour 1: the change and the end.
-    assert!((e.colours[0].length_m - (18.0 * 3.1 + 15.0) / 100.0).abs() < 1e-9);
-    assert!((e.colours[1].length_m - (18.0 * 3.1 + 30.0) / 100.0).abs() < 1e-9);
+    assert!((e.colours[0].exact_m - (18.0 * 3.1 + 15.0) / 100.0).abs() < 1e-9);
+    assert!((e.colours[1].exact_m - (18.0 * 3.1 + 30.0) / 100.0).abs() < 1e-9);
 }
 
 #[test]
@@ -98,8 +99,13 @@ fn the_total_is_the_sum_over_colours_and_patches() {
     let e = yarn::estimate_patterns(&[disk(), other], &palette(3), &Settings::default());
     let by_colour: f64 = e.colours.iter().map(|c| c.length_m).sum();
     let by_patch: f64 = e.patches.iter().map(|p| p.yarn_m).sum();
+    let exact: f64 = e.colours.iter().map(|c| c.exact_m).sum();
     assert!((e.totals.yarn_m - by_colour).abs() < 1e-9);
-    assert!((e.totals.yarn_m - by_patch).abs() < 1e-9);
+    assert!((exact - by_patch).abs() < 1e-9);
+    // Each colour is what to have of it: its exact length rounded up to the metre.
+    for c in &e.colours {
+        assert_eq!(c.length_m, c.exact_m.ceil());
+    }
     for p in &e.patches {
         assert!((p.yarn_m - p.length_m.iter().sum::<f64>()).abs() < 1e-9);
     }
@@ -124,7 +130,7 @@ fn lengths_scale_with_the_stitch_size() {
         let e = yarn::estimate_patterns(&[disk()], &palette(2), &s);
         let factor = w * h / 25.0;
         assert!((e.cm_per_stitch - 3.1 * factor).abs() < 1e-9);
-        assert!((e.totals.yarn_m - base.totals.yarn_m * factor).abs() < 1e-9);
+        assert!((e.totals.exact_m - base.totals.exact_m * factor).abs() < 1e-9);
         // The time does not depend on the yarn.
         assert!((e.totals.minutes - base.totals.minutes).abs() < 1e-9);
     }
@@ -142,7 +148,7 @@ fn a_given_rate_wins_over_swatch_and_size() {
     s.yarn.cm_per_stitch = Some(2.0);
     assert_eq!(yarn::rate(&s), (2.0, RateSource::Given));
     let e = yarn::estimate_patterns(&[disk()], &palette(2), &s);
-    assert!((e.totals.yarn_m - 36.0 * 2.0 / 100.0).abs() < 1e-9);
+    assert!((e.totals.exact_m - 36.0 * 2.0 / 100.0).abs() < 1e-9);
 }
 
 #[test]
@@ -158,7 +164,7 @@ fn a_swatch_calibration_gives_the_rate_back() {
     );
     let used_cm = yarn::estimate_patterns(&[swatch], &palette(1), &known)
         .totals
-        .yarn_m
+        .exact_m
         * 100.0;
     let mut calibrated = no_tails();
     calibrated.yarn.swatch = Some(Swatch {
@@ -170,7 +176,7 @@ fn a_swatch_calibration_gives_the_rate_back() {
     assert!((yarn::cm_per_stitch(&calibrated) - 2.7).abs() < 1e-9);
     let a = yarn::estimate_patterns(&[disk()], &palette(2), &known);
     let b = yarn::estimate_patterns(&[disk()], &palette(2), &calibrated);
-    assert!((a.totals.yarn_m - b.totals.yarn_m).abs() < 1e-9);
+    assert!((a.totals.exact_m - b.totals.exact_m).abs() < 1e-9);
 }
 
 #[test]
@@ -195,7 +201,7 @@ fn a_chain_start_adds_half_a_stitch_per_chain() {
         s.into = 1;
     }
     let e = yarn::estimate_patterns(&[p], &palette(1), &no_tails());
-    assert!((e.totals.yarn_m - (8.0 + 4.0 * 0.5) * 3.1 / 100.0).abs() < 1e-9);
+    assert!((e.totals.exact_m - (8.0 + 4.0 * 0.5) * 3.1 / 100.0).abs() < 1e-9);
 }
 
 #[test]
@@ -216,4 +222,30 @@ fn an_empty_project_needs_no_yarn() {
         "+0.0, not -0.0"
     );
     assert_eq!(e.colours[0].skeins, 0);
+}
+
+#[test]
+fn the_time_is_crochet_and_finishing() {
+    // The ball sample: one piece in two colours, no seams.
+    let project = knit3d::export::samples::ball();
+    let e = yarn::estimate(&project);
+    let t = &e.time;
+    let y = &project.settings.yarn;
+    assert!((t.crochet - (t.stitches + t.colour_changes)).abs() < 1e-9);
+    assert!((t.finishing - (t.fasten_off + t.stuffing + t.sewing)).abs() < 1e-9);
+    assert!((t.total - (t.crochet + t.finishing)).abs() < 1e-9);
+    assert_eq!(e.totals.minutes, t.total);
+    assert!(
+        (t.colour_changes - e.totals.colour_changes as f64 * y.minutes_per_colour_change).abs()
+            < 1e-9
+    );
+    assert!((t.fasten_off - project.patches.len() as f64 * y.minutes_per_piece).abs() < 1e-9);
+    // Every assumption can be overridden: with all of them zero only the stitches are left.
+    let mut quick = project.clone();
+    quick.settings.yarn.minutes_per_colour_change = 0.0;
+    quick.settings.yarn.minutes_per_piece = 0.0;
+    quick.settings.yarn.stuffing_minutes_per_100_stitches = 0.0;
+    quick.settings.yarn.sewing_minutes_per_cm = 0.0;
+    let q = yarn::estimate(&quick);
+    assert!((q.totals.minutes - t.stitches).abs() < 1e-9);
 }

@@ -282,11 +282,7 @@ fn merge_short_runs(colour: &mut [u16], round_of: &[usize], main: &[u16], min_ru
         let to = match (prev, next) {
             (Some(a), Some(b)) if a.0 == b.0 => a.0,
             (Some(a), Some(b)) => {
-                if a.0 == round_main {
-                    a.0
-                } else if b.0 == round_main {
-                    b.0
-                } else if b.2 > a.2 {
+                if a.0 != round_main && (b.0 == round_main || b.2 > a.2) {
                     b.0
                 } else {
                     a.0
@@ -394,7 +390,7 @@ impl Loop {
 
     fn contains(&self, p: Vec3) -> bool {
         let d = p - self.centre;
-        if d.dot(self.normal).abs() > self.radius * 0.6 {
+        if d.dot(self.normal).abs() > self.radius * 0.3 {
             return false;
         }
         let (x, y) = (d.dot(self.u), d.dot(self.v));
@@ -424,7 +420,7 @@ mod tests {
         assert_eq!(c, vec![0; 12]);
         // Between two different colours: the round's main colour wins.
         let mut c = vec![1, 1, 1, 2, 0, 0, 0, 0];
-        merge_short_runs(&mut c, &vec![0; 8], &[0], 3);
+        merge_short_runs(&mut c, &[0; 8], &[0], 3);
         assert_eq!(c, vec![1, 1, 1, 0, 0, 0, 0, 0]);
         assert!(runs(&c).iter().all(|r| r.2 >= 3));
     }

@@ -29,6 +29,8 @@ struct Pattern<'a> {
 #[derive(Serialize)]
 struct Patch<'a> {
     name: &'a str,
+    /// Colour changes in working order (beyond §4).
+    colour_changes: usize,
     start: StartJson,
     rows: Vec<Row>,
 }
@@ -69,8 +71,15 @@ struct Yarn<'a> {
 #[derive(Serialize)]
 struct Totals {
     stitches: usize,
+    /// The sum of the yarn's `length_m` (each rounded up to the metre).
     yarn_m: f64,
+    /// The whole time: `crochet_minutes` + `finishing_minutes`.
     minutes: f64,
+    /// Beyond §4: stitches and colour changes.
+    crochet_minutes: f64,
+    /// Beyond §4: fastening off, stuffing, sewing.
+    finishing_minutes: f64,
+    colour_changes: usize,
 }
 
 /// The JSON name of a stitch kind.
@@ -106,6 +115,7 @@ pub fn to_json(project: &Project) -> String {
         .iter()
         .map(|p| Patch {
             name: &p.name,
+            colour_changes: crate::colour::changes(p).len(),
             start: match &p.start {
                 Start::MagicRing => StartJson {
                     kind: "magic_ring",
@@ -155,6 +165,9 @@ pub fn to_json(project: &Project) -> String {
         stitches: estimate.totals.stitches,
         yarn_m: estimate.totals.yarn_m,
         minutes: estimate.totals.minutes,
+        crochet_minutes: estimate.time.crochet,
+        finishing_minutes: estimate.time.finishing,
+        colour_changes: estimate.totals.colour_changes,
     };
     let doc = Pattern {
         format: FORMAT,

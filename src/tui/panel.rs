@@ -44,10 +44,15 @@ pub fn totals(app: &App) -> Totals {
         }
         let share = |o: f64, a: f64| if a > 0.0 { o / a } else { 0.0 };
         for c in 0..n {
-            left[c] += py.length_m.get(c).copied().unwrap_or(0.0) * share(open[c], all[c]);
+            // Scaled to the colour's length rounded up to the metre, so "left" starts at it.
+            let rounding = share(est.colours[c].length_m, est.colours[c].exact_m);
+            left[c] +=
+                py.length_m.get(c).copied().unwrap_or(0.0) * share(open[c], all[c]) * rounding;
         }
         minutes_left += py.minutes * share(open.iter().sum(), all.iter().sum());
     }
+    // Fastening off, stuffing and sewing come after the stitches.
+    minutes_left += est.time.finishing;
     Totals {
         colours: est
             .colours
@@ -226,7 +231,8 @@ mod tests {
         // The ball's cream stitches: rounds 1, 2 and 5 to 8 (6 + 6 + 24 + 18 + 12 + 6 sc-units
         // of 120 minus rounds 3 and 4's 42 rose units).
         let cream_units = 120.0 - 42.0;
-        let expect = ball.length_m[0] * 6.0 / cream_units;
+        let cream = &app.yarn.colours[0];
+        let expect = ball.length_m[0] * 6.0 / cream_units * cream.length_m / cream.exact_m;
         assert!((before.colours[0].1 - after.colours[0].1 - expect).abs() < 1e-9);
         assert_eq!(before.colours[1], after.colours[1], "no rose made yet");
         assert!(
