@@ -227,7 +227,7 @@ fn an_empty_project_needs_no_yarn() {
 #[test]
 fn the_time_is_crochet_and_finishing() {
     // The ball sample: one piece in two colours, no seams.
-    let project = knit3d::export::samples::ball();
+    let project = knit3d::fixtures::samples::ball();
     let e = yarn::estimate(&project);
     let t = &e.time;
     let y = &project.settings.yarn;
