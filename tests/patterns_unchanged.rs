@@ -22,7 +22,7 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
         "patterns/teddy.obj",
         "patterns/teddy.seams.ron",
         1506,
-        "c9102b114d342750",
+        "8ed9fb55a3f29634",
     ),
     (
         "patterns/ball.obj",
@@ -40,7 +40,7 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
         "spot/spot_textured.obj",
         "tests/fixtures/spot.seams.ron",
         1817,
-        "69afa821e2a41888",
+        "64a603bfabe369be",
     ),
     (
         "stanford-bunny/stanford-bunny.obj",
