@@ -29,6 +29,7 @@ pub mod files;
 pub mod fixtures;
 pub mod format;
 pub mod geom;
+pub mod import;
 pub mod mesh;
 pub mod pattern;
 pub mod pipeline;

@@ -35,6 +35,37 @@ enum Command {
     Export(ExportArgs),
     /// Follow a project stitch by stitch (the default: the teddy in patterns/).
     Open(OpenArgs),
+    /// Read a written pattern (text or Markdown), check its counts, and make a project of it.
+    Import(ImportArgs),
+}
+
+#[derive(Args)]
+struct ImportArgs {
+    /// The written pattern (plain text or Markdown).
+    pattern: PathBuf,
+    /// Where to write the project (default: the pattern's name with .knit.ron).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// The pattern's crochet terms: us (sc), uk (dc), or auto (from its words).
+    #[arg(long, value_enum, default_value_t = ImportTermsArg::Auto)]
+    terms: ImportTermsArg,
+    /// Keep going past a round that cannot be read or does not add up (it becomes a warning
+    /// and a stand-in round of its stated count).
+    #[arg(long)]
+    lenient: bool,
+    /// Width of one stitch at your gauge, in millimetres.
+    #[arg(long, default_value_t = 5.0)]
+    stitch_width_mm: f64,
+    /// Height of one round at your gauge, in millimetres.
+    #[arg(long, default_value_t = 5.0)]
+    row_height_mm: f64,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ImportTermsArg {
+    Auto,
+    Us,
+    Uk,
 }
 
 #[derive(Args)]
@@ -224,6 +255,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Print(args)) => print(args),
         Some(Command::Export(args)) => export(args),
         Some(Command::Open(args)) => open(args),
+        Some(Command::Import(args)) => import(args),
         None => open(OpenArgs::default()),
     }
 }
@@ -375,6 +407,30 @@ fn export(args: ExportArgs) -> Result<()> {
     for line in knit3d::export::export(&project, format, args.output.as_deref())? {
         let _ = writeln!(std::io::stderr(), "wrote {}", line.display());
     }
+    Ok(())
+}
+
+fn import(args: ImportArgs) -> Result<()> {
+    use knit3d::import::{Options, TermsChoice};
+    let terms = match args.terms {
+        ImportTermsArg::Auto => TermsChoice::Auto,
+        ImportTermsArg::Us => TermsChoice::Given(knit3d::pattern::Terms::Us),
+        ImportTermsArg::Uk => TermsChoice::Given(knit3d::pattern::Terms::Uk),
+    };
+    let options = Options {
+        terms,
+        lenient: args.lenient,
+        stitch_width_mm: args.stitch_width_mm,
+        row_height_mm: args.row_height_mm,
+    };
+    let output = args
+        .output
+        .clone()
+        .unwrap_or_else(|| default_output(&args.pattern));
+    let (project, report) = knit3d::import::import_file(&args.pattern, &options)?;
+    project.save(&output)?;
+    print!("{report}");
+    println!("wrote {}", output.display());
     Ok(())
 }
 

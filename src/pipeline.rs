@@ -303,6 +303,7 @@ pub fn generate(
         warnings,
         timings,
         stuffed: None,
+        notes: Vec::new(),
     };
     Ok((project, rows))
 }
@@ -372,6 +373,11 @@ fn sha256_hex(bytes: &[u8]) -> String {
 /// saved, or relative to the project file); otherwise the shape is stored without it and the
 /// returned warning says why.
 pub fn simulate(project: &mut Project, project_path: &Path) -> Option<Warning> {
+    if project.model.faces == 0 {
+        // Imported from a written pattern (`knit3d import`): no model to measure against.
+        project.stuffed = Some(crate::sim::stuff(project, None));
+        return None;
+    }
     let saved = Path::new(&project.model.path);
     let beside = project_path
         .parent()

@@ -37,6 +37,20 @@ pub struct Project {
     /// The stuffed shape from the simulation, if it has been run.
     #[serde(default)]
     pub stuffed: Option<Stuffed>,
+    /// Lines of an imported pattern that are not rounds (stuffing, closing, sewing), kept for
+    /// the follower.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<Note>,
+}
+
+/// A line of a written pattern that is not a round, where it was written.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Note {
+    /// The piece it belongs to; `None` for the assembly and other whole-toy notes.
+    pub patch: Option<String>,
+    /// Rounds of the piece worked before it (0: before round 1).
+    pub after_round: usize,
+    pub text: String,
 }
 
 /// Which model the project was made from.

@@ -1,4 +1,5 @@
-//! The written form is exact: every printed round, parsed back, expands to the very stitches of
+//! The written form is exact: every printed round, read back by `knit3d import`'s reader
+//! ([`knit3d::import::read_pieces`]), expands to the very stitches of
 //! the project — kinds, order, counts, colour changes — for every patch, in US and UK terms,
 //! in text and Markdown: on synthetic projects with known answers, and on the example models
 //! (the teddy, the ball in `patterns/`) taken through `pipeline::generate`.
@@ -8,8 +9,8 @@
 
 use knit3d::export::written::display_name;
 use knit3d::export::{TextFormat, written_pattern};
-use knit3d::fixtures::parse::{ParsedPiece, parse_written_pattern};
 use knit3d::fixtures::samples;
+use knit3d::import::{self, ParsedPiece};
 use knit3d::pattern::{StitchKind, Terms};
 use knit3d::pipeline;
 use knit3d::project::Project;
@@ -21,13 +22,13 @@ fn check_round_trip(project: &Project) -> usize {
     for terms in [Terms::Us, Terms::Uk] {
         for format in [TextFormat::Text, TextFormat::Markdown] {
             let text = written_pattern(project, terms, format);
-            let pieces = parse_written_pattern(&text, terms)
+            let pieces = import::read_pieces(&text, terms)
                 .unwrap_or_else(|e| panic!("{terms:?} {format:?}: {e}\n{text}"));
             for patch in &project.patches {
                 let name = display_name(&patch.name);
                 let piece: &ParsedPiece = pieces
                     .iter()
-                    .find(|p| p.names.contains(&name))
+                    .find(|p| p.names.iter().any(|n| display_name(n) == name))
                     .unwrap_or_else(|| panic!("no piece for {name} in\n{text}"));
                 assert_eq!(
                     piece.rounds.len(),

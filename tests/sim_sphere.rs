@@ -101,6 +101,7 @@ fn project_of(pattern: PatchPattern) -> Project {
         warnings: vec![],
         timings: vec![],
         stuffed: None,
+        notes: Vec::new(),
     }
 }
 

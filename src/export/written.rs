@@ -2,9 +2,8 @@
 //! published ones — title, finished size, materials, gauge, abbreviations, every piece round by
 //! round, where to stuff and close, and how the pieces go together — as plain text or Markdown.
 //!
-//! Entry point: [`written_pattern`]. `crate::fixtures::parse::parse_written_pattern` reads the
-//! rounds back (the round-trip test uses it to check that the text is exactly the project's
-//! stitches).
+//! Entry point: [`written_pattern`]. [`crate::import::read_pieces`] reads the rounds back (the
+//! round-trip test uses it to check that the text is exactly the project's stitches).
 
 use std::fmt::Write;
 

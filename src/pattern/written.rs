@@ -4,7 +4,7 @@
 //!   shortest true form, starting where the round starts (folding never reorders stitches).
 //! * [`round_instructions_coloured`]: the same with `change to NAME` where the yarn changes.
 //!
-//! The parser that reads rounds back is test scaffolding: `crate::fixtures::parse`.
+//! Reading written rounds back is [`crate::import`]'s job (it reads published dialects too).
 //!
 //! US terms by default; UK terms write the same stitches with UK names (US sc = UK dc,
 //! sc2tog = dc2tog).
@@ -320,7 +320,6 @@ pub fn colour_name(names: &[String], i: u16) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fixtures::parse::{ParsedRound, parse_round};
     use crate::pattern::Stitch;
     use StitchKind::{Dec, Inc, Sc};
 
@@ -397,95 +396,5 @@ mod tests {
             round_instructions(&round(&kinds, false), Terms::Us),
             "sc 3, [inc, sc 2] x5 (23)"
         );
-    }
-
-    #[test]
-    fn folding_never_reorders_and_round_trips() {
-        let cases: Vec<Vec<StitchKind>> = vec![
-            seq(&[(Inc, 1), (Sc, 5)]),
-            seq(&[
-                (Sc, 2),
-                (Dec, 1),
-                (Sc, 2),
-                (Dec, 1),
-                (Sc, 7),
-                (Inc, 2),
-                (Sc, 1),
-            ]),
-            rep(&[(Sc, 4), (Inc, 1), (Sc, 3), (Inc, 1)], 4),
-            seq(&[(Dec, 3)]),
-            seq(&[(Sc, 1)]),
-        ];
-        for kinds in cases {
-            for terms in [Terms::Us, Terms::Uk] {
-                let r = round(&kinds, false);
-                let text = round_instructions(&r, terms);
-                let parsed = parse_round(&text, terms).unwrap();
-                assert_eq!(parsed.stitches, kinds, "{text}");
-                assert_eq!(parsed.count, Some(r.count()));
-                let mut expanded = Vec::new();
-                for item in fold(&kinds) {
-                    item.expand(&mut expanded);
-                }
-                assert_eq!(expanded, kinds);
-            }
-        }
-    }
-
-    #[test]
-    fn colour_changes_are_written_where_they_happen() {
-        let mut r = round(&rep(&[(Sc, 2), (Inc, 1)], 4), false);
-        for s in &mut r.stitches[6..] {
-            s.colour = 1;
-        }
-        let names = vec!["cream".to_string(), "brown".to_string()];
-        let text = round_instructions_coloured(&r, Terms::Us, &names, Some(0));
-        assert_eq!(text, "[sc 2, inc] x2, change to brown, [sc 2, inc] x2 (16)");
-        let parsed = parse_round(&text, Terms::Us).unwrap();
-        assert_eq!(parsed.colour_changes, vec![(6, "brown".to_string())]);
-        assert_eq!(parsed.stitches.len(), 12);
-        // The previous round ended in brown: the round opens with the change back.
-        let text = round_instructions_coloured(&round(&[Sc; 8], false), Terms::Us, &names, Some(1));
-        assert_eq!(text, "change to cream, sc in each st around (8)");
-        assert_eq!(parse_round(&text, Terms::Us).unwrap().stitches.len(), 8);
-    }
-
-    #[test]
-    fn us_words_are_not_uk_words() {
-        assert!(parse_round("sc 3 (3)", Terms::Uk).is_err());
-        assert!(parse_round("[sc, inc x6 (18)", Terms::Us).is_err());
-        assert!(parse_round("hdc 3 (3)", Terms::Us).is_err());
-        assert_eq!(
-            parse_round("6 dc in magic ring (6)", Terms::Uk).unwrap(),
-            ParsedRound {
-                stitches: vec![Sc; 6],
-                colour_changes: vec![],
-                magic_ring: true,
-                count: Some(6)
-            }
-        );
-    }
-
-    proptest::proptest! {
-        #[test]
-        fn any_round_reads_back_to_its_stitches(
-            codes in proptest::collection::vec(0u8..3, 1..150),
-            uk in proptest::bool::ANY,
-        ) {
-            let kinds: Vec<StitchKind> = codes.iter().map(|c| [Sc, Inc, Dec][*c as usize]).collect();
-            let terms = if uk { Terms::Uk } else { Terms::Us };
-            let r = round(&kinds, false);
-            let text = round_instructions(&r, terms);
-            let parsed = parse_round(&text, terms).unwrap();
-            proptest::prop_assert_eq!(parsed.stitches, kinds);
-            proptest::prop_assert_eq!(parsed.count, Some(r.count()));
-        }
-    }
-
-    #[test]
-    fn a_long_round_folds() {
-        let kinds = rep(&[(Sc, 9), (Inc, 1), (Sc, 10), (Dec, 1)], 20);
-        let text = round_instructions(&round(&kinds, false), Terms::Us);
-        assert_eq!(text, "[sc 9, inc, sc 10, sc2tog] x20 (440)");
     }
 }

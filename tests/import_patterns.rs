@@ -1,0 +1,350 @@
+//! `knit3d import` on a corpus of written patterns (`tests/fixtures/patterns/`, written for
+//! these tests in the dialects published patterns use): the right counts per round, refusals
+//! that name the line, shapes with known answers from the stitches alone (a ball is round and
+//! as big as its widest round, a 6-increase disk is flat, a tube is a tube), and round trips
+//! both ways with `knit3d print`.
+
+use std::path::PathBuf;
+
+use glam::DVec3;
+use knit3d::export::{TextFormat, written_pattern};
+use knit3d::fixtures::samples;
+use knit3d::import::{self, ImportError, Options, TermsChoice};
+use knit3d::pattern::{Start, StitchKind, Terms, check_workable};
+use knit3d::project::Project;
+use knit3d::sim;
+
+fn fixture(name: &str) -> (PathBuf, String) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/patterns")
+        .join(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+    (path, text)
+}
+
+fn import_text(text: &str, options: &Options) -> Result<Project, ImportError> {
+    import::import(text, "pattern.txt", options).map(|i| i.project)
+}
+
+fn import_fixture(name: &str) -> Project {
+    let (_, text) = fixture(name);
+    import_text(&text, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// Stitch counts of every round of every patch.
+fn counts(project: &Project) -> Vec<(String, Vec<u32>)> {
+    project
+        .patches
+        .iter()
+        .map(|p| (p.name.clone(), p.rounds.iter().map(|r| r.count()).collect()))
+        .collect()
+}
+
+fn ball_counts() -> Vec<u32> {
+    let mut c = vec![6, 12, 18, 24, 30, 36];
+    c.extend([36; 6]);
+    c.extend([30, 24, 18, 12, 6]);
+    c
+}
+
+#[test]
+fn every_pattern_of_the_corpus_has_the_right_counts() {
+    let ball = vec![("ball".to_string(), ball_counts())];
+    assert_eq!(counts(&import_fixture("ball.txt")), ball);
+    assert_eq!(counts(&import_fixture("ball_dialects.md")), ball);
+    let joined = import_fixture("ball_joined.txt");
+    assert_eq!(
+        counts(&joined)[0].1,
+        [6, 12, 18, 24, 30, 30, 30, 30, 30, 24, 18, 12, 6]
+    );
+    let uk = import_fixture("ball_uk.txt");
+    assert_eq!(counts(&uk)[0].1, [6, 12, 18, 24, 24, 24, 24, 24, 18, 12, 6]);
+    let head = import_fixture("head.txt");
+    let mut want = vec![6, 12, 18, 24, 30, 36, 42];
+    want.extend([42; 8]);
+    want.extend([36, 30, 24, 18, 12, 6]);
+    assert_eq!(counts(&head), [("head".to_string(), want)]);
+    let body = import_fixture("body.txt");
+    assert_eq!(
+        counts(&body)[0].1,
+        [
+            6, 12, 18, 24, 30, 36, 36, 36, 36, 36, 30, 30, 30, 24, 24, 24, 18
+        ]
+    );
+    let oval = import_fixture("oval.txt");
+    assert_eq!(counts(&oval)[0].1, [14, 20, 26, 26, 26, 26, 26, 26]);
+    assert!(matches!(
+        oval.patches[0].start,
+        Start::Chain { base: 12, .. }
+    ));
+    for project in [&joined, &uk, &head, &body, &oval] {
+        for p in &project.patches {
+            check_workable(p).unwrap();
+        }
+    }
+}
+
+#[test]
+fn the_chick_has_its_pieces_twins_colours_and_notes() {
+    let chick = import_fixture("chick.md");
+    let names: Vec<&str> = chick.patches.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["body", "wings_1", "wings_2", "beak", "feet_1", "feet_2"]
+    );
+    let c = counts(&chick);
+    assert_eq!(c[1].1, [5, 10, 10, 10, 10]);
+    assert_eq!(c[1].1, c[2].1);
+    assert_eq!(c[3].1, [4, 6]);
+    assert_eq!(c[4].1, [8]);
+    // The feet start on a chain of 4: 3 loops along each side.
+    assert!(matches!(
+        chick.patches[4].start,
+        Start::Chain { base: 6, .. }
+    ));
+    let yarn: Vec<&str> = chick.palette.iter().map(|y| y.name.as_str()).collect();
+    assert_eq!(yarn, ["yellow", "orange"]);
+    assert_eq!(chick.patches[3].rounds[0].stitches[0].colour, 1);
+    // Stuffing, eyes and closing lines are kept where they were written; assembly for the
+    // whole toy.
+    let body_notes: Vec<(usize, &str)> = chick
+        .notes
+        .iter()
+        .filter(|n| n.patch.as_deref() == Some("body"))
+        .map(|n| (n.after_round, n.text.as_str()))
+        .collect();
+    assert!(body_notes.contains(&(11, "Insert the safety eyes between rounds 8 and 9.")));
+    assert!(body_notes.contains(&(13, "Stuff firmly.")));
+    assert!(body_notes.contains(&(15, "Fasten off and close the hole.")));
+    assert!(
+        chick
+            .notes
+            .iter()
+            .any(|n| n.patch.is_none() && n.text.starts_with("Sew the wings"))
+    );
+    // No heading or material became a note of a piece.
+    assert!(
+        !chick
+            .notes
+            .iter()
+            .any(|n| n.text.contains("Materials") || n.text.contains("Wings (make"))
+    );
+}
+
+#[test]
+fn a_wrong_count_names_its_line() {
+    let (_, text) = fixture("count_error.txt");
+    let e = import_text(&text, &Options::default()).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "line 8, Rnd 4: the stitches make 25, the pattern says (24)"
+    );
+    // Lenient: a warning, and the round stands in at its stated count so the rounds above it
+    // still add up.
+    let lenient = Options {
+        lenient: true,
+        ..Options::default()
+    };
+    let project = import_text(&text, &lenient).unwrap();
+    assert_eq!(project.warnings.len(), 1, "{:?}", project.warnings);
+    assert_eq!(counts(&project)[0].1, [6, 12, 18, 24, 30]);
+}
+
+#[test]
+fn a_stitch_it_does_not_work_is_refused_naming_the_line_and_words() {
+    for (name, line, word) in [
+        ("refuse_hdc.txt", 8, "hdc"),
+        ("refuse_bobble.txt", 6, "bobble"),
+    ] {
+        let (_, text) = fixture(name);
+        let e = import_text(&text, &Options::default()).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with(&format!("line {line}, Rnd ")),
+            "{name}: {msg}"
+        );
+        assert!(msg.contains(word), "{name}: {msg}");
+        assert!(matches!(e, ImportError::Unreadable { .. }), "{name}: {e:?}");
+    }
+    // UK terms read as US: "dc" is a US double crochet, refused with a hint.
+    let (_, text) = fixture("ball_uk.txt");
+    let us = Options {
+        terms: TermsChoice::Given(Terms::Us),
+        ..Options::default()
+    };
+    let e = import_text(&text, &us).unwrap_err().to_string();
+    assert!(e.contains("--terms uk"), "{e}");
+    // Lenient: the hdc round is followed as written, a stand-in of its count.
+    let lenient = Options {
+        lenient: true,
+        ..Options::default()
+    };
+    let (_, text) = fixture("refuse_hdc.txt");
+    let project = import_text(&text, &lenient).unwrap();
+    assert_eq!(counts(&project)[0].1, [6, 12, 18, 18, 18]);
+    assert!(project.warnings[0].to_string().contains("line 8, Rnd 4"));
+}
+
+#[test]
+fn the_command_exits_2_naming_the_file_and_line() {
+    let (path, _) = fixture("count_error.txt");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_knit3d"))
+        .arg("import")
+        .arg(&path)
+        .arg("-o")
+        .arg(std::env::temp_dir().join("knit3d-import-never-written.knit.ron"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.trim()
+            .ends_with("line 8, Rnd 4: the stitches make 25, the pattern says (24)"),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
+
+/// The stuffed shape of every patch: the extent of its bounding box in mm.
+fn stuffed_extents(project: &Project) -> Vec<DVec3> {
+    let stuffed = sim::stuff(project, None);
+    let mut at = 0;
+    project
+        .patches
+        .iter()
+        .map(|p| {
+            let n = p.stitch_count();
+            let e = import::extent(&stuffed.positions[at..at + n]);
+            at += n;
+            e
+        })
+        .collect()
+}
+
+#[test]
+fn a_ball_from_its_stitches_alone_is_round_and_as_big_as_its_widest_round() {
+    for name in ["ball.txt", "head.txt"] {
+        let project = import_fixture(name);
+        let e = stuffed_extents(&project)[0];
+        let (lo, hi) = (e.min_element(), e.max_element());
+        eprintln!("{name}: {:.1} × {:.1} × {:.1} mm", e.x, e.y, e.z);
+        assert!(lo > 0.9 * hi, "{name}: not round: {e:?}");
+        // Circumference ≈ count × w at the widest round.
+        let widest = project.patches[0]
+            .rounds
+            .iter()
+            .map(|r| r.count())
+            .max()
+            .unwrap() as f64;
+        let diameter = widest * project.settings.stitch_width_mm / std::f64::consts::PI;
+        assert!(
+            (hi / diameter - 1.0).abs() < 0.12,
+            "{name}: {hi:.1} mm across, its widest round implies {diameter:.1}"
+        );
+    }
+}
+
+#[test]
+fn a_flat_start_stays_flat_and_a_tube_is_a_tube() {
+    let disk = import_fixture("disk.txt");
+    let e = stuffed_extents(&disk)[0];
+    let diameter = 60.0 * 5.0 / std::f64::consts::PI;
+    eprintln!("disk: {e:?}");
+    // Rounds go up y: a disk is thin along y and as wide as its last round across.
+    assert!(e.y < 0.15 * e.x.min(e.z), "not flat: {e:?}");
+    assert!((e.x.max(e.z) / diameter - 1.0).abs() < 0.12, "{e:?}");
+
+    let tube = import_fixture("tube.txt");
+    let e = stuffed_extents(&tube)[0];
+    eprintln!("tube: {e:?}");
+    let width = 12.0 * 5.0 / std::f64::consts::PI;
+    assert!(
+        (e.x / width - 1.0).abs() < 0.2 && (e.z / width - 1.0).abs() < 0.2,
+        "{e:?}"
+    );
+    // 22 rounds of 5 mm, the first two flat.
+    assert!(e.y > 90.0 && e.y < 115.0, "{e:?}");
+}
+
+/// The stitch kinds of every patch, round by round.
+fn kinds(project: &Project) -> Vec<(String, Vec<Vec<StitchKind>>)> {
+    project
+        .patches
+        .iter()
+        .map(|p| (p.name.clone(), import::kinds(p)))
+        .collect()
+}
+
+/// Every start, for comparing (chain paths differ: one is on the model).
+fn starts(project: &Project) -> Vec<Option<u32>> {
+    project
+        .patches
+        .iter()
+        .map(|p| match &p.start {
+            Start::MagicRing => None,
+            Start::Chain { base, .. } => Some(*base),
+        })
+        .collect()
+}
+
+fn reimport(project: &Project, terms: Terms, format: TextFormat) -> Project {
+    let text = written_pattern(project, terms, format);
+    let options = Options {
+        terms: TermsChoice::Auto,
+        ..Options::default()
+    };
+    import_text(&text, &options).unwrap_or_else(|e| panic!("{terms:?} {format:?}: {e}\n{text}"))
+}
+
+#[test]
+fn import_print_import_is_stable() {
+    for name in [
+        "ball.txt",
+        "ball_dialects.md",
+        "ball_joined.txt",
+        "ball_uk.txt",
+        "head.txt",
+        "body.txt",
+        "chick.md",
+        "oval.txt",
+        "disk.txt",
+        "tube.txt",
+    ] {
+        let first = import_fixture(name);
+        for terms in [Terms::Us, Terms::Uk] {
+            for format in [TextFormat::Text, TextFormat::Markdown] {
+                let again = reimport(&first, terms, format);
+                assert_eq!(kinds(&again), kinds(&first), "{name} {terms:?} {format:?}");
+                assert_eq!(starts(&again), starts(&first), "{name}");
+                let colours = |p: &Project| -> Vec<Vec<String>> {
+                    p.patches
+                        .iter()
+                        .map(|q| {
+                            q.rounds
+                                .iter()
+                                .flat_map(|r| &r.stitches)
+                                .map(|s| p.palette[s.colour as usize].name.clone())
+                                .collect()
+                        })
+                        .collect()
+                };
+                assert_eq!(colours(&again), colours(&first), "{name} {terms:?}");
+                let third = reimport(&again, terms, format);
+                assert_eq!(kinds(&third), kinds(&again), "{name}");
+            }
+        }
+    }
+}
+
+#[test]
+fn our_own_printed_patterns_import_to_our_stitches() {
+    for project in [samples::ball(), samples::oval()] {
+        for terms in [Terms::Us, Terms::Uk] {
+            for format in [TextFormat::Text, TextFormat::Markdown] {
+                let imported = reimport(&project, terms, format);
+                assert_eq!(kinds(&imported), kinds(&project), "{terms:?} {format:?}");
+                assert_eq!(starts(&imported), starts(&project));
+            }
+        }
+    }
+}
