@@ -427,11 +427,10 @@ fn import(args: ImportArgs) -> Result<()> {
         .output
         .clone()
         .unwrap_or_else(|| default_output(&args.pattern));
+    files::refuse_inputs(&output, &[&args.pattern])?;
     let (project, report) = knit3d::import::import_file(&args.pattern, &options)?;
     project.save(&output)?;
-    print!("{report}");
-    println!("wrote {}", output.display());
-    Ok(())
+    files::stdout(&format!("{report}wrote {}\n", output.display()))
 }
 
 fn default_output(model: &Path) -> PathBuf {

@@ -3,6 +3,8 @@
 //! (DESIGN.md §3, workable), naming the line.
 
 use crate::pattern::StitchKind;
+use crate::pipeline::MAX_STITCHES;
+use crate::stitch::MAX_ROUND;
 
 use super::ImportError;
 use super::parse::{Part, PieceText, RoundText, StartText, Times, label_of};
@@ -49,14 +51,20 @@ pub fn check_piece(
 ) -> Result<Vec<ParsedRound>, ImportError> {
     let mut out: Vec<ParsedRound> = Vec::new();
     let chain = matches!(piece.start, StartText::Chain { .. });
+    let mut total = 0usize;
     for text in &piece.rounds {
         for r in text.first..=text.last {
+            if total > MAX_STITCHES as usize {
+                return Err(ImportError::Structure {
+                    line: text.line,
+                    message: format!("more than {MAX_STITCHES} stitches in one piece"),
+                });
+            }
             let provides = if r == 1 {
                 start_loops(&piece.start)
             } else {
                 out.last().map(ParsedRound::makes)
             };
-            let label = label_of(r, r);
             match check_round(text, r, provides, chain && r == 1, &piece.start) {
                 Ok(round) => out.push(round),
                 Err(e) if lenient => {
@@ -65,7 +73,7 @@ pub fn check_piece(
                 }
                 Err(e) => return Err(e),
             }
-            let _ = label;
+            total += out.last().map_or(0, |r| r.stitches.len());
         }
     }
     Ok(out)
@@ -144,24 +152,33 @@ fn check_round(
 /// many `around`s it has.
 fn measure(parts: &[Part]) -> Result<(u32, u32, usize), String> {
     let (mut into, mut makes, mut arounds) = (0u32, 0u32, 0usize);
+    // Sums and products checked against the largest round (no overflow on any count).
+    let add = |total: &mut u32, each: u32, times: u32| -> Result<(), String> {
+        *total = each
+            .checked_mul(times)
+            .and_then(|x| total.checked_add(x))
+            .filter(|&t| t as usize <= MAX_ROUND)
+            .ok_or_else(|| format!("more than {MAX_ROUND} stitches in one round"))?;
+        Ok(())
+    };
     for part in parts {
         match part {
             Part::Run(k, n) => {
-                into += StitchKind::into(*k) * n;
-                makes += k.makes() * n;
+                add(&mut into, StitchKind::into(*k), *n)?;
+                add(&mut makes, k.makes(), *n)?;
             }
             Part::Around(_) => arounds += 1,
             Part::Many { sc, times } => {
-                into += 2 * times;
-                makes += sc * times;
+                add(&mut into, 2, *times)?;
+                add(&mut makes, *sc, *times)?;
             }
             Part::Repeat(unit, Times::N(n)) => {
                 let (i, m, a) = measure(unit)?;
                 if a > 0 {
                     return Err("\"around\" inside a repeat".into());
                 }
-                into += i * n;
-                makes += m * n;
+                add(&mut into, i, *n)?;
+                add(&mut makes, m, *n)?;
             }
             Part::Repeat(unit, Times::Around) => {
                 let (_, _, a) = measure(unit)?;

@@ -65,7 +65,12 @@ pub enum ImportError {
     Structure { line: usize, message: String },
     #[error("no rounds found (a pattern has lines like \"Rnd 1: 6 sc in magic ring (6)\")")]
     NoRounds,
+    #[error("the pattern makes a project knit3d cannot keep: {0}")]
+    Project(String),
 }
+
+/// The largest written pattern read (a long published pattern is some 50 kB).
+pub const MAX_PATTERN_BYTES: u64 = 4 << 20;
 
 /// How to read the pattern and at what gauge.
 #[derive(Clone, Debug, PartialEq)]
@@ -188,6 +193,12 @@ pub fn import(text: &str, source: &str, options: &Options) -> Result<Imported, I
         colour = Some(current);
         let names = copy_names(piece);
         let joined = piece.rounds.iter().any(|r| r.joined);
+        if patches.len() + names.len() > project::MAX_PATCHES {
+            return Err(ImportError::Structure {
+                line: piece.line,
+                message: format!("more than {} pieces", project::MAX_PATCHES),
+            });
+        }
         for name in &names {
             let mut patch = PatchPattern {
                 name: name.clone(),
@@ -251,6 +262,7 @@ pub fn import(text: &str, source: &str, options: &Options) -> Result<Imported, I
         stuffed: None,
         notes,
     };
+    project.check().map_err(ImportError::Project)?;
     Ok(Imported {
         project,
         terms: pattern.terms,
@@ -262,11 +274,10 @@ pub fn import(text: &str, source: &str, options: &Options) -> Result<Imported, I
 /// alone). Returns the project and a report for the terminal: each piece's rounds, stitches
 /// and stuffed size at the gauge, the warnings, and how long the stuffing took.
 pub fn import_file(path: &Path, options: &Options) -> crate::Result<(Project, String)> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let text = std::str::from_utf8(&bytes)
-        .map_err(|_| Error::input(path, "not a written pattern (not UTF-8 text)"))?;
+    let text = crate::files::read_text(path, MAX_PATTERN_BYTES, "written pattern")?;
     let source = path.to_string_lossy();
-    let imported = import(text, &source, options).map_err(|e| Error::input(path, e.to_string()))?;
+    let imported =
+        import(&text, &source, options).map_err(|e| Error::input(path, e.to_string()))?;
     let mut project = imported.project;
     let clock = std::time::Instant::now();
     let stuffed = crate::sim::stuff(&project, None);
