@@ -1444,7 +1444,7 @@ fn phrase_part(phrase: &[Tok], terms: Terms, first_round: bool) -> Result<Option
         && has_in
         && !mr
         && (one_place || each)
-        && !(post == Some(m) && !each)
+        && (post != Some(m) || each)
     {
         let n = post.unwrap_or(1);
         return match m {
