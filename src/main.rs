@@ -33,7 +33,7 @@ enum Command {
     Print(PrintArgs),
     /// Write a project as JSON, SVG charts, Markdown or an OBJ of its stitches.
     Export(ExportArgs),
-    /// Follow a project stitch by stitch (the default: the teddy in patterns/).
+    /// Follow a project stitch by stitch (the default: the example teddy).
     Open(OpenArgs),
     /// Read a written pattern (text or Markdown), check its counts, and make a project of it.
     Import(ImportArgs),
@@ -101,7 +101,8 @@ struct ExportArgs {
 
 #[derive(Args, Default)]
 struct OpenArgs {
-    /// The project (.knit.ron); default patterns/teddy.knit.ron, made first if missing.
+    /// The project (.knit.ron); default: the example teddy, kept with its progress in your
+    /// data directory ($XDG_DATA_HOME/knit3d, else ~/.local/share/knit3d).
     project: Option<PathBuf>,
     /// Crochet terms: us (sc) or uk (dc); `t` switches while open.
     #[arg(long, value_enum)]
@@ -240,6 +241,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader went away (`| head`): nothing is wrong, stop quietly.
+        Err(Error::Io { source, .. }) if source.kind() == std::io::ErrorKind::BrokenPipe => {
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             // Not eprintln!: it panics when standard error is closed.
             let _ = writeln!(std::io::stderr(), "knit3d: {e}");
@@ -263,13 +268,37 @@ fn run(cli: Cli) -> Result<()> {
 fn open(args: OpenArgs) -> Result<()> {
     let project = match args.project {
         Some(p) => p,
-        None => knit3d::tui::default_project()?,
+        None => default_project()?,
     };
     let options = knit3d::tui::Options {
         terms: args.terms.map(Into::into),
         ascii: args.ascii,
     };
     knit3d::tui::open(&project, options)
+}
+
+/// The example teddy, as `knit3d generate` makes it from `patterns/teddy.obj` (a test keeps the
+/// committed project equal to what generate makes), built into the binary so `knit3d` works
+/// wherever it is installed.
+const TEDDY: &str = include_str!("../patterns/teddy.knit.ron");
+
+/// The project `knit3d` opens with no arguments: the example teddy, kept in the user's data
+/// directory (`$XDG_DATA_HOME/knit3d`, else `~/.local/share/knit3d`) with its progress beside
+/// it, so a first run never writes into the source tree or the build directory. A newer
+/// teddy replaces an older one; the progress is carried over as for any regenerated project.
+fn default_project() -> Result<PathBuf> {
+    let dirs = directories::ProjectDirs::from("", "", "knit3d").ok_or_else(|| {
+        Error::Usage(
+            "no home directory to keep the example's progress in: give a project, knit3d open PROJECT.knit.ron".into(),
+        )
+    })?;
+    let dir = dirs.data_dir();
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let project = dir.join("teddy.knit.ron");
+    if std::fs::read(&project).ok().as_deref() != Some(TEDDY.as_bytes()) {
+        files::write(&project, TEDDY.as_bytes())?;
+    }
+    Ok(project)
 }
 
 fn generate(args: GenerateArgs) -> Result<()> {

@@ -11,6 +11,9 @@ struct Tmux {
     dir: PathBuf,
 }
 
+/// The tests start tmux servers one at a time (two starting at once can fail on a busy machine).
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 impl Tmux {
     fn cmd(&self, args: &[&str]) -> std::process::Output {
         Command::new("tmux")
@@ -22,7 +25,11 @@ impl Tmux {
 
     fn open(&self, project: &Path) {
         let bin = env!("CARGO_BIN_EXE_knit3d");
-        let command = format!("exec '{bin}' open '{}'", project.display());
+        self.run(&format!("exec '{bin}' open '{}'", project.display()));
+    }
+
+    fn run(&self, command: &str) {
+        let command = command.to_string();
         let out = self.cmd(&[
             "new-session",
             "-d",
@@ -91,7 +98,7 @@ impl Drop for Tmux {
     }
 }
 
-/// "Round 3/8  Stitch 3/12" as shown on the status line.
+/// "Round 3/8  Stitch 4 of (18)" as shown on the status line.
 fn place(screen: &str) -> String {
     let line = screen
         .lines()
@@ -108,6 +115,7 @@ fn place(screen: &str) -> String {
 
 #[test]
 fn progress_survives_sigkill_and_sighup() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     if Command::new("tmux").arg("-V").output().is_err() {
         eprintln!("SKIPPED: tmux is not installed, so the real-terminal test cannot run");
         return;
@@ -124,14 +132,15 @@ fn progress_survives_sigkill_and_sighup() {
     };
 
     t.open(&project);
-    t.wait_for("Round 1/8  Stitch 1/6");
+    t.wait_for("Round 1/8  Stitch 1 of (6)");
     // Eight stitches made (round 1 and two of round 2), up a round, over to the arm for two
     // stitches, and back.
     t.keys(&["Space"; 8]);
     t.keys(&["Up", "Tab", "Space", "Enter", "BTab"]);
     // (8 + 2 of 164 stitches: the toy is 6% done only once back from the arm.)
-    let before = t.wait_for("Round 3/8  Stitch 3/12  · patch 7% · toy 6% done");
+    let before = t.wait_for("· 7% · toy 6%");
     assert!(before.contains(" ball "), "{before}");
+    assert!(place(&before).starts_with("Round 3/8  Stitch "), "{before}");
     let pid = t.pid();
     assert!(
         Command::new("kill")
@@ -158,12 +167,60 @@ fn progress_survives_sigkill_and_sighup() {
     assert_eq!(status(&after), status(&before), "the same stitches made");
     // Undo still knows the arm's stitches.
     t.keys(&["u"]);
-    t.wait_for("Round 1/6  Stitch 2/8");
+    t.wait_for("Round 1/6  Stitch 2 of (8)");
 
     // A dropped connection: tmux sends SIGHUP as it kills the session.
     assert!(t.cmd(&["kill-session", "-t", "k"]).status.success());
     t.wait_gone();
     t.open(&project);
     let last = t.wait_for("Round 1/6");
-    assert_eq!(place(&last), "Round 1/6  Stitch 2/8", "{last}");
+    assert_eq!(place(&last), "Round 1/6  Stitch 2 of (8)", "{last}");
+}
+
+/// `knit3d` with no arguments, run from the source tree: the example teddy opens, and it and
+/// its progress go to the data directory, never into the source tree.
+#[test]
+fn first_run_writes_only_into_the_data_directory() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    if Command::new("tmux").arg("-V").output().is_err() {
+        eprintln!("SKIPPED: tmux is not installed, so the real-terminal test cannot run");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("knit3d-first-run-{}", std::process::id()));
+    let data = dir.join("data");
+    std::fs::create_dir_all(&data).unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let listing = |d: &Path| {
+        let mut names: Vec<String> = std::fs::read_dir(d)
+            .map(|r| {
+                r.filter_map(|e| e.ok())
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    // The follower's lock file (hidden, and never in the source tree).
+                    .filter(|n| !n.ends_with("knit3d-lock"))
+                    .collect()
+            })
+            .unwrap_or_default();
+        names.sort();
+        names
+    };
+    let before = (listing(root), listing(&root.join("patterns")));
+    let t = Tmux {
+        socket: format!("knit3d-first-{}", std::process::id()),
+        dir: dir.clone(),
+    };
+    let bin = env!("CARGO_BIN_EXE_knit3d");
+    t.run(&format!(
+        "cd '{}' && XDG_DATA_HOME='{}' exec '{bin}'",
+        root.display(),
+        data.display()
+    ));
+    t.wait_for("Round 1/");
+    t.keys(&["Space", "q"]);
+    t.wait_gone();
+    assert_eq!(
+        listing(&data.join("knit3d")),
+        ["teddy.knit.progress.ron", "teddy.knit.ron"],
+        "the example and its progress are in the data directory"
+    );
+    assert_eq!((listing(root), listing(&root.join("patterns"))), before);
 }

@@ -170,12 +170,83 @@ fn clicking_a_drawn_stitch_puts_the_cursor_there() {
         .chars()
         .position(|c| c == 'X')
         .unwrap() as u16;
-    a.update(Action::Click {
-        column: col + 6,
-        row,
-    });
+    let click = knit3d::tui::click(&a, col + 6, row, false).expect("a stitch is there");
+    a.update(click);
     assert_eq!(a.cursor(), (2, 3));
-    a.update(Action::RightClick { column: col, row });
+    let right_click = knit3d::tui::click(&a, col, row, true).expect("a stitch is there");
+    a.update(right_click);
     assert_eq!(a.cursor(), (2, 0));
     assert!(a.window.is_some(), "a right click explains the stitch");
+}
+
+/// Text only (no styles): for the views whose layout is the point.
+fn text(app: &App) -> String {
+    let mut terminal = Terminal::new(TestBackend::new(app.size.0, app.size.1)).unwrap();
+    terminal.draw(|f| ui::draw(f, app)).unwrap();
+    let buf = terminal.backend().buffer();
+    (0..buf.area.height)
+        .map(|y| {
+            (0..buf.area.width)
+                .map(|x| buf[(x, y)].symbol().to_string())
+                .collect::<String>()
+                .trim_end()
+                .to_string()
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn aligned_chart_teddy_80x24() {
+    let mut a = app(teddy(), Colours::None, (80, 24));
+    working(&mut a);
+    a.update(Action::ToggleChart);
+    insta::assert_snapshot!(text(&a));
+}
+
+#[test]
+fn aligned_chart_body_scrolls_with_the_cursor_100x30() {
+    let mut a = app(teddy(), Colours::None, (100, 30));
+    a.update(Action::ToggleChart);
+    let body = a
+        .project
+        .patches
+        .iter()
+        .position(|p| p.name == "body")
+        .unwrap();
+    a.update(Action::ShowTab(body));
+    for _ in 0..12 {
+        a.update(Action::Up);
+    }
+    a.update(Action::RoundEnd);
+    insta::assert_snapshot!(text(&a));
+}
+
+#[test]
+fn colour_change_announced_one_stitch_ahead_80x24() {
+    let mut a = app(samples::ball_project(), Colours::None, (80, 24));
+    for _ in 0..11 {
+        a.update(Action::Made);
+    }
+    insta::assert_snapshot!(text(&a));
+}
+
+#[test]
+fn stuffing_prompt_80x24() {
+    let mut a = app(teddy(), Colours::None, (80, 24));
+    let after = a.finishes[0].stuff_after.unwrap();
+    while a.prompt.is_none() {
+        a.update(Action::Made);
+    }
+    assert_eq!(a.cursor().0, after);
+    insta::assert_snapshot!(text(&a));
+}
+
+#[test]
+fn assembly_checklist_100x30() {
+    let mut a = app(teddy(), Colours::None, (100, 30));
+    a.update(Action::PrevPatch);
+    a.update(Action::Made);
+    a.update(Action::Made);
+    insta::assert_snapshot!(text(&a));
 }

@@ -6,6 +6,7 @@
 //! * [`svg`]: printable charts per patch; [`obj`]: the stitch mesh for 3D viewers.
 //! * [`export`]: what `knit3d export` does: one of those, to a file, a directory or stdout.
 
+pub mod finishing;
 pub mod json;
 pub mod obj;
 mod report;

@@ -176,12 +176,14 @@ pub fn yarn_weight(stitch_width_mm: f64) -> &'static str {
 /// Pieces with the same written rounds are worked the same way: "make 2".
 struct Piece<'a> {
     patterns: Vec<&'a PatchPattern>,
+    /// Their indices in the project's patches.
+    indices: Vec<usize>,
     lines: Vec<RoundLine>,
 }
 
 fn pieces<'a>(project: &'a Project, terms: Terms, names: &[String]) -> Vec<Piece<'a>> {
     let mut out: Vec<Piece<'a>> = Vec::new();
-    for p in &project.patches {
+    for (i, p) in project.patches.iter().enumerate() {
         let lines = round_lines(p, terms, names);
         let first_colour = first_colour(p);
         match out.iter_mut().find(|piece| {
@@ -189,14 +191,28 @@ fn pieces<'a>(project: &'a Project, terms: Terms, names: &[String]) -> Vec<Piece
                 && first_colour == first_colour_of(piece)
                 && piece.patterns[0].start == p.start
         }) {
-            Some(piece) => piece.patterns.push(p),
+            Some(piece) => {
+                piece.patterns.push(p);
+                piece.indices.push(i);
+            }
             None => out.push(Piece {
                 patterns: vec![p],
+                indices: vec![i],
                 lines,
             }),
         }
     }
     out
+}
+
+/// The patches worked alike, as the written pattern groups them under one heading
+/// ("Left arm, right arm (make 2)"): indices into the project's patches, in order.
+pub fn piece_groups(project: &Project) -> Vec<Vec<usize>> {
+    let names: Vec<String> = project.palette.iter().map(|y| y.name.clone()).collect();
+    pieces(project, Terms::Us, &names)
+        .into_iter()
+        .map(|p| p.indices)
+        .collect()
 }
 
 fn first_colour(p: &PatchPattern) -> Option<u16> {
@@ -340,13 +356,6 @@ struct Context<'a> {
     sc: &'static str,
 }
 
-impl Context<'_> {
-    /// How far from a piece's stitches a seam curve may lie and still be sewn to them.
-    fn seam_reach(&self) -> f32 {
-        (self.w.max(self.h) * 1.5) as f32
-    }
-}
-
 /// Step 1: the title (from the model's file name) and a paragraph of size, pieces and time.
 fn title_and_intro(doc: &mut Doc, ctx: &Context) {
     let project = ctx.project;
@@ -392,16 +401,11 @@ fn title_and_intro(doc: &mut Doc, ctx: &Context) {
     ));
     let estimate = ctx.estimate;
     if estimate.totals.minutes > 0.0 {
-        let t = &estimate.time;
         intro.push(format!(
-            "About {:.0} m of yarn (the sum of the colours below) and about {} of work: {} of crochet at {:.0} stitches a minute with {} colour change{}, and {} to fasten off, stuff and sew together (see Time below).",
-            estimate.totals.yarn_m,
-            crate::format::duration(t.total),
-            crate::format::duration(t.crochet),
-            project.settings.yarn.stitches_per_minute,
-            estimate.totals.colour_changes,
-            if estimate.totals.colour_changes == 1 { "" } else { "s" },
-            crate::format::duration(t.finishing),
+            "About {:.0} m of yarn and {} of crochet at {:.0} stitches a minute.",
+            estimate.totals.yarn_m.ceil(),
+            crate::format::duration(estimate.totals.minutes),
+            project.settings.yarn.stitches_per_minute
         ));
     }
     intro.push(format!("Written in {} crochet terms.", ctx.terms.label()));
@@ -419,7 +423,7 @@ fn materials(doc: &mut Doc, ctx: &Context) {
         let length = match ctx.estimate.colours.get(i) {
             Some(c) => format!(
                 "about {:.0} m ({} skein{} of {:.0} m)",
-                c.length_m,
+                c.length_m.ceil(),
                 c.skeins,
                 if c.skeins == 1 { "" } else { "s" },
                 project.settings.yarn.skein_m
@@ -436,12 +440,6 @@ fn materials(doc: &mut Doc, ctx: &Context) {
         "Crochet hook: {:.2} mm or the size that gives the gauge below (amigurumi is worked tighter than the yarn label suggests)",
         hook_mm(w)
     ).replace(".00 mm", " mm"));
-    if project.palette.len() > 1 {
-        materials.push(format!(
-            "Yarn in all: about {:.0} m (the lengths above added up; each is rounded up to the metre)",
-            ctx.estimate.totals.yarn_m
-        ));
-    }
     materials.push("Polyester fibrefill stuffing".into());
     materials.push("Stitch marker, tapestry needle, scissors".into());
     doc.bullets(&materials);
@@ -501,87 +499,10 @@ fn abbreviations(doc: &mut Doc, ctx: &Context) {
 fn working_notes(doc: &mut Doc, ctx: &Context) {
     let sc = ctx.sc;
     doc.heading("Notes");
-    let mut notes = vec![
+    doc.bullets(&[
         "Work in continuous rounds (a spiral): do not join at the end of a round and do not turn. Mark the first stitch of every round with the stitch marker and move it up as you go.".into(),
         format!("Every round starts where the one below started; \"{sc} 3\" means one {sc} in each of the next 3 stitches."),
-        "To change colour, work the last stitch before the change until two loops are left on the hook, then finish it with the new colour. Carry or cut the old yarn as you prefer.".into(),
-    ];
-    notes.extend(colour_notes(ctx));
-    doc.bullets(&notes);
-    time_notes(doc, ctx);
-}
-
-/// The colour work: how many changes each piece has, and how to work changes inside a round.
-fn colour_notes(ctx: &Context) -> Vec<String> {
-    let e = ctx.estimate;
-    if e.totals.colour_changes == 0 {
-        return Vec::new();
-    }
-    let mut items = Vec::new();
-    let per_piece: Vec<String> = e
-        .patches
-        .iter()
-        .filter(|p| p.colour_changes > 0)
-        .map(|p| {
-            format!(
-                "{} {}",
-                display_name(&p.name).to_lowercase(),
-                p.colour_changes
-            )
-        })
-        .collect();
-    items.push(format!(
-        "Colour changes: {} in all ({}); every other piece is one colour.",
-        e.totals.colour_changes,
-        per_piece.join(", ")
-    ));
-    let inside_rounds = ctx
-        .project
-        .patches
-        .iter()
-        .flat_map(crate::colour::changes)
-        .any(|c| c.stitch > 1);
-    if inside_rounds {
-        items.push("Changes inside a round are tapestry crochet: carry the colour not in use along the top of the round below and work over it, so it hides inside the stitches (inside the toy); do not cut it between areas of the same round. Changes at the start of a round (\"change to grey at the start of Rnd 5\") are made in the last stitch of the round before.".into());
-    }
-    items
-}
-
-/// The time estimate and what it assumes.
-fn time_notes(doc: &mut Doc, ctx: &Context) {
-    use crate::format::duration;
-    let e = ctx.estimate;
-    if e.totals.minutes <= 0.0 {
-        return;
-    }
-    let (t, y) = (&e.time, &ctx.project.settings.yarn);
-    doc.heading("Time");
-    doc.bullets(&[
-        format!(
-            "Crochet: {} — {} for the stitches at {:.0} a minute (an inc counts as two), {} for {} colour changes at {} min each.",
-            duration(t.crochet),
-            duration(t.stitches),
-            y.stitches_per_minute,
-            duration(t.colour_changes),
-            e.totals.colour_changes,
-            y.minutes_per_colour_change
-        ),
-        format!(
-            "Finishing: {} — {} to fasten off {} pieces and weave in their ends ({} min each), {} to stuff ({} min per 100 stitches), {} to sew {:.0} cm of seams ({} min per cm).",
-            duration(t.finishing),
-            duration(t.fasten_off),
-            ctx.project.patches.len(),
-            y.minutes_per_piece,
-            duration(t.stuffing),
-            y.stuffing_minutes_per_100_stitches,
-            duration(t.sewing),
-            t.seam_cm,
-            y.sewing_minutes_per_cm
-        ),
-        format!(
-            "In all: about {}. Your own pace is what counts: `knit3d generate` takes --stitches-per-minute, --minutes-per-colour-change, --minutes-per-piece, --stuffing-minutes-per-100-stitches and --sewing-minutes-per-cm.",
-            duration(t.total)
-        ),
+        super::finishing::COLOUR_CHANGE.into(),
     ]);
 }
 
@@ -591,23 +512,17 @@ fn piece_section(doc: &mut Doc, ctx: &Context, piece: &Piece) {
     let p = piece.patterns[0];
     doc.heading(&piece_heading(&piece.patterns));
     piece_opening(doc, ctx, p);
-    let shape = PieceShape::of(ctx, p);
+    let finish = super::finishing::piece_finish(ctx.project, p);
     for line in &piece.lines {
         doc.step(Some(&line.label()), &line.text);
-        if shape
+        if finish
             .stuff_after
             .is_some_and(|r| r + 1 >= line.first && r < line.last)
         {
-            doc.step(
-                None,
-                &format!(
-                    "Start stuffing firmly now (after Rnd {}), and keep adding stuffing as the opening narrows.",
-                    shape.stuff_after.unwrap_or(0) + 1
-                ),
-            );
+            doc.step(None, &finish.stuff);
         }
     }
-    doc.step(None, &piece_finish(&shape, p));
+    doc.step(None, &finish.end);
     doc.end_steps();
 }
 
@@ -633,87 +548,13 @@ fn piece_opening(doc: &mut Doc, ctx: &Context, p: &PatchPattern) {
     doc.para(&opening.join(", "));
 }
 
-/// What the stuffing and closing of a piece depend on.
-struct PieceShape {
-    /// The piece narrows towards its end (to under 80% of its widest round).
-    closing: bool,
-    /// A seam runs along its last round (it is sewn on by its edge).
-    sewn_at_edge: bool,
-    /// Stitches in the last round.
-    last_count: u32,
-    /// The round (0-based) after which stuffing starts.
-    stuff_after: Option<usize>,
-}
-
-impl PieceShape {
-    fn of(ctx: &Context, p: &PatchPattern) -> PieceShape {
-        let counts: Vec<u32> = p.rounds.iter().map(|r| r.count()).collect();
-        let max = counts.iter().copied().max().unwrap_or(0);
-        let widest = counts.iter().rposition(|&c| c == max).unwrap_or(0);
-        let last = counts.len().saturating_sub(1);
-        let last_count = counts.last().copied().unwrap_or(0);
-        let sewn_at_edge = ctx.project.seams.iter().any(|s| {
-            s.patches.contains(&p.name)
-                && seam_span(p, &s.curve, ctx.seam_reach()).is_some_and(|sp| sp.along_last_round)
-        });
-        // Stuffing starts once the piece narrows to ~70% of its widest round, well before the
-        // opening is too small for fingers.
-        let closing = last_count * 10 < max * 8;
-        let stuff_after = if closing {
-            (widest..last)
-                .find(|&r| counts[r + 1] * 10 <= max * 7)
-                .filter(|&r| r < last)
-        } else {
-            None
-        };
-        PieceShape {
-            closing,
-            sewn_at_edge,
-            last_count,
-            stuff_after,
-        }
-    }
-}
-
-/// The last step of a piece: close it, or leave a tail to sew it on (and how to stuff it).
-fn piece_finish(shape: &PieceShape, p: &PatchPattern) -> String {
-    if shape.closing && !shape.sewn_at_edge && shape.last_count <= 8 {
-        "Finish stuffing. Fasten off, leaving a 20 cm tail; weave it through the front loops of the last round, pull tight to close the hole, and hide the end inside.".to_string()
-    } else if shape.closing {
-        "Finish stuffing. Fasten off, leaving a long tail (about 40 cm) for sewing.".to_string()
-    } else {
-        let stuffing = match depth_ratio(p) {
-            d if d < 0.3 => "Do not stuff: it stays flat.",
-            d if d < 0.6 => "Stuff it lightly as you sew it on.",
-            _ => "Stuff it firmly as you sew it on.",
-        };
-        format!("Fasten off, leaving a long tail (about 40 cm) for sewing. {stuffing}")
-    }
-}
-
 /// Step 7: the assembly, one step per seam, then weaving in the ends.
 fn assembly(doc: &mut Doc, ctx: &Context) {
-    let project = ctx.project;
-    if project.seams.is_empty() {
+    let steps = super::finishing::assembly_steps(ctx.project);
+    if steps.is_empty() {
         return;
     }
     doc.heading("Assembly");
-    let mut steps = Vec::new();
-    for seam in &project.seams {
-        let find = |name: &str| project.patches.iter().find(|p| p.name == name);
-        let (Some(a), Some(b)) = (find(&seam.patches[0]), find(&seam.patches[1])) else {
-            steps.push(format!(
-                "Sew {} to {} along their shared edge (one of them could not be worked: see the warnings).",
-                display_name(&seam.patches[0]),
-                display_name(&seam.patches[1])
-            ));
-            continue;
-        };
-        let sa = seam_span(a, &seam.curve, ctx.seam_reach());
-        let sb = seam_span(b, &seam.curve, ctx.seam_reach());
-        steps.push(assembly_step(a, sa.as_ref(), b, sb.as_ref()));
-    }
-    steps.push("Weave in all the ends.".into());
     doc.bullets(&steps);
 }
 
@@ -725,108 +566,6 @@ fn generator_notes(doc: &mut Doc, project: &Project) {
     doc.heading("Notes from the pattern generator");
     let warnings: Vec<String> = project.warnings.iter().map(|w| w.to_string()).collect();
     doc.bullets(&warnings);
-}
-
-/// How deep an open piece is for its opening: the distance from its centre (round 1) to the
-/// middle of its last round, over the last round's diameter. A flat ear is ~0.2, a half ball
-/// 0.5, a limb more than 1.
-fn depth_ratio(p: &PatchPattern) -> f64 {
-    let centroid = |r: &crate::pattern::Round| {
-        let n = r.stitches.len().max(1) as f64;
-        let mut c = [0.0f64; 3];
-        for s in &r.stitches {
-            for (ck, sk) in c.iter_mut().zip(s.pos) {
-                *ck += sk as f64 / n;
-            }
-        }
-        c
-    };
-    let (Some(first), Some(last)) = (p.rounds.first(), p.rounds.last()) else {
-        return 0.0;
-    };
-    let (a, b) = (centroid(first), centroid(last));
-    let depth = (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
-    let radius = last
-        .stitches
-        .iter()
-        .map(|s| {
-            (0..3)
-                .map(|k| (s.pos[k] as f64 - b[k]).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        })
-        .sum::<f64>()
-        / last.stitches.len().max(1) as f64;
-    if radius > 0.0 {
-        depth / (2.0 * radius)
-    } else {
-        0.0
-    }
-}
-
-fn span_words(p: &PatchPattern, s: &SeamSpan) -> String {
-    let rounds = if s.first_round == s.last_round {
-        format!("round {}", s.first_round)
-    } else {
-        format!("rounds {}–{}", s.first_round, s.last_round)
-    };
-    format!(
-        "{} over {rounds}, centred on st {} of Rnd {} (counting from the first stitch of the round)",
-        display_name(&p.name).to_lowercase(),
-        s.centre.1,
-        s.centre.0
-    )
-}
-
-fn last_round_words(p: &PatchPattern) -> String {
-    let n = p.rounds.len();
-    format!(
-        "the last round of the {} (Rnd {n}, {} sts)",
-        display_name(&p.name).to_lowercase(),
-        p.rounds.last().map_or(0, |r| r.count())
-    )
-}
-
-/// One assembly instruction for a seam between `a` and `b`, from where it lies on each.
-fn assembly_step(
-    a: &PatchPattern,
-    sa: Option<&SeamSpan>,
-    b: &PatchPattern,
-    sb: Option<&SeamSpan>,
-) -> String {
-    let edge = |s: Option<&SeamSpan>| s.is_some_and(|s| s.along_last_round);
-    match (edge(sa), edge(sb)) {
-        (true, true) => format!(
-            "Sew {} to {}, stitch to stitch; stuff firmly before the gap closes.",
-            last_round_words(a),
-            last_round_words(b)
-        ),
-        (true, false) | (false, true) => {
-            let (edge_piece, body, span) = if edge(sa) { (a, b, sb) } else { (b, a, sa) };
-            match span {
-                Some(span) => format!(
-                    "Pin {} onto the {}, then sew it on all the way round.",
-                    last_round_words(edge_piece),
-                    span_words(body, span)
-                ),
-                None => format!(
-                    "Sew {} onto the {} where the model joins them.",
-                    last_round_words(edge_piece),
-                    display_name(&body.name).to_lowercase()
-                ),
-            }
-        }
-        (false, false) => match (sa, sb) {
-            (Some(x), Some(y)) => {
-                format!("Sew the {} to the {}.", span_words(a, x), span_words(b, y))
-            }
-            _ => format!(
-                "Sew the {} to the {} where the model joins them.",
-                display_name(&a.name).to_lowercase(),
-                display_name(&b.name).to_lowercase()
-            ),
-        },
-    }
 }
 
 #[cfg(test)]

@@ -219,35 +219,93 @@ pub fn fold(kinds: &[StitchKind]) -> Vec<Item> {
     items
 }
 
-fn items_text(items: &[Item], terms: Terms) -> String {
-    items
-        .iter()
-        .map(|it| it.write(terms))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
 /// True when the round is worked into a magic ring (every stitch has `into` 0).
 fn in_magic_ring(round: &Round) -> bool {
     !round.stitches.is_empty() && round.stitches.iter().all(|s| s.into == 0)
 }
 
+/// One instruction of a written round (`sc 3`, `[sc, inc] x6`, `change to beige`) and the
+/// stitches it stands for, so a follower can show which instruction a stitch belongs to.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Part {
+    pub text: String,
+    /// The stitches it covers, 0-based in working order; empty for a colour change.
+    pub stitches: std::ops::Range<usize>,
+    /// For a bracketed repeat: the stitches in one repeat and the number of repeats.
+    pub repeat: Option<(usize, u32)>,
+}
+
+impl Item {
+    /// Stitches this item stands for.
+    fn len(&self) -> usize {
+        match self {
+            Item::Run(_, n) => *n as usize,
+            Item::Repeat(unit, times) => {
+                unit.iter().map(|(_, n)| *n as usize).sum::<usize>() * *times as usize
+            }
+        }
+    }
+}
+
+/// The stitches `kinds` (the first at stitch `offset` of its round) as written parts, without
+/// the count.
+fn body_parts(
+    kinds: &[StitchKind],
+    offset: usize,
+    magic_ring: bool,
+    whole_round: bool,
+    terms: Terms,
+) -> Vec<Part> {
+    let whole = |text: String| {
+        vec![Part {
+            text,
+            stitches: offset..offset + kinds.len(),
+            repeat: None,
+        }]
+    };
+    let all_sc = !kinds.is_empty() && kinds.iter().all(|&k| k == StitchKind::Sc);
+    if magic_ring && all_sc {
+        return whole(format!(
+            "{} {} in magic ring",
+            kinds.len(),
+            terms.name(StitchKind::Sc)
+        ));
+    }
+    if !magic_ring && whole_round && all_sc {
+        return whole(format!("{} in each st around", terms.name(StitchKind::Sc)));
+    }
+    let mut parts = Vec::new();
+    let mut at = offset;
+    for item in fold(kinds) {
+        let n = item.len();
+        let repeat = match &item {
+            Item::Repeat(_, times) => Some((n / *times as usize, *times)),
+            Item::Run(..) => None,
+        };
+        parts.push(Part {
+            text: item.write(terms),
+            stitches: at..at + n,
+            repeat,
+        });
+        at += n;
+    }
+    if magic_ring && let Some(first) = parts.first_mut() {
+        first.text = format!("in magic ring: {}", first.text);
+    }
+    parts
+}
+
 /// The stitches of a round (or part of one) written out, without the count.
 fn body_text(kinds: &[StitchKind], magic_ring: bool, whole_round: bool, terms: Terms) -> String {
-    if magic_ring {
-        if kinds.iter().all(|&k| k == StitchKind::Sc) {
-            return format!(
-                "{} {} in magic ring",
-                kinds.len(),
-                terms.name(StitchKind::Sc)
-            );
-        }
-        return format!("in magic ring: {}", items_text(&fold(kinds), terms));
-    }
-    if whole_round && !kinds.is_empty() && kinds.iter().all(|&k| k == StitchKind::Sc) {
-        return format!("{} in each st around", terms.name(StitchKind::Sc));
-    }
-    items_text(&fold(kinds), terms)
+    join(&body_parts(kinds, 0, magic_ring, whole_round, terms))
+}
+
+fn join(parts: &[Part]) -> String {
+    parts
+        .iter()
+        .map(|p| p.text.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// One round written out: `[sc 3, inc] x6 (30)`, `6 sc in magic ring (6)`,
@@ -274,8 +332,23 @@ pub fn round_instructions_coloured(
     names: &[String],
     current: Option<u16>,
 ) -> String {
+    format!(
+        "{} ({})",
+        join(&round_parts(round, terms, names, current)),
+        round.count()
+    )
+}
+
+/// The parts of [`round_instructions_coloured`] (without the count), each with the stitches
+/// it stands for.
+pub fn round_parts(
+    round: &Round,
+    terms: Terms,
+    names: &[String],
+    current: Option<u16>,
+) -> Vec<Part> {
     let magic = in_magic_ring(round);
-    let mut parts: Vec<String> = Vec::new();
+    let mut parts: Vec<Part> = Vec::new();
     let mut current = current;
     let mut i = 0;
     let stitches = &round.stitches;
@@ -289,24 +362,31 @@ pub fn round_instructions_coloured(
             j += 1;
         }
         if current.is_some_and(|c| c != colour) {
-            parts.push(format!("change to {}", colour_name(names, colour)));
+            parts.push(Part {
+                text: format!("change to {}", colour_name(names, colour)),
+                stitches: i..i,
+                repeat: None,
+            });
         }
         current = Some(colour);
         let kinds: Vec<StitchKind> = stitches[i..j].iter().map(|s| s.kind).collect();
-        parts.push(body_text(
+        let mut body = body_parts(
             &kinds,
+            i,
             magic && i == 0 && whole_single,
             whole_single,
             terms,
-        ));
+        );
         if magic && !whole_single && i == 0 {
             // Several colours inside a magic ring: say it once, before the first stitches.
-            let first = parts.pop().unwrap_or_default();
-            parts.push(format!("in magic ring: {first}"));
+            if let Some(first) = body.first_mut() {
+                first.text = format!("in magic ring: {}", first.text);
+            }
         }
+        parts.extend(body);
         i = j;
     }
-    format!("{} ({})", parts.join(", "), round.count())
+    parts
 }
 
 /// The name a pattern uses for palette colour `i` (`colour 3` when the palette lacks it).

@@ -2,13 +2,28 @@
 //! terminal here, so every behaviour is unit-tested directly.
 
 use super::Terms;
-use super::chart;
 use super::keymap::{Action, Context};
 use super::progress::{self, Mark, PatchProgress, Progress};
 use super::style::Look;
-use super::ui;
+use crate::export::finishing::{self, PieceFinish};
 use crate::pattern::Stitch;
 use crate::project::Project;
+
+/// Marks further apart than this (seconds) are a pause, not crochet time.
+pub const PAUSE_S: f64 = 300.0;
+/// Timed stitches needed before "time left" uses the crocheter's own pace.
+pub const PACE_AFTER: u32 = 30;
+
+/// A reminder at the right moment (stuffing, safety eyes, the end of a piece) that must be
+/// acknowledged (Enter) before the cursor moves on. The texts are the written pattern's
+/// ([`crate::export::finishing`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Prompt {
+    pub title: String,
+    pub lines: Vec<String>,
+    /// The piece's last stitch: acknowledging goes on to the next unfinished piece.
+    pub piece_done: bool,
+}
 
 /// A window over the chart.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -54,6 +69,31 @@ pub struct App {
     pub toy: Option<super::toy3d::Toy3d>,
     /// Where the 3D view looks from, while it is shown.
     pub toy_view: Option<crate::preview::View>,
+    /// Per patch: how it is stuffed and finished (the written pattern's texts).
+    pub finishes: Vec<PieceFinish>,
+    /// Per patch: piece k of n (1-based) among the pieces worked alike ("make 2").
+    pub pieces: Vec<(usize, usize)>,
+    /// The assembly steps, their done flags and the checklist's cursor.
+    pub assembly: Vec<String>,
+    pub assembly_done: Vec<bool>,
+    pub assembly_cursor: usize,
+    /// The assembly checklist is shown instead of a patch.
+    pub on_assembly: bool,
+    /// The reminder waiting for Enter, if any.
+    pub prompt: Option<Prompt>,
+    /// The aligned chart (each stitch above the stitches it is worked into) instead of the
+    /// round-by-round one.
+    pub aligned: bool,
+    /// Seconds (any fixed origin) at this action: set by the loop before each update.
+    pub now: f64,
+    /// When the last stitch was marked, for the timer.
+    pub last_mark_at: Option<f64>,
+    /// Per patch: seconds of crochet and the stitches they were measured over (saved).
+    pub worked: Vec<(f64, u32)>,
+    /// Seconds of crochet in this session.
+    pub session_s: f64,
+    /// A stitch beyond unmade ones was asked to be marked: (patch, flat); a second Space marks it.
+    pub confirm: Option<(usize, usize)>,
 }
 
 impl App {
@@ -95,10 +135,50 @@ impl App {
             .iter()
             .position(|p| p.name == progress.current)
             .unwrap_or(0);
+        let finishes = project
+            .patches
+            .iter()
+            .map(|p| finishing::piece_finish(&project, p))
+            .collect();
+        let mut pieces = vec![(1, 1); project.patches.len()];
+        for group in crate::export::written::piece_groups(&project) {
+            for (k, &i) in group.iter().enumerate() {
+                pieces[i] = (k + 1, group.len());
+            }
+        }
+        let assembly = finishing::assembly_steps(&project);
+        let mut assembly_done = progress.assembly.clone();
+        assembly_done.resize(assembly.len(), false);
+        let worked = project
+            .patches
+            .iter()
+            .map(|pattern| {
+                progress
+                    .patches
+                    .iter()
+                    .find(|p| p.name == pattern.name)
+                    .map_or((0.0, 0), |p| (p.seconds, p.timed))
+            })
+            .collect();
         App {
             yarn: crate::yarn::estimate(&project),
             toy: None,
             toy_view: None,
+            finishes,
+            pieces,
+            assembly_cursor: progress
+                .assembly_cursor
+                .min(assembly.len().saturating_sub(1)),
+            on_assembly: progress.on_assembly && !assembly.is_empty(),
+            assembly,
+            assembly_done,
+            prompt: None,
+            aligned: progress.aligned,
+            now: 0.0,
+            last_mark_at: None,
+            worked,
+            session_s: 0.0,
+            confirm: None,
             project,
             title,
             patch,
@@ -138,10 +218,16 @@ impl App {
                 .map(|(i, pattern)| PatchProgress {
                     cursor: self.cursors[i],
                     made: progress::to_ranges(&self.made[i]),
+                    seconds: self.worked[i].0,
+                    timed: self.worked[i].1,
                     ..PatchProgress::new(pattern)
                 })
                 .collect(),
             history: self.history.clone(),
+            assembly: self.assembly_done.clone(),
+            assembly_cursor: self.assembly_cursor,
+            on_assembly: self.on_assembly,
+            aligned: self.aligned,
         }
     }
 
@@ -149,9 +235,75 @@ impl App {
     pub fn context(&self) -> Context {
         if self.window.is_some() {
             Context::Window
+        } else if self.prompt.is_some() {
+            Context::Prompt
         } else {
             Context::Chart
         }
+    }
+
+    /// The name of palette colour `i`.
+    pub fn yarn_name(&self, i: u16) -> String {
+        crate::pattern::written::colour_name(
+            &self
+                .project
+                .palette
+                .iter()
+                .map(|y| y.name.clone())
+                .collect::<Vec<_>>(),
+            i,
+        )
+    }
+
+    /// The stitch after the cursor's, in working order (the next round's first at a round's end).
+    pub fn next_stitch(&self) -> Option<&Stitch> {
+        let (r, s) = self.cursor();
+        let p = self.project.patches.get(self.patch)?;
+        p.rounds.get(r)?.stitches.get(s + 1).or_else(|| {
+            p.rounds[r + 1..]
+                .iter()
+                .find_map(|round| round.stitches.first())
+        })
+    }
+
+    /// The one-stitch-ahead reminder: on the stitch before a colour change (not yet made),
+    /// what to do in this stitch.
+    pub fn ahead(&self) -> Option<String> {
+        if self.on_assembly || self.prompt.is_some() {
+            return None;
+        }
+        let (r, s) = self.cursor();
+        let here = self.stitch()?;
+        let next = self.next_stitch()?;
+        if next.colour == here.colour || self.is_made(r, s) {
+            return None;
+        }
+        Some(finishing::colour_change_ahead(&self.yarn_name(next.colour)))
+    }
+
+    /// Stitches of round `r` made up to and including stitch `s`, counted as a crocheter counts
+    /// a round (an increase makes two): the first and last of the stitch's own.
+    pub fn count_at(&self, r: usize, s: usize) -> (u32, u32) {
+        let Some(round) = self
+            .project
+            .patches
+            .get(self.patch)
+            .and_then(|p| p.rounds.get(r))
+        else {
+            return (0, 0);
+        };
+        let before: u32 = round.stitches.iter().take(s).map(|st| st.makes).sum();
+        let own = round.stitches.get(s).map_or(1, |st| st.makes);
+        (before + 1, before + own)
+    }
+
+    /// The crocheter's own pace (stitches a minute), once enough stitches were timed.
+    pub fn pace(&self) -> Option<f64> {
+        let (secs, n) = self
+            .worked
+            .iter()
+            .fold((0.0, 0), |(a, b), &(s, t)| (a + s, b + t));
+        (n >= PACE_AFTER && secs > 0.0).then(|| f64::from(n) * 60.0 / secs)
     }
 
     pub fn has_patches(&self) -> bool {
@@ -278,6 +430,15 @@ impl App {
             return;
         }
         self.made[self.patch][flat] = true;
+        if let Some(t) = self.last_mark_at {
+            let gap = self.now - t;
+            if (0.0..PAUSE_S).contains(&gap) {
+                self.worked[self.patch].0 += gap;
+                self.worked[self.patch].1 += 1;
+                self.session_s += gap;
+            }
+        }
+        self.last_mark_at = Some(self.now);
         let name = &self.project.patches[self.patch].name;
         match self.history.last_mut() {
             Some(m) if &m.patch == name && m.first + m.count == flat => m.count += 1,
@@ -317,14 +478,245 @@ impl App {
         ));
     }
 
+    /// The first unmade stitch of the current patch before the cursor, if any.
+    fn first_unmade_before_cursor(&self) -> Option<(usize, usize)> {
+        let (r, s) = self.cursor();
+        let flat = self.flat(r, s);
+        let first = self.made.get(self.patch)?.iter().position(|&m| !m)?;
+        if first >= flat {
+            return None;
+        }
+        let starts = &self.starts[self.patch];
+        let fr = starts.partition_point(|&x| x <= first).saturating_sub(1);
+        Some((fr, first - starts[fr]))
+    }
+
+    /// Space on a stitch: mark it, then either a reminder (stuffing, the end of the piece) that
+    /// waits for Enter, or the next stitch.
+    fn made_it(&mut self) {
+        let (r, s) = self.cursor();
+        let was = self.is_made(r, s);
+        self.mark_made();
+        let last_of_round = s + 1 == self.round_len(r);
+        if !was && self.is_made(r, s) && last_of_round {
+            let name = crate::export::written::display_name(&self.project.patches[self.patch].name);
+            let f = &self.finishes[self.patch];
+            let mut lines = Vec::new();
+            let mut title = format!("{name}: end of round {}", r + 1);
+            if f.stuff_after == Some(r) {
+                title = format!("{name}: time to stuff");
+                lines.push(f.stuff.clone());
+            }
+            let piece_done = r + 1 == self.rounds();
+            if piece_done {
+                let (k, n) = self.pieces[self.patch];
+                title = if n > 1 {
+                    format!("{name} is finished (piece {k} of {n})")
+                } else {
+                    format!("{name} is finished")
+                };
+                lines.push(f.end.clone());
+                let (done, total) = self.patch_done(self.patch);
+                if done < total {
+                    lines.push(format!(
+                        "{} stitches of it are not marked yet (. goes to the first).",
+                        total - done
+                    ));
+                }
+            }
+            if !lines.is_empty() {
+                self.prompt = Some(Prompt {
+                    title,
+                    lines,
+                    piece_done,
+                });
+                return;
+            }
+        }
+        if !self.step_forward() {
+            let name = &self.project.patches[self.patch].name;
+            let (done, total) = self.patch_done(self.patch);
+            self.message = Some(if done == total {
+                format!("{name} is finished! Tab for the next piece.")
+            } else {
+                format!(
+                    "Last stitch of {name}; {} stitches are not marked yet (. goes to the first).",
+                    total - done
+                )
+            });
+        }
+    }
+
+    /// Enter on a reminder: it is done; the cursor moves on (after a piece: to the next
+    /// unfinished piece, or the assembly once every piece is made).
+    fn acknowledge(&mut self) {
+        let Some(prompt) = self.prompt.take() else {
+            return;
+        };
+        if !prompt.piece_done {
+            self.step_forward();
+            return;
+        }
+        let n = self.project.patches.len();
+        let next = (1..n).map(|d| (self.patch + d) % n).find(|&i| {
+            let (done, total) = self.patch_done(i);
+            done < total
+        });
+        match next {
+            Some(i) => {
+                self.show_tab(i);
+                let (k, m) = self.pieces[i];
+                let name = crate::export::written::display_name(&self.project.patches[i].name);
+                self.message = Some(if m > 1 {
+                    format!("Next: {name} (piece {k} of {m}).")
+                } else {
+                    format!("Next: {name}.")
+                });
+            }
+            None if !self.assembly.is_empty() => {
+                self.show_tab(n);
+                self.message = Some("Every piece is made: now the assembly.".into());
+            }
+            None => self.message = Some("Every piece is made!".into()),
+        }
+    }
+
+    /// Tabs: one per patch, then the assembly (when the toy has one).
+    pub fn tabs(&self) -> usize {
+        self.project.patches.len() + usize::from(!self.assembly.is_empty())
+    }
+
+    /// The tab shown: the patch's index, or `patches.len()` for the assembly.
+    pub fn tab(&self) -> usize {
+        if self.on_assembly {
+            self.project.patches.len()
+        } else {
+            self.patch
+        }
+    }
+
+    fn show_tab(&mut self, i: usize) {
+        if i < self.project.patches.len() {
+            self.patch = i;
+            self.on_assembly = false;
+        } else if !self.assembly.is_empty() {
+            self.on_assembly = true;
+        }
+        self.prompt = None;
+    }
+
+    /// Space on an assembly step: done (or not done again), then the next step.
+    fn assembly_mark(&mut self) {
+        let i = self.assembly_cursor;
+        let Some(done) = self.assembly_done.get_mut(i) else {
+            return;
+        };
+        *done = !*done;
+        if *done {
+            if i + 1 < self.assembly.len() {
+                self.assembly_cursor = i + 1;
+            } else if self.assembly_done.iter().all(|&d| d) {
+                self.message = Some("The toy is finished!".into());
+            }
+        } else {
+            self.message = Some(format!("Step {} is not done.", i + 1));
+        }
+    }
+
+    /// Undo on the checklist: the step before the cursor (or at it) is not done.
+    fn assembly_undo(&mut self) {
+        let i = (0..=self
+            .assembly_cursor
+            .min(self.assembly.len().saturating_sub(1)))
+            .rev()
+            .find(|&i| self.assembly_done[i]);
+        match i {
+            Some(i) => {
+                self.assembly_done[i] = false;
+                self.assembly_cursor = i;
+                self.message = Some(format!("Undone: step {} is not done.", i + 1));
+            }
+            None => self.message = Some("Nothing to undo.".into()),
+        }
+    }
+
     /// Applies one action.
     pub fn update(&mut self, action: Action) {
         self.message = None;
+        let confirm = self.confirm.take();
         if !self.has_patches() {
             if matches!(action, Action::Quit) {
                 self.quit = true;
             }
             return;
+        }
+        // A reminder waits for Enter (Space, "made it", counts as done too); the cursor stays.
+        let action = match action {
+            Action::Made if self.prompt.is_some() => Action::Acknowledge,
+            a => a,
+        };
+        if self.prompt.is_some()
+            && self.window.is_none()
+            && !matches!(
+                action,
+                Action::Acknowledge
+                    | Action::Undo
+                    | Action::Quit
+                    | Action::Resize { .. }
+                    | Action::Keys
+                    | Action::HowTo
+                    | Action::ToggleTerms
+                    | Action::Zoom
+            )
+        {
+            self.message = Some("Enter when done (u undoes the stitch).".into());
+            return;
+        }
+        if action == Action::Made
+            && !self.on_assembly
+            && let Some(first) = self.first_unmade_before_cursor()
+        {
+            let flat = self.flat(self.cursor().0, self.cursor().1);
+            if confirm != Some((self.patch, flat)) {
+                self.confirm = Some((self.patch, flat));
+                let (r, s) = first;
+                self.message = Some(format!(
+                    "Round {} stitch {} is not made yet: Space again marks this one anyway, . goes there.",
+                    r + 1,
+                    s + 1
+                ));
+                return;
+            }
+        }
+        if self.on_assembly {
+            let n = self.assembly.len();
+            match action {
+                Action::Down | Action::Right => {
+                    self.assembly_cursor = (self.assembly_cursor + 1).min(n.saturating_sub(1));
+                    return;
+                }
+                Action::Up | Action::Left => {
+                    self.assembly_cursor = self.assembly_cursor.saturating_sub(1);
+                    return;
+                }
+                Action::RoundStart | Action::FirstRound => {
+                    self.assembly_cursor = 0;
+                    return;
+                }
+                Action::RoundEnd | Action::LastRound => {
+                    self.assembly_cursor = n.saturating_sub(1);
+                    return;
+                }
+                Action::Resume => {
+                    self.assembly_cursor = self
+                        .assembly_done
+                        .iter()
+                        .position(|d| !d)
+                        .unwrap_or(self.assembly_cursor);
+                    return;
+                }
+                _ => {}
+            }
         }
         let (r, _) = self.cursor();
         match action {
@@ -344,29 +736,30 @@ impl App {
             Action::Left => {
                 self.step_back();
             }
-            Action::Made => {
-                self.mark_made();
-                if !self.step_forward() {
-                    let name = &self.project.patches[self.patch].name;
-                    let (done, total) = self.patch_done(self.patch);
-                    self.message = Some(if done == total {
-                        format!(
-                            "{name} is finished! Fasten off (i explains how); Tab for the next patch."
-                        )
-                    } else {
-                        format!(
-                            "Last stitch of {name}; {} stitches are not marked yet (. goes to the first).",
-                            total - done
-                        )
-                    });
+            Action::Made if self.on_assembly => self.assembly_mark(),
+            Action::Made => self.made_it(),
+            Action::Acknowledge => self.acknowledge(),
+            Action::Undo if self.on_assembly => self.assembly_undo(),
+            Action::Undo => {
+                self.prompt = None;
+                self.undo();
+            }
+            Action::NextPatch => self.show_tab((self.tab() + 1) % self.tabs()),
+            Action::PrevPatch => self.show_tab((self.tab() + self.tabs() - 1) % self.tabs()),
+            Action::ShowTab(i) => self.show_tab(i),
+            Action::Select {
+                round,
+                stitch,
+                explain,
+            } => {
+                if round < self.rounds() && stitch < self.round_len(round) {
+                    self.set_cursor(round, stitch);
+                    if explain {
+                        self.window = Some(Window::HowTo { scroll: 0 });
+                    }
                 }
             }
-            Action::Undo => self.undo(),
-            Action::NextPatch => self.patch = (self.patch + 1) % self.project.patches.len(),
-            Action::PrevPatch => {
-                let n = self.project.patches.len();
-                self.patch = (self.patch + n - 1) % n;
-            }
+            Action::ToggleChart => self.aligned = !self.aligned,
             Action::RoundStart => self.set_cursor(r, 0),
             Action::RoundEnd => self.set_cursor(r, self.round_len(r).saturating_sub(1)),
             Action::FirstRound => self.set_cursor(0, 0),
@@ -427,21 +820,6 @@ impl App {
                 }
             }
             Action::Quit => self.quit = true,
-            Action::Click { column, row } | Action::RightClick { column, row } => {
-                if self.window.is_some() {
-                    self.window = None;
-                    return;
-                }
-                let areas = ui::layout(self);
-                if let Some((r, s)) = chart::View::new(self, areas.chart).stitch_at(column, row) {
-                    self.set_cursor(r, s);
-                    if matches!(action, Action::RightClick { .. }) {
-                        self.window = Some(Window::HowTo { scroll: 0 });
-                    }
-                } else if let Some(i) = ui::tab_at(self, areas.tabs, column, row) {
-                    self.patch = i;
-                }
-            }
             Action::Resize { width, height } => self.size = (width, height),
         }
     }
@@ -568,15 +946,20 @@ mod tests {
     fn last_stitch_says_finished() {
         let mut a = app();
         let n = a.project.patches[0].stitch_count();
-        for _ in 0..n {
+        while a.patch_done(0).0 < n {
             a.update(Action::Made);
         }
-        assert_eq!(a.patch_done(0), (n, n));
+        let prompt = a.prompt.clone().expect("the end of a piece is a reminder");
         assert!(
-            a.message.as_deref().unwrap().contains("finished"),
-            "{:?}",
-            a.message
+            prompt.piece_done && prompt.title.contains("finished"),
+            "{prompt:?}"
         );
+        assert!(prompt.lines.contains(&a.finishes[0].end));
+        a.update(Action::Made);
+        assert_eq!(a.prompt, None);
+        assert_eq!(a.patch, 1, "on to the next unfinished piece");
+        assert_eq!(a.message.as_deref(), Some("Next: Arm."));
+        a.update(Action::PrevPatch);
         a.update(Action::Made);
         assert_eq!(a.patch_done(0), (n, n));
         a.update(Action::Resume);
@@ -584,6 +967,169 @@ mod tests {
             a.message.as_deref(),
             Some("Every stitch of this patch is made.")
         );
+    }
+
+    /// Marks stitches until the cursor is at `(r, s)`, acknowledging any reminder on the way.
+    fn work_to(a: &mut App, r: usize, s: usize) {
+        for _ in 0..10_000 {
+            if a.cursor() == (r, s) {
+                return;
+            }
+            a.update(Action::Made);
+        }
+        panic!("never reached round {} stitch {}", r + 1, s + 1);
+    }
+
+    #[test]
+    fn stuffing_prompt_waits_for_enter_with_the_printed_text() {
+        let mut a = app();
+        let after = a.finishes[0].stuff_after.expect("the ball is stuffed");
+        let last = a.round_len(after) - 1;
+        work_to(&mut a, after, last);
+        assert_eq!(a.prompt, None, "no reminder before the round is done");
+        a.update(Action::Made);
+        let prompt = a.prompt.clone().expect("stuffing is a reminder");
+        assert!(prompt.title.contains("stuff"), "{prompt:?}");
+        assert_eq!(prompt.lines, [a.finishes[0].stuff.clone()]);
+        let printed =
+            crate::export::written_pattern(&a.project, Terms::Us, crate::export::TextFormat::Text);
+        assert!(printed.contains(&prompt.lines[0]), "one source of truth");
+        assert_eq!(a.context(), Context::Prompt);
+        // The cursor waits: moving is refused with a line saying why.
+        a.update(Action::Up);
+        assert_eq!(a.cursor(), (after, last));
+        assert!(a.message.as_deref().unwrap().contains("Enter"));
+        a.update(Action::Acknowledge);
+        assert_eq!((a.prompt.clone(), a.cursor()), (None, (after + 1, 0)));
+        // Undo from a reminder takes the stitch back and drops the reminder.
+        let last_round = a.rounds() - 1;
+        work_to(&mut a, last_round, 0);
+        let before = a.patch_done(0).0;
+        a.update(Action::Undo);
+        assert_eq!(a.patch_done(0).0, before - 1);
+    }
+
+    #[test]
+    fn colour_change_is_announced_one_stitch_ahead() {
+        let mut a = app();
+        // Round 3 of the ball starts in the second yarn: the change is in round 2's last stitch.
+        work_to(&mut a, 1, 4);
+        assert_eq!(a.ahead(), None);
+        a.update(Action::Made);
+        assert_eq!(a.cursor(), (1, 5));
+        let rose = a.project.palette[1].name.clone();
+        assert_eq!(
+            a.ahead(),
+            Some(format!(
+                "next stitch: change to {rose} — change in this stitch's last pull-through"
+            ))
+        );
+        a.update(Action::Made);
+        assert_eq!(a.ahead(), None, "changed: nothing more to say");
+    }
+
+    #[test]
+    fn stitches_count_as_a_crocheter_counts() {
+        let mut a = app();
+        // Round 2 is inc x6: stitch 2 (an inc) makes stitches 3 and 4 of 12.
+        a.update(Action::Up);
+        a.update(Action::Right);
+        assert_eq!(a.count_at(1, 1), (3, 4));
+        assert_eq!(a.count_at(0, 5), (6, 6));
+    }
+
+    #[test]
+    fn marking_out_of_order_asks_first() {
+        let mut a = app();
+        a.update(Action::Right);
+        a.update(Action::Right);
+        a.update(Action::Made);
+        assert!(!a.is_made(0, 2), "refused the first time");
+        assert_eq!(
+            a.message.as_deref(),
+            Some(
+                "Round 1 stitch 1 is not made yet: Space again marks this one anyway, . goes there."
+            )
+        );
+        a.update(Action::Made);
+        assert!(a.is_made(0, 2), "marked when asked twice");
+        assert_eq!(a.cursor(), (0, 3));
+        // Another key in between asks again.
+        a.update(Action::Made);
+        a.update(Action::Right);
+        a.update(Action::Made);
+        assert!(!a.is_made(0, 4));
+    }
+
+    #[test]
+    fn timer_measures_pace_from_marks_leaving_pauses_out() {
+        let mut a = app();
+        assert_eq!(a.pace(), None);
+        for i in 0..=40 {
+            a.now = f64::from(i) * 3.0;
+            a.update(Action::Made);
+        }
+        // A long pause is not crochet time.
+        a.now += 3600.0;
+        a.update(Action::Made);
+        assert_eq!(a.worked[0], (120.0, 40));
+        assert_eq!(a.session_s, 120.0);
+        assert!((a.pace().unwrap() - 20.0).abs() < 1e-9);
+        let saved = a.progress();
+        let b = App::new(a.project.clone(), &saved, a.title.clone(), a.look);
+        assert_eq!(b.worked, a.worked, "time per piece is saved");
+        assert_eq!(b.session_s, 0.0, "a new session");
+    }
+
+    fn teddy() -> App {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("patterns/teddy.knit.ron");
+        let project = Project::load(&path).expect("the example teddy loads");
+        let progress = Progress::new(&project);
+        App::new(project, &progress, "teddy".into(), app().look)
+    }
+
+    #[test]
+    fn assembly_checklist_has_its_own_cursor_and_is_saved() {
+        let mut a = teddy();
+        let steps = crate::export::finishing::assembly_steps(&a.project);
+        assert_eq!(a.assembly, steps, "the printed assembly, step by step");
+        assert!(steps.len() > 2);
+        let n = a.project.patches.len();
+        assert_eq!(a.tabs(), n + 1);
+        a.update(Action::PrevPatch);
+        assert!(a.on_assembly, "the checklist is the last tab");
+        a.update(Action::Made);
+        a.update(Action::Made);
+        assert_eq!(a.assembly_done[..3], [true, true, false]);
+        assert_eq!(a.assembly_cursor, 2);
+        a.update(Action::Up);
+        assert_eq!(a.assembly_cursor, 1);
+        a.update(Action::Undo);
+        assert_eq!(a.assembly_done[..2], [true, false]);
+        a.update(Action::Down);
+        a.update(Action::Down);
+        let saved = a.progress();
+        assert_eq!((saved.assembly_cursor, saved.on_assembly), (3, true));
+        let b = App::new(a.project.clone(), &saved, a.title.clone(), a.look);
+        assert_eq!(
+            (b.on_assembly, b.assembly_cursor, &b.assembly_done),
+            (true, 3, &a.assembly_done)
+        );
+        // The patches' cursors did not move.
+        assert_eq!(b.cursors, a.cursors);
+        a.update(Action::NextPatch);
+        assert_eq!((a.on_assembly, a.patch), (false, 0));
+    }
+
+    #[test]
+    fn pieces_worked_alike_count_piece_k_of_n() {
+        let mut project = samples::ball_project();
+        let mut twin = project.patches[1].clone();
+        twin.name = "arm 2".into();
+        project.patches.push(twin);
+        let progress = Progress::new(&project);
+        let a = App::new(project, &progress, "t".into(), app().look);
+        assert_eq!(a.pieces, [(1, 1), (1, 2), (2, 2)]);
     }
 
     #[test]
@@ -662,7 +1208,12 @@ mod tests {
             Action::Undo,
             Action::NextPatch,
             Action::Up,
-            Action::Click { column: 3, row: 3 },
+            Action::Select {
+                round: 3,
+                stitch: 3,
+                explain: true,
+            },
+            Action::ShowTab(4),
         ] {
             a.update(action);
         }

@@ -34,7 +34,7 @@ pub struct View {
 }
 
 /// The first item of the page holding `cursor`, pages of `step` items over `len`, `fit` visible.
-fn page(cursor: usize, len: usize, fit: usize) -> usize {
+pub(crate) fn page(cursor: usize, len: usize, fit: usize) -> usize {
     if len <= fit || fit == 0 {
         return 0;
     }
@@ -97,7 +97,7 @@ impl View {
     }
 }
 
-fn digits(n: usize) -> u16 {
+pub(crate) fn digits(n: usize) -> u16 {
     n.max(1).ilog10() as u16 + 1
 }
 
@@ -191,7 +191,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
 
 /// Unmade stitches: the symbol in the yarn's colour. Made: filled with the yarn's colour. The
 /// cursor: reversed, bold, so it shows on any background and without colour.
-fn stitch_style(colours: Colours, rgb: [u8; 3], made: bool, cursor: bool) -> Style {
+pub(crate) fn stitch_style(colours: Colours, rgb: [u8; 3], made: bool, cursor: bool) -> Style {
     let yarn = colours.yarn(rgb);
     if cursor {
         return match yarn {

@@ -2,6 +2,7 @@
 //! terms; and which of them matter for the stitch under the cursor.
 
 use super::Terms;
+use crate::export::finishing;
 use crate::pattern::{Start, StitchKind};
 use crate::project::Project;
 
@@ -12,10 +13,21 @@ pub enum Topic {
     Inc,
     Dec,
     MagicRing,
-    Chain { base: u32 },
-    ColourChange { from: u16, to: u16 },
-    FastenOff,
-    StuffAndClose { closes: bool },
+    Chain {
+        base: u32,
+    },
+    ColourChange {
+        from: u16,
+        to: u16,
+    },
+    /// The end of patch `patch`.
+    FastenOff {
+        patch: usize,
+    },
+    /// Stuffing patch `patch`, and closing it or leaving it open to sew on.
+    Stuffing {
+        patch: usize,
+    },
 }
 
 /// The topics for round `r`, stitch `s` of patch `p`, the stitch itself first.
@@ -58,16 +70,19 @@ pub fn topics(project: &Project, p: usize, r: usize, s: usize) -> Vec<Topic> {
             to: stitch.colour,
         });
     }
+    // The pattern's own finishing (the texts `knit3d print` writes).
+    let finish = finishing::piece_finish(project, pattern);
     let last_round = pattern.rounds.len() - 1;
-    let closes = pattern.rounds[last_round].count() <= 8 && pattern.rounds.len() > 2;
-    if r + 3 > last_round && closes {
-        out.push(Topic::StuffAndClose { closes });
+    let last_stitch = r == last_round && s + 1 == pattern.rounds[r].stitches.len();
+    let stuffing = match finish.stuff_after {
+        Some(a) => r >= a,
+        None => last_stitch,
+    };
+    if stuffing {
+        out.push(Topic::Stuffing { patch: p });
     }
-    if r == last_round && s + 1 == pattern.rounds[r].stitches.len() {
-        out.push(Topic::FastenOff);
-        if !closes {
-            out.push(Topic::StuffAndClose { closes });
-        }
+    if last_stitch {
+        out.push(Topic::FastenOff { patch: p });
     }
     out
 }
@@ -109,6 +124,16 @@ pub fn explain(topic: Topic, terms: Terms, project: &Project) -> (String, Vec<St
             .map_or_else(|| format!("yarn {}", i + 1), |y| y.name.clone())
     };
     let tail = project.settings.yarn.tail_cm;
+    let finish = |patch: usize| match project.patches.get(patch) {
+        Some(p) => finishing::piece_finish(project, p),
+        None => finishing::PieceFinish {
+            stuff_after: None,
+            stuff: String::new(),
+            end: String::new(),
+            tail_cm: finishing::SEW_TAIL_CM,
+            closes: false,
+        },
+    };
     match topic {
         Topic::Sc => (
             format!("X  {name} ({sc})"),
@@ -189,6 +214,7 @@ pub fn explain(topic: Topic, terms: Terms, project: &Project) -> (String, Vec<St
         Topic::ColourChange { from, to } => (
             format!("Colour change: {} → {}", yarn(from), yarn(to)),
             vec![
+                finishing::COLOUR_CHANGE.to_string(),
                 format!("Change in the stitch before, so this stitch shows only the new colour:"),
                 format!(
                     "1. Work the last {} stitch up to its final {yo} (2 loops on the hook).",
@@ -208,42 +234,36 @@ pub fn explain(topic: Topic, terms: Terms, project: &Project) -> (String, Vec<St
                 ),
             ],
         ),
-        Topic::FastenOff => (
-            "Fasten off: the last stitch".to_string(),
-            vec![
-                format!("1. Slip stitch into the next stitch for a smooth edge."),
-                format!(
-                    "2. Cut the yarn, leaving a {tail:.0} cm tail (longer if you will sew with it)."
-                ),
-                format!(
-                    "3. {yo_} and pull the tail right through the loop on the hook; pull tight."
-                ),
-            ],
-        ),
-        Topic::StuffAndClose { closes: true } => (
-            "Stuffing and closing".to_string(),
-            vec![
-                format!("Stuff firmly before the opening gets too small for your fingers,"),
-                format!(
-                    "a few rounds before the end: small tufts of fibrefill, shaping as you go."
-                ),
-                format!(
-                    "After fastening off, thread the tail on a tapestry needle and pass it through"
-                ),
-                format!(
-                    "the front loop of each remaining stitch; pull like a drawstring to close."
-                ),
-                format!("Push the needle through the toy and out, pull, and cut the tail close."),
-            ],
-        ),
-        Topic::StuffAndClose { closes: false } => (
-            "Stuffing and sewing on".to_string(),
-            vec![
-                format!("This patch stays open: it is sewn onto another one."),
-                format!("Leave a long tail (about 30 cm) when fastening off, stuff lightly,"),
-                format!("pin it in place and whip stitch through both edges all round."),
-            ],
-        ),
+        Topic::FastenOff { patch } => {
+            let f = finish(patch);
+            (
+                "Fasten off: the last stitch".to_string(),
+                vec![
+                    format!("1. Slip stitch into the next stitch for a smooth edge."),
+                    format!("2. Cut the yarn, leaving a {} cm tail.", f.tail_cm),
+                    format!(
+                        "3. {yo_} and pull the tail right through the loop on the hook; pull tight."
+                    ),
+                    f.end,
+                ],
+            )
+        }
+        Topic::Stuffing { patch } => {
+            let f = finish(patch);
+            let mut lines = Vec::new();
+            if f.stuff_after.is_some() {
+                lines.push(f.stuff);
+                lines.push("Use small tufts of fibrefill, shaping as you go, before the opening gets too small for your fingers.".to_string());
+            }
+            lines.push(f.end);
+            if f.closes {
+                lines.push("To close: thread the tail on a tapestry needle, pass it through the front loop of each remaining stitch and pull like a drawstring; push the needle through the toy and out, pull, and cut the tail close.".to_string());
+                ("Stuffing and closing".to_string(), lines)
+            } else {
+                lines.push("This piece stays open: pin it in place and whip stitch through both edges all round (see the assembly).".to_string());
+                ("Stuffing and sewing on".to_string(), lines)
+            }
+        }
     }
 }
 
@@ -274,10 +294,16 @@ mod tests {
             topics(&p, 0, 7, last),
             [
                 Topic::Dec,
-                Topic::StuffAndClose { closes: true },
-                Topic::FastenOff
+                Topic::Stuffing { patch: 0 },
+                Topic::FastenOff { patch: 0 }
             ]
         );
+        // Stuffing is explained from the round the pattern starts it on.
+        let from = finishing::piece_finish(&p, &p.patches[0])
+            .stuff_after
+            .unwrap();
+        assert!(topics(&p, 0, from, 0).contains(&Topic::Stuffing { patch: 0 }));
+        assert!(!topics(&p, 0, from - 1, 0).contains(&Topic::Stuffing { patch: 0 }));
         assert_eq!(topics(&p, 1, 0, 0), [Topic::Sc, Topic::Chain { base: 8 }]);
         // The arm ends wide open: it is sewn on, not closed.
         let last = p.patches[1].rounds[5].stitches.len() - 1;
@@ -285,11 +311,29 @@ mod tests {
             topics(&p, 1, 5, last),
             [
                 Topic::Dec,
-                Topic::FastenOff,
-                Topic::StuffAndClose { closes: false }
+                Topic::Stuffing { patch: 1 },
+                Topic::FastenOff { patch: 1 }
             ]
         );
         assert!(topics(&p, 9, 0, 0).is_empty());
+    }
+
+    #[test]
+    fn finishing_texts_are_the_printed_ones() {
+        let p = samples::ball_project();
+        let printed =
+            crate::export::written_pattern(&p, Terms::Us, crate::export::TextFormat::Text);
+        for patch in 0..2 {
+            for topic in [Topic::FastenOff { patch }, Topic::Stuffing { patch }] {
+                let (_, lines) = explain(topic, Terms::Us, &p);
+                let f = finishing::piece_finish(&p, &p.patches[patch]);
+                assert!(lines.contains(&f.end), "{topic:?}: {lines:?}");
+                assert!(printed.contains(&f.end), "{}", f.end);
+                for l in &lines {
+                    assert!(!l.contains("30 cm") && !l.contains("lightly,"), "{l}");
+                }
+            }
+        }
     }
 
     #[test]

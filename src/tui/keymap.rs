@@ -47,16 +47,19 @@ pub enum Action {
     ScrollUp,
     ScrollDown,
     Quit,
-    /// Put the cursor on the stitch at this screen cell.
-    Click {
-        column: u16,
-        row: u16,
+    /// Put the cursor on this stitch of the current patch (a click: the loop finds the stitch
+    /// drawn under the mouse); `explain` opens its how-to (a right click).
+    Select {
+        round: usize,
+        stitch: usize,
+        explain: bool,
     },
-    /// Put the cursor there and explain the stitch.
-    RightClick {
-        column: u16,
-        row: u16,
-    },
+    /// Show this tab: a patch, or after the patches the assembly checklist.
+    ShowTab(usize),
+    /// A reminder (stuffing, the end of a piece) is done: go on.
+    Acknowledge,
+    /// The aligned chart ↔ the round-by-round chart.
+    ToggleChart,
     /// The terminal has this size now.
     Resize {
         width: u16,
@@ -71,6 +74,8 @@ pub enum Context {
     Chart,
     /// A help window (keys, how-to) is open.
     Window,
+    /// A reminder waits for Enter.
+    Prompt,
     Everywhere,
 }
 
@@ -125,10 +130,25 @@ const fn b(
 }
 
 use Action as A;
-use Context::{Chart, Everywhere, Window};
+use Context::{Chart, Everywhere, Prompt, Window};
 use KeyCode as K;
 
 pub const BINDINGS: &[Binding] = &[
+    b(
+        &[k(K::Enter), c(' ')],
+        A::Acknowledge,
+        Prompt,
+        "done: go on",
+        Some("done, go on"),
+    ),
+    b(
+        &[c('u'), k(K::Backspace)],
+        A::Undo,
+        Prompt,
+        "undo the last stitch",
+        Some("undo"),
+    ),
+    b(&[c('q'), ctrl('c')], A::Quit, Prompt, "quit", Some("quit")),
     b(
         &[k(K::Char(' ')), k(K::Enter)],
         A::Made,
@@ -299,6 +319,13 @@ pub const BINDINGS: &[Binding] = &[
         "close the window",
         Some("close"),
     ),
+    b(
+        &[c('a')],
+        A::ToggleChart,
+        Chart,
+        "the aligned chart: each stitch drawn above the stitches it is worked into",
+        None,
+    ),
     b(&[c('?')], A::Keys, Chart, "this list of keys", Some("keys")),
     b(
         &[c('q'), ctrl('c')],
@@ -356,7 +383,7 @@ pub fn label(key: &Key) -> String {
 pub fn help_lines() -> Vec<(String, &'static str)> {
     let mut lines: Vec<(String, &'static str)> = BINDINGS
         .iter()
-        .filter(|b| b.context != Window)
+        .filter(|b| b.context != Window && b.context != Prompt)
         .map(|b| {
             let keys: Vec<String> = b.keys.iter().map(label).collect();
             (keys.join(" "), b.help)
@@ -426,7 +453,7 @@ mod tests {
 
     #[test]
     fn no_key_means_two_things_in_one_context() {
-        for ctx in [Chart, Window] {
+        for ctx in [Chart, Window, Prompt] {
             let mut seen: Vec<Key> = Vec::new();
             for b in BINDINGS
                 .iter()
@@ -443,7 +470,10 @@ mod tests {
     #[test]
     fn help_lists_every_chart_binding() {
         let lines = help_lines();
-        for b in BINDINGS.iter().filter(|b| b.context != Window) {
+        for b in BINDINGS
+            .iter()
+            .filter(|b| b.context != Window && b.context != Prompt)
+        {
             assert!(lines.iter().any(|(_, h)| *h == b.help));
         }
         assert!(lines.iter().any(|(k, _)| k == "Space Enter"));

@@ -9,9 +9,11 @@
 //! * after every action the progress is saved beside the project
 //!   ([`progress::path_for`]), atomically, so a `kill -9` loses nothing.
 //!
-//! [`open`] runs it on the real terminal (small projects made in code for its tests are in
+//! [`open`] runs it on the real terminal (its loop turns clicks into actions through the
+//! layout: [`click`]; small projects made in code for its tests are in
 //! `crate::fixtures::samples`).
 
+pub mod aligned;
 pub mod app;
 pub mod chart;
 pub mod howto;
@@ -29,7 +31,7 @@ pub use progress::Progress;
 pub use style::{Colours, Look};
 
 use std::io::stdout;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Duration;
 
 use crossterm::event::{self, Event, KeyEventKind, MouseButton, MouseEventKind};
@@ -157,6 +159,7 @@ fn run(
         let Some(action) = action_for(&event::read().map_err(tty)?, app) else {
             continue;
         };
+        app.now = now();
         app.update(action);
         dirty = true;
         if let Err(e) = saver.save(app.progress()) {
@@ -177,21 +180,26 @@ fn run(
     Ok(())
 }
 
-/// What a terminal event means for `app`.
+/// Seconds since the Unix epoch: the timer's clock.
+fn now() -> f64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
+}
+
+/// What a terminal event means for `app`. A click is turned into the stitch or tab drawn
+/// under it here, through the layout, so the app itself knows nothing of the screen.
 pub fn action_for(event: &Event, app: &App) -> Option<Action> {
     match event {
         Event::Key(key) if key.kind != KeyEventKind::Release => {
             keymap::action_for(key, app.context())
         }
         Event::Mouse(m) => match m.kind {
-            MouseEventKind::Down(MouseButton::Left) => Some(Action::Click {
-                column: m.column,
-                row: m.row,
-            }),
-            MouseEventKind::Down(MouseButton::Right) => Some(Action::RightClick {
-                column: m.column,
-                row: m.row,
-            }),
+            MouseEventKind::Down(MouseButton::Left | MouseButton::Right) => {
+                let explain = m.kind == MouseEventKind::Down(MouseButton::Right);
+                click(app, m.column, m.row, explain)
+            }
+            _ if app.prompt.is_some() => None,
             MouseEventKind::ScrollUp if app.window.is_some() => Some(Action::ScrollUp),
             MouseEventKind::ScrollDown if app.window.is_some() => Some(Action::ScrollDown),
             MouseEventKind::ScrollUp => Some(Action::Up),
@@ -206,37 +214,30 @@ pub fn action_for(event: &Event, app: &App) -> Option<Action> {
     }
 }
 
-/// The project `knit3d` opens with no arguments: `patterns/teddy.knit.ron` in the current
-/// directory, else in the crate's own `patterns/`. If it does not exist yet it is generated
-/// from `teddy.obj` and `teddy.seams.ron` beside it (the first run takes a few seconds).
-pub fn default_project() -> Result<PathBuf> {
-    let here = Path::new("patterns");
-    let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("patterns");
-    let dir = [here.to_path_buf(), crate_dir]
-        .into_iter()
-        .find(|d| d.join("teddy.knit.ron").exists() || d.join("teddy.obj").exists())
-        .ok_or_else(|| {
-            Error::Usage(
-                "no patterns/teddy.knit.ron or patterns/teddy.obj here: give a project, knit3d open PROJECT.knit.ron"
-                    .into(),
-            )
-        })?;
-    let project = dir.join("teddy.knit.ron");
-    if !project.exists() {
-        let model = dir.join("teddy.obj");
-        let seams = dir.join("teddy.seams.ron");
-        eprintln!(
-            "knit3d: making {} from {} (once)…",
-            project.display(),
-            model.display()
-        );
-        let input = crate::pipeline::Input {
-            model: &model,
-            seams: seams.exists().then_some(seams.as_path()),
-            settings: crate::settings::Settings::default(),
-        };
-        let (p, _) = crate::pipeline::generate(&input, &mut |_| {})?;
-        p.save(&project)?;
+/// A click at (`column`, `row`): closes an open window; else selects the stitch or the tab
+/// drawn there.
+pub fn click(app: &App, column: u16, row: u16, explain: bool) -> Option<Action> {
+    if app.window.is_some() {
+        return Some(Action::Close);
     }
-    Ok(project)
+    if app.prompt.is_some() {
+        return None;
+    }
+    let areas = ui::layout(app);
+    if let Some(i) = ui::tab_at(app, areas.tabs, column, row) {
+        return Some(Action::ShowTab(i));
+    }
+    if app.on_assembly {
+        return None;
+    }
+    let (round, stitch) = if app.aligned {
+        aligned::View::new(app, areas.chart).stitch_at(app, column, row)?
+    } else {
+        chart::View::new(app, areas.chart).stitch_at(column, row)?
+    };
+    Some(Action::Select {
+        round,
+        stitch,
+        explain,
+    })
 }

@@ -7,7 +7,7 @@ use ratatui::text::{Line, Span};
 
 use super::App;
 use crate::pattern::PatchPattern;
-use crate::pattern::written::{colour_name, round_instructions_coloured};
+use crate::pattern::written::{colour_name, round_instructions_coloured, round_parts};
 
 /// Yarn and time, for the whole toy and for what is left.
 #[derive(Clone, Debug, PartialEq)]
@@ -67,7 +67,8 @@ pub fn totals(app: &App) -> Totals {
     }
 }
 
-/// The current round and the next, written out: `Rnd 3: [sc, inc] x6 (18)`.
+/// The current round and the next, written out: `Rnd 3: [sc, inc] x6 (18)`, the instruction
+/// the cursor is in highlighted and, in a repeat, which repeat it is ("repeat 3 of 6").
 pub fn written_lines(app: &App) -> Vec<Line<'static>> {
     let Some(pattern) = app.project.patches.get(app.patch) else {
         return Vec::new();
@@ -75,13 +76,7 @@ pub fn written_lines(app: &App) -> Vec<Line<'static>> {
     let (r, _) = app.cursor();
     let mut lines = Vec::new();
     if pattern.rounds.get(r).is_some() {
-        lines.push(Line::from(vec![
-            Span::styled(
-                format!("Rnd {}: ", r + 1),
-                Style::new().add_modifier(Modifier::BOLD),
-            ),
-            Span::raw(written(app, pattern, r)),
-        ]));
+        lines.push(current_round(app));
     }
     if pattern.rounds.get(r + 1).is_some() {
         lines.push(
@@ -96,15 +91,71 @@ pub fn written_lines(app: &App) -> Vec<Line<'static>> {
     lines
 }
 
+/// The colour the rounds before `r` end in (`None` before round 1).
+fn colour_before(pattern: &PatchPattern, r: usize) -> Option<u16> {
+    pattern.rounds[..r]
+        .iter()
+        .rev()
+        .find_map(|round| round.stitches.last())
+        .map(|s| s.colour)
+}
+
+/// The cursor's round, its parts as spans, the one holding the cursor highlighted.
+pub fn current_round(app: &App) -> Line<'static> {
+    let Some(pattern) = app.project.patches.get(app.patch) else {
+        return Line::default();
+    };
+    let (r, s) = app.cursor();
+    let Some(round) = pattern.rounds.get(r) else {
+        return Line::default();
+    };
+    let names: Vec<String> = app.project.palette.iter().map(|y| y.name.clone()).collect();
+    let before = colour_before(pattern, r);
+    let mut spans = vec![Span::styled(
+        format!("Rnd {}: ", r + 1),
+        Style::new().add_modifier(Modifier::BOLD),
+    )];
+    if let (None, Some(first)) = (before, round.stitches.first())
+        && names.len() > 1
+    {
+        spans.push(Span::raw(format!(
+            "with {}: ",
+            colour_name(&names, first.colour)
+        )));
+    }
+    let parts = round_parts(round, app.terms, &names, before);
+    let mut repeat = None;
+    for (i, part) in parts.iter().enumerate() {
+        if i > 0 {
+            spans.push(Span::raw(", "));
+        }
+        if part.stitches.contains(&s) {
+            spans.push(Span::styled(
+                part.text.clone(),
+                Style::new().add_modifier(Modifier::REVERSED | Modifier::BOLD),
+            ));
+            if let Some((unit, times)) = part.repeat {
+                repeat = Some(((s - part.stitches.start) / unit.max(1) + 1, times));
+            }
+        } else {
+            spans.push(Span::raw(part.text.clone()));
+        }
+    }
+    spans.push(Span::raw(format!(" ({})", round.count())));
+    if let Some((k, n)) = repeat {
+        spans.push(Span::styled(
+            format!("  repeat {k} of {n}"),
+            Style::new().add_modifier(Modifier::BOLD),
+        ));
+    }
+    Line::from(spans)
+}
+
 /// Round `r` written out with its colour changes (`change to beige`); round 1 names its yarn.
 fn written(app: &App, pattern: &PatchPattern, r: usize) -> String {
     let names: Vec<String> = app.project.palette.iter().map(|y| y.name.clone()).collect();
     let round = &pattern.rounds[r];
-    let before = pattern.rounds[..r]
-        .iter()
-        .rev()
-        .find_map(|round| round.stitches.last())
-        .map(|s| s.colour);
+    let before = colour_before(pattern, r);
     let text = round_instructions_coloured(round, app.terms, &names, before);
     match (before, round.stitches.first()) {
         (None, Some(first)) if names.len() > 1 => {
@@ -112,6 +163,42 @@ fn written(app: &App, pattern: &PatchPattern, r: usize) -> String {
         }
         _ => text,
     }
+}
+
+/// Time: this session, this piece, the crocheter's pace and what is left at it.
+fn time_lines(app: &App, totals: &Totals) -> Vec<Line<'static>> {
+    let mut out = vec![Line::from(format!(
+        "about {} in all, {} left",
+        duration(totals.minutes),
+        duration(totals.minutes_left)
+    ))];
+    let piece = app
+        .project
+        .patches
+        .get(app.patch)
+        .map(|p| crate::export::written::display_name(&p.name).to_lowercase())
+        .unwrap_or_default();
+    let on_piece = app.worked.get(app.patch).map_or(0.0, |w| w.0);
+    out.push(Line::from(format!(
+        "this session {} · {piece} {}",
+        duration(app.session_s / 60.0),
+        duration(on_piece / 60.0)
+    )));
+    match app.pace() {
+        Some(pace) => out.push(Line::from(format!(
+            "your pace {pace:.0} st/min: {} left",
+            duration(totals.minutes_left * app.project.settings.yarn.stitches_per_minute / pace)
+        ))),
+        None => out.push(
+            Line::from(format!(
+                "at {} stitches a minute (yours after {} stitches)",
+                app.project.settings.yarn.stitches_per_minute,
+                super::app::PACE_AFTER
+            ))
+            .dim(),
+        ),
+    }
+    out
 }
 
 /// The whole panel's text.
@@ -155,18 +242,7 @@ pub fn lines(app: &App, totals: &Totals) -> Vec<Line<'static>> {
     );
     out.push(Line::default());
     out.push(heading("Time"));
-    out.push(Line::from(format!(
-        "about {} in all, {} left",
-        duration(totals.minutes),
-        duration(totals.minutes_left)
-    )));
-    out.push(
-        Line::from(format!(
-            "at {} stitches a minute",
-            app.project.settings.yarn.stitches_per_minute
-        ))
-        .dim(),
-    );
+    out.extend(time_lines(app, totals));
     if !app.project.warnings.is_empty() {
         out.push(Line::default());
         out.push(heading("Warnings"));
@@ -184,11 +260,16 @@ pub fn summary(app: &App, totals: &Totals) -> Line<'static> {
         1 => " · 1 warning".into(),
         n => format!(" · {n} warnings"),
     };
+    let left = match app.pace() {
+        Some(pace) => format!(
+            "{} left at your pace",
+            duration(totals.minutes_left * app.project.settings.yarn.stitches_per_minute / pace)
+        ),
+        None => format!("about {} left", duration(totals.minutes_left)),
+    };
     Line::from(format!(
-        "yarn left {:.1} of {:.1} m · about {} left{warnings} · p: more",
-        totals.metres_left,
-        totals.metres,
-        duration(totals.minutes_left)
+        "yarn left {:.1} of {:.1} m · {left}{warnings} · p: more",
+        totals.metres_left, totals.metres,
     ))
     .dim()
 }

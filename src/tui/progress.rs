@@ -34,6 +34,17 @@ pub struct Progress {
     /// Stitches marked "made", oldest first, for unlimited undo: runs of consecutive stitches.
     #[serde(default)]
     pub history: Vec<Mark>,
+    /// The assembly checklist: which steps are done, and its cursor.
+    #[serde(default)]
+    pub assembly: Vec<bool>,
+    #[serde(default)]
+    pub assembly_cursor: usize,
+    /// The checklist was shown rather than a patch.
+    #[serde(default)]
+    pub on_assembly: bool,
+    /// The aligned chart was shown.
+    #[serde(default)]
+    pub aligned: bool,
 }
 
 fn default_zoom() -> u8 {
@@ -53,6 +64,12 @@ pub struct PatchProgress {
     /// Made stitches as half-open ranges of stitch indices counted through the whole patch
     /// (round 1's first stitch is 0).
     pub made: Vec<(usize, usize)>,
+    /// Seconds of crochet on this patch (gaps between marks, pauses left out) and the
+    /// stitches they were measured over: the crocheter's pace.
+    #[serde(default)]
+    pub seconds: f64,
+    #[serde(default)]
+    pub timed: u32,
 }
 
 /// `count` consecutive stitches, from `first` on, of patch `patch`, marked made in one go.
@@ -118,6 +135,10 @@ impl Progress {
             zoom: default_zoom(),
             patches: project.patches.iter().map(PatchProgress::new).collect(),
             history: Vec::new(),
+            assembly: Vec::new(),
+            assembly_cursor: 0,
+            on_assembly: false,
+            aligned: false,
         }
     }
 
@@ -428,6 +449,8 @@ impl PatchProgress {
             rounds: shape(pattern),
             cursor: (0, 0),
             made: Vec::new(),
+            seconds: 0.0,
+            timed: 0,
         }
     }
 

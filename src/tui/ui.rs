@@ -10,7 +10,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
 
 use super::app::{App, Window};
-use super::{chart, howto, keymap, panel};
+use super::{aligned, chart, howto, keymap, panel};
 
 /// Screens at least this wide get the side panel beside the chart.
 pub const WIDE: u16 = 100;
@@ -25,6 +25,8 @@ pub struct Areas {
     /// The written round and a summary, under the chart (narrow screens).
     pub strip: Rect,
     pub panel: Rect,
+    /// The one-stitch-ahead reminder (a colour change), above the status line.
+    pub ahead: Rect,
     pub status: Rect,
     pub hints: Rect,
 }
@@ -36,15 +38,22 @@ pub fn layout(app: &App) -> Areas {
 
 /// Where everything goes on the screen `area`.
 pub fn layout_at(app: &App, area: Rect) -> Areas {
-    let [tabs, middle, status, hints] = Layout::vertical([
+    let ahead_lines = app.ahead().map_or(0, |t| {
+        (t.chars().count() + 2)
+            .div_ceil(usize::from(area.width.max(1)))
+            .min(2) as u16
+    });
+    let [tabs, middle, ahead, status, hints] = Layout::vertical([
         Constraint::Length(1),
         Constraint::Min(0),
+        Constraint::Length(ahead_lines),
         Constraint::Length(1),
         Constraint::Length(1),
     ])
     .areas(area);
     let mut a = Areas {
         tabs,
+        ahead,
         status,
         hints,
         ..Areas::default()
@@ -60,16 +69,34 @@ pub fn layout_at(app: &App, area: Rect) -> Areas {
     } else if app.panel_swapped {
         a.panel = middle;
     } else {
+        // The written round, wrapped (up to three lines), then the summary line.
+        let written = if app.on_assembly {
+            0
+        } else {
+            let text: usize = panel::current_round(app)
+                .spans
+                .iter()
+                .map(|s| s.content.chars().count())
+                .sum();
+            lines_for(text, area.width).clamp(1, 3)
+        };
         [a.chart_block, a.strip] =
-            Layout::vertical([Constraint::Min(0), Constraint::Length(3)]).areas(middle);
+            Layout::vertical([Constraint::Min(0), Constraint::Length(written + 1)]).areas(middle);
     }
     a.chart = Block::bordered().inner(a.chart_block);
     a
 }
 
-/// The patch tabs that fit: (patch index, x, label), scrolled so the current one shows.
+/// Lines a text of `chars` characters takes wrapped at `width` (a little slack for word breaks).
+fn lines_for(chars: usize, width: u16) -> u16 {
+    let w = usize::from(width.max(1));
+    (chars + chars / 8).div_ceil(w).max(1) as u16
+}
+
+/// The tabs that fit: (tab index, x, label), scrolled so the current one shows. One tab per
+/// patch, then the assembly checklist.
 fn tabs(app: &App, area: Rect) -> Vec<(usize, u16, String)> {
-    let labels: Vec<String> = app
+    let mut labels: Vec<String> = app
         .project
         .patches
         .iter()
@@ -84,12 +111,21 @@ fn tabs(app: &App, area: Rect) -> Vec<(usize, u16, String)> {
             format!(" {}{mark} ", p.name)
         })
         .collect();
+    if !app.assembly.is_empty() {
+        let mark = if app.assembly_done.iter().all(|&d| d) {
+            " ✓"
+        } else {
+            ""
+        };
+        labels.push(format!(" assembly{mark} "));
+    }
+    let current = app.tab();
     let widths: Vec<u16> = labels
         .iter()
         .map(|l| l.chars().count() as u16 + 1)
         .collect();
     let mut first = 0;
-    while first < app.patch && widths[first..=app.patch].iter().sum::<u16>() > area.width {
+    while first < current && widths[first..=current].iter().sum::<u16>() > area.width {
         first += 1;
     }
     let mut x = area.x;
@@ -126,7 +162,7 @@ pub fn draw(frame: &mut Frame, app: &App) {
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let a = layout_at(app, area);
     for (i, x, label) in tabs(app, a.tabs) {
-        let style = if i == app.patch {
+        let style = if i == app.tab() {
             Style::new().add_modifier(Modifier::REVERSED | Modifier::BOLD)
         } else {
             Style::new().add_modifier(Modifier::DIM)
@@ -134,8 +170,17 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         let room = a.tabs.right().saturating_sub(x) as usize;
         buf.set_stringn(x, a.tabs.y, &label, room, style);
     }
-    if !a.chart_block.is_empty() {
+    if !a.chart_block.is_empty() && app.on_assembly {
+        assembly(app, a.chart_block, buf);
+    } else if !a.chart_block.is_empty() {
+        let (k, n) = app.pieces.get(app.patch).copied().unwrap_or((1, 1));
         let title = match app.project.patches.get(app.patch) {
+            Some(p) if n > 1 => format!(
+                " {} · piece {k} of {n} · patch {}/{} ",
+                p.name,
+                app.patch + 1,
+                app.project.patches.len()
+            ),
             Some(p) => format!(
                 " {} · patch {}/{} ",
                 p.name,
@@ -143,6 +188,11 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
                 app.project.patches.len()
             ),
             None => " no patches ".to_string(),
+        };
+        let title = if app.aligned {
+            format!("{title}· aligned (a) ")
+        } else {
+            title
         };
         let view = chart::View::new(app, a.chart);
         let rounds = app.rounds();
@@ -162,7 +212,9 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             .title_bottom(Line::from(bottom).right_aligned())
             .border_style(Style::new().add_modifier(Modifier::DIM))
             .render(a.chart_block, buf);
-        if app.has_patches() {
+        if app.has_patches() && app.aligned {
+            aligned::render(app, a.chart, buf);
+        } else if app.has_patches() {
             chart::render(app, a.chart, buf);
         } else {
             Paragraph::new("This project has no patches to crochet: see its warnings (p).")
@@ -172,15 +224,20 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     }
     let totals = panel::totals(app);
     if !a.strip.is_empty() {
-        // The written round (wrapped onto two lines if long), then yarn and time.
+        // The written round (wrapped, the cursor's instruction highlighted), then yarn and time.
         let [written, summary] =
             Layout::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(a.strip);
-        let mut lines = panel::written_lines(app);
-        lines.truncate(1);
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: false })
-            .render(written, buf);
+        if !app.on_assembly {
+            Paragraph::new(panel::current_round(app))
+                .wrap(Wrap { trim: false })
+                .render(written, buf);
+        }
         panel::summary(app, &totals).render(summary, buf);
+    }
+    if let Some(text) = app.ahead() {
+        Paragraph::new(Line::from(format!("▶ {text}")).bold())
+            .wrap(Wrap { trim: false })
+            .render(a.ahead, buf);
     }
     if let (Some(toy), Some(view)) = (&app.toy, app.toy_view) {
         // In place of the side panel; on a narrow screen, in place of the chart.
@@ -208,48 +265,125 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     }
     status_line(app).render(a.status, buf);
     hint_line(app).render(a.hints, buf);
+    // Over the chart and panel, never over the tabs, status line or hints.
+    let middle = Rect::new(
+        area.x,
+        a.tabs.bottom(),
+        area.width,
+        a.status.y.saturating_sub(a.tabs.bottom()),
+    );
+    if let Some(p) = &app.prompt {
+        let mut lines: Vec<Line> = p.lines.iter().cloned().map(Line::from).collect();
+        lines.push(Line::default());
+        lines.push(Line::from("Enter when done · u undo the stitch").dim());
+        popup(&format!(" {} ", p.title), lines, 0, middle, buf);
+    }
     if let Some(w) = &app.window {
-        // Over the chart and panel, never over the tabs, status line or hints.
-        let middle = Rect::new(
-            area.x,
-            a.tabs.bottom(),
-            area.width,
-            a.status.y.saturating_sub(a.tabs.bottom()),
-        );
         window(app, w, middle, buf);
     }
 }
 
-/// `ball  Round 3/8  Stitch 5/18  ·  patch 23% · toy 11% done`, and the stitch under the cursor.
+/// The assembly checklist: every step with its box, the cursor's step highlighted.
+fn assembly(app: &App, area: Rect, buf: &mut Buffer) {
+    let done = app.assembly_done.iter().filter(|&&d| d).count();
+    let block = Block::bordered()
+        .title(format!(
+            " assembly · {done} of {} done ",
+            app.assembly.len()
+        ))
+        .border_style(Style::new().add_modifier(Modifier::DIM));
+    let inner = block.inner(area);
+    block.render(area, buf);
+    let mut lines = Vec::new();
+    let mut cursor_line = 0;
+    for (i, step) in app.assembly.iter().enumerate() {
+        let mark = if app.assembly_done[i] { "[x]" } else { "[ ]" };
+        let text = format!("{mark} {}. {step}", i + 1);
+        if i == app.assembly_cursor {
+            cursor_line = lines.len();
+            lines.push(Line::from(text).add_modifier(Modifier::REVERSED | Modifier::BOLD));
+        } else if app.assembly_done[i] {
+            lines.push(Line::from(text).dim());
+        } else {
+            lines.push(Line::from(text));
+        }
+    }
+    // Scroll so the cursor's step shows (each step takes about its wrapped length).
+    let width = inner.width.max(1);
+    let heights: Vec<u16> = app
+        .assembly
+        .iter()
+        .map(|s| lines_for(s.chars().count() + 8, width))
+        .collect();
+    let above: u16 = heights[..cursor_line].iter().sum();
+    let own = heights.get(cursor_line).copied().unwrap_or(1);
+    let scroll = (above + own).saturating_sub(inner.height);
+    Paragraph::new(lines)
+        .wrap(Wrap { trim: false })
+        .scroll((scroll, 0))
+        .render(inner, buf);
+}
+
+/// `ball  Round 3/8  Stitch 5 of (18)  · cream · X sc · 23% · toy 11%`: where the cursor is,
+/// its stitch counted as a crocheter counts a round (stitches made, an increase two:
+/// `Stitch 5–6 of (18)`), the round's final count in parentheses as the written pattern has
+/// it, the stitch's yarn by name (so it reads without colour) and its kind.
 pub fn status_line(app: &App) -> Line<'static> {
+    if app.on_assembly {
+        let done = app.assembly_done.iter().filter(|&&d| d).count();
+        let here = if app.assembly_done.get(app.assembly_cursor) == Some(&true) {
+            " (done)"
+        } else {
+            ""
+        };
+        return Line::from(format!(
+            " assembly  Step {}/{}{here}  · {done} of {} done ",
+            app.assembly_cursor + 1,
+            app.assembly.len(),
+            app.assembly.len()
+        ))
+        .reversed();
+    }
     let Some(p) = app.project.patches.get(app.patch) else {
         return Line::from(" no patches").reversed();
     };
     let (r, s) = app.cursor();
     let pct = |(done, total): (usize, usize)| (done * 100).checked_div(total).unwrap_or(0);
+    let (first, last) = app.count_at(r, s);
+    let stitch = if first == last {
+        format!("{first}")
+    } else {
+        format!("{first}–{last}")
+    };
+    let count = p.rounds.get(r).map_or(0, |round| round.count());
+    let (k, n) = app.pieces.get(app.patch).copied().unwrap_or((1, 1));
+    let piece = if n > 1 {
+        format!(" {k} of {n}")
+    } else {
+        String::new()
+    };
     let mut spans = vec![
-        Span::raw(format!(" {} ", p.name)).bold(),
+        Span::raw(format!(" {}{piece} ", p.name)).bold(),
         Span::raw(format!(
-            " Round {}/{}  Stitch {}/{} ",
+            " Round {}/{}  Stitch {stitch} of ({count}) ",
             r + 1,
             p.rounds.len(),
-            s + 1,
-            app.round_len(r)
-        )),
-        Span::raw(format!(
-            " · patch {}% · toy {}% done ",
-            pct(app.patch_done(app.patch)),
-            pct(app.toy_done())
         )),
     ];
     if let Some(st) = app.stitch() {
         let made = if app.is_made(r, s) { " (made)" } else { "" };
+        spans.push(Span::raw(format!(" · {} ", app.yarn_name(st.colour))).bold());
         spans.push(Span::raw(format!(
-            " · {} {}{made}",
+            "· {} {}{made} ",
             app.look.symbol(st.kind),
             app.terms.name(st.kind)
         )));
     }
+    spans.push(Span::raw(format!(
+        "· {}% · toy {}% ",
+        pct(app.patch_done(app.patch)),
+        pct(app.toy_done())
+    )));
     Line::from(spans).reversed()
 }
 
@@ -311,8 +445,17 @@ fn window(app: &App, w: &Window, area: Rect, buf: &mut Buffer) {
             *scroll,
         ),
     };
+    popup(&title, lines, scroll, area, buf);
+}
+
+/// A centred, bordered box of `lines` over `area`.
+fn popup(title: &str, lines: Vec<Line>, scroll: u16, area: Rect, buf: &mut Buffer) {
     let width = area.width.saturating_sub(4).min(84);
-    let height = (lines.len() as u16 + 2).min(area.height);
+    let text: u16 = lines
+        .iter()
+        .map(|l| lines_for(l.width(), width.saturating_sub(2)))
+        .sum();
+    let height = (text + 2).min(area.height);
     let rect = Rect::new(
         area.x + (area.width - width) / 2,
         area.y + (area.height - height) / 2,
@@ -323,6 +466,6 @@ fn window(app: &App, w: &Window, area: Rect, buf: &mut Buffer) {
     Paragraph::new(lines)
         .wrap(Wrap { trim: false })
         .scroll((scroll, 0))
-        .block(Block::bordered().title(title))
+        .block(Block::bordered().title(title.to_string()))
         .render(rect, buf);
 }

@@ -1,0 +1,238 @@
+//! How a toy is finished, in one place: where stuffing starts, how each piece ends (the
+//! fasten-off tail, closing or leaving open), how to change colour, and the assembly steps.
+//! `knit3d print` writes these texts and the companion (`knit3d open`) prompts with the same
+//! ones, so the two never disagree.
+//!
+//! Entry points: [`piece_finish`] for one piece, [`assembly_steps`] for the whole toy,
+//! [`COLOUR_CHANGE`] and [`colour_change_ahead`] for colour changes.
+
+use crate::pattern::PatchPattern;
+use crate::project::Project;
+
+use super::written::{SeamSpan, display_name, seam_span};
+
+/// The tail left on a piece whose last round is drawn closed.
+pub const CLOSE_TAIL_CM: u32 = 20;
+/// The tail left on a piece that is sewn on (enough to sew it all the way round).
+pub const SEW_TAIL_CM: u32 = 40;
+
+/// How to change colour, as the pattern's notes say it.
+pub const COLOUR_CHANGE: &str = "To change colour, work the last stitch before the change until two loops are left on the hook, then finish it with the new colour. Carry or cut the old yarn as you prefer.";
+
+/// The one-stitch-ahead reminder: said while working the stitch before a change.
+pub fn colour_change_ahead(to: &str) -> String {
+    format!("next stitch: change to {to} — change in this stitch's last pull-through")
+}
+
+/// How one piece is finished.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PieceFinish {
+    /// Stuffing starts at the end of this round (0-based), once the piece narrows to about
+    /// 70% of its widest round, well before the opening is too small for fingers.
+    pub stuff_after: Option<usize>,
+    /// What the pattern says there.
+    pub stuff: String,
+    /// What the pattern says after the last round: stuffing, fastening off, closing.
+    pub end: String,
+    /// The tail to leave when fastening off, in cm.
+    pub tail_cm: u32,
+    /// The last round is drawn closed (else the open edge is sewn onto another piece).
+    pub closes: bool,
+}
+
+/// How far from a seam's curve a stitch still counts as on it, for a project's gauge.
+pub fn seam_reach(project: &Project) -> f32 {
+    let s = &project.settings;
+    (s.stitch_width_mm.max(s.row_height_mm) * 1.5) as f32
+}
+
+/// How the piece `p` of `project` is stuffed and finished.
+pub fn piece_finish(project: &Project, p: &PatchPattern) -> PieceFinish {
+    let reach = seam_reach(project);
+    let counts: Vec<u32> = p.rounds.iter().map(|r| r.count()).collect();
+    let max = counts.iter().copied().max().unwrap_or(0);
+    let widest = counts.iter().rposition(|&c| c == max).unwrap_or(0);
+    let last = counts.len().saturating_sub(1);
+    let last_count = counts.last().copied().unwrap_or(0);
+    let sewn_at_edge = project.seams.iter().any(|s| {
+        s.patches.contains(&p.name)
+            && seam_span(p, &s.curve, reach).is_some_and(|sp| sp.along_last_round)
+    });
+    let closing = last_count * 10 < max * 8;
+    let stuff_after = if closing {
+        (widest..last)
+            .find(|&r| counts[r + 1] * 10 <= max * 7)
+            .filter(|&r| r < last)
+    } else {
+        None
+    };
+    let stuff = format!(
+        "Start stuffing firmly now (after Rnd {}), and keep adding stuffing as the opening narrows.",
+        stuff_after.unwrap_or(0) + 1
+    );
+    let (end, tail_cm, closes) = if closing && !sewn_at_edge && last_count <= 8 {
+        (
+            format!(
+                "Finish stuffing. Fasten off, leaving a {CLOSE_TAIL_CM} cm tail; weave it through the front loops of the last round, pull tight to close the hole, and hide the end inside."
+            ),
+            CLOSE_TAIL_CM,
+            true,
+        )
+    } else if closing {
+        (
+            format!(
+                "Finish stuffing. Fasten off, leaving a long tail (about {SEW_TAIL_CM} cm) for sewing."
+            ),
+            SEW_TAIL_CM,
+            false,
+        )
+    } else {
+        let stuffing = match depth_ratio(p) {
+            d if d < 0.3 => "Do not stuff: it stays flat.",
+            d if d < 0.6 => "Stuff it lightly as you sew it on.",
+            _ => "Stuff it firmly as you sew it on.",
+        };
+        (
+            format!(
+                "Fasten off, leaving a long tail (about {SEW_TAIL_CM} cm) for sewing. {stuffing}"
+            ),
+            SEW_TAIL_CM,
+            false,
+        )
+    };
+    PieceFinish {
+        stuff_after,
+        stuff,
+        end,
+        tail_cm,
+        closes,
+    }
+}
+
+/// The assembly, step by step: one step per seam (pin and sew, with the rounds it lies
+/// over), then weaving in the ends. Empty for a toy of one piece without seams.
+pub fn assembly_steps(project: &Project) -> Vec<String> {
+    if project.seams.is_empty() {
+        return Vec::new();
+    }
+    let reach = seam_reach(project);
+    let mut steps = Vec::new();
+    for seam in &project.seams {
+        let find = |name: &str| project.patches.iter().find(|p| p.name == name);
+        let (Some(a), Some(b)) = (find(&seam.patches[0]), find(&seam.patches[1])) else {
+            steps.push(format!(
+                "Sew {} to {} along their shared edge (one of them could not be worked: see the warnings).",
+                display_name(&seam.patches[0]),
+                display_name(&seam.patches[1])
+            ));
+            continue;
+        };
+        let sa = seam_span(a, &seam.curve, reach);
+        let sb = seam_span(b, &seam.curve, reach);
+        steps.push(assembly_step(a, sa.as_ref(), b, sb.as_ref()));
+    }
+    steps.push("Weave in all the ends.".into());
+    steps
+}
+
+/// How deep an open piece is for its opening: the distance from its centre (round 1) to the
+/// middle of its last round, over the last round's diameter. A flat ear is ~0.2, a half ball
+/// 0.5, a limb more than 1.
+fn depth_ratio(p: &PatchPattern) -> f64 {
+    let centroid = |r: &crate::pattern::Round| {
+        let n = r.stitches.len().max(1) as f64;
+        let mut c = [0.0f64; 3];
+        for s in &r.stitches {
+            for (ck, sk) in c.iter_mut().zip(s.pos) {
+                *ck += sk as f64 / n;
+            }
+        }
+        c
+    };
+    let (Some(first), Some(last)) = (p.rounds.first(), p.rounds.last()) else {
+        return 0.0;
+    };
+    let (a, b) = (centroid(first), centroid(last));
+    let depth = (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
+    let radius = last
+        .stitches
+        .iter()
+        .map(|s| {
+            (0..3)
+                .map(|k| (s.pos[k] as f64 - b[k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum::<f64>()
+        / last.stitches.len().max(1) as f64;
+    if radius > 0.0 {
+        depth / (2.0 * radius)
+    } else {
+        0.0
+    }
+}
+
+fn span_words(p: &PatchPattern, s: &SeamSpan) -> String {
+    let rounds = if s.first_round == s.last_round {
+        format!("round {}", s.first_round)
+    } else {
+        format!("rounds {}–{}", s.first_round, s.last_round)
+    };
+    format!(
+        "{} over {rounds}, centred on st {} of Rnd {} (counting from the first stitch of the round)",
+        display_name(&p.name).to_lowercase(),
+        s.centre.1,
+        s.centre.0
+    )
+}
+
+fn last_round_words(p: &PatchPattern) -> String {
+    let n = p.rounds.len();
+    format!(
+        "the last round of the {} (Rnd {n}, {} sts)",
+        display_name(&p.name).to_lowercase(),
+        p.rounds.last().map_or(0, |r| r.count())
+    )
+}
+
+/// One assembly instruction for a seam between `a` and `b`, from where it lies on each.
+fn assembly_step(
+    a: &PatchPattern,
+    sa: Option<&SeamSpan>,
+    b: &PatchPattern,
+    sb: Option<&SeamSpan>,
+) -> String {
+    let edge = |s: Option<&SeamSpan>| s.is_some_and(|s| s.along_last_round);
+    match (edge(sa), edge(sb)) {
+        (true, true) => format!(
+            "Sew {} to {}, stitch to stitch; stuff firmly before the gap closes.",
+            last_round_words(a),
+            last_round_words(b)
+        ),
+        (true, false) | (false, true) => {
+            let (edge_piece, body, span) = if edge(sa) { (a, b, sb) } else { (b, a, sa) };
+            match span {
+                Some(span) => format!(
+                    "Pin {} onto the {}, then sew it on all the way round.",
+                    last_round_words(edge_piece),
+                    span_words(body, span)
+                ),
+                None => format!(
+                    "Sew {} onto the {} where the model joins them.",
+                    last_round_words(edge_piece),
+                    display_name(&body.name).to_lowercase()
+                ),
+            }
+        }
+        (false, false) => match (sa, sb) {
+            (Some(x), Some(y)) => {
+                format!("Sew the {} to the {}.", span_words(a, x), span_words(b, y))
+            }
+            _ => format!(
+                "Sew the {} to the {} where the model joins them.",
+                display_name(&a.name).to_lowercase(),
+                display_name(&b.name).to_lowercase()
+            ),
+        },
+    }
+}
