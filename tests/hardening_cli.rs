@@ -533,7 +533,7 @@ fn a_second_follower_is_refused_and_a_signal_restores_the_terminal() {
     );
     t.wait_for("the chart", |s| s.contains("Round 1/"));
     t.cmd(&["send-keys", "-t", "k", "Space", "Space"]);
-    t.wait_for("two stitches made", |s| s.contains("Stitch 3/"));
+    t.wait_for("two stitches made", |s| s.contains("Stitch 3 of"));
 
     // B: refused at once, before it touches the terminal or the progress.
     let out = run(&dir, &["open", "ball.knit.ron"]);
