@@ -294,6 +294,26 @@ pub fn printable(name: &str) -> Cow<'_, str> {
     )
 }
 
+/// The longest name (of a patch, a yarn) a project may hold, in characters.
+pub const MAX_NAME: usize = 200;
+
+/// Why a name read from a file cannot be used, if it cannot: empty, too long, or holding
+/// control characters (which could drive the terminal; see [`crate::files::printable`]).
+pub fn name_problem(name: &str) -> Option<String> {
+    if name.trim().is_empty() {
+        Some("the name is empty".into())
+    } else if name.chars().count() > MAX_NAME {
+        Some(format!("the name is longer than {MAX_NAME} characters"))
+    } else if name.chars().any(char::is_control) {
+        Some(format!(
+            "the name {:?} holds control characters",
+            printable(name)
+        ))
+    } else {
+        None
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

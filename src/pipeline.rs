@@ -10,8 +10,8 @@ use crate::segment::{Patches, Topology};
 use crate::settings::{Scale, Settings};
 use crate::{Error, Result, Warning, colour, mesh, pattern, seams, segment, stitch, wrap};
 
-/// The most stitches a pattern may have: about 400 hours of crochet at 20 a minute.
-pub const MAX_STITCHES: f64 = 500_000.0;
+/// The most stitches a pattern may have (kept with the other limits of a run, in `settings`).
+pub use crate::settings::MAX_STITCHES;
 
 /// What to generate from.
 #[derive(Clone, Debug)]

@@ -178,25 +178,8 @@ pub struct Deviation {
 pub const MAX_PATCHES: usize = 10_000;
 /// The most yarns a palette may have.
 pub const MAX_PALETTE: usize = 1024;
-/// The longest name (of a patch, a yarn) a project may hold, in characters.
-pub const MAX_NAME: usize = 200;
-
-/// Why a name read from a file cannot be used, if it cannot: empty, too long, or holding
-/// control characters (which could drive the terminal; see [`crate::files::printable`]).
-pub fn name_problem(name: &str) -> Option<String> {
-    if name.trim().is_empty() {
-        Some("the name is empty".into())
-    } else if name.chars().count() > MAX_NAME {
-        Some(format!("the name is longer than {MAX_NAME} characters"))
-    } else if name.chars().any(char::is_control) {
-        Some(format!(
-            "the name {:?} holds control characters",
-            crate::files::printable(name)
-        ))
-    } else {
-        None
-    }
-}
+/// Names are checked where every file's names are (`files`): re-exported for the readers here.
+pub use crate::files::{MAX_NAME, name_problem};
 
 fn finite3(p: &[f32; 3]) -> bool {
     p.iter().all(|v| v.is_finite())
@@ -207,7 +190,7 @@ impl Project {
     /// workable (DESIGN.md §3) and within the stitch limits, colours in the palette, names
     /// usable, numbers finite. Returns the place and what is wrong.
     pub fn check(&self) -> std::result::Result<(), String> {
-        use crate::pipeline::MAX_STITCHES;
+        use crate::settings::MAX_STITCHES;
         use crate::stitch::MAX_ROUND;
         self.settings
             .validate()

@@ -133,7 +133,7 @@ pub fn parse(text: &str, path: &Path) -> Result<SeamFile> {
         let problem = match seam
             .name()
             .filter(|n| !n.trim().is_empty())
-            .and_then(crate::project::name_problem)
+            .and_then(crate::files::name_problem)
         {
             Some(problem) => Some(problem),
             None => seam_problem(seam),
@@ -145,7 +145,7 @@ pub fn parse(text: &str, path: &Path) -> Result<SeamFile> {
     let mut seen = std::collections::HashSet::new();
     for (i, patch) in file.patches.iter().enumerate() {
         let line = lines.patches.get(i).copied();
-        let problem = if let Some(problem) = crate::project::name_problem(&patch.name) {
+        let problem = if let Some(problem) = crate::files::name_problem(&patch.name) {
             Some(problem)
         } else if !finite(&patch.inside) {
             Some("`inside` is not a finite point".to_string())

@@ -5,6 +5,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::{Error, Result};
 
+/// The most stitches a pattern may have: about 400 hours of crochet at 20 a minute. `generate`
+/// refuses a size that would need more, and a project file holding more is refused on load.
+pub const MAX_STITCHES: f64 = 500_000.0;
+
 /// How model units become millimetres.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Scale {

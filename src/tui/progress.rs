@@ -181,7 +181,7 @@ impl Progress {
     pub fn check(&self) -> std::result::Result<(), String> {
         use crate::project::{MAX_PATCHES, name_problem};
         use crate::stitch::MAX_ROUND;
-        let max_stitches = crate::pipeline::MAX_STITCHES as usize;
+        let max_stitches = crate::settings::MAX_STITCHES as usize;
         if !self.current.is_empty()
             && let Some(problem) = name_problem(&self.current)
         {

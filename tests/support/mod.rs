@@ -11,6 +11,7 @@
 
 pub mod coverage;
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The directory of the public models: `KNIT3D_MODELS`, else `../shared/models` beside the crate.
@@ -56,7 +57,12 @@ pub fn model(relative: &str) -> Option<PathBuf> {
             path.display()
         );
     }
-    eprintln!("skipped: {name} not found; set KNIT3D_MODELS");
+    // Straight to the process's stderr, past the test harness's capture, so that a plain
+    // `cargo test` shows what it skipped.
+    let _ = writeln!(
+        std::io::stderr(),
+        "skipped: {name} not found; set KNIT3D_MODELS"
+    );
     None
 }
 
