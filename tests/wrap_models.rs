@@ -1,6 +1,8 @@
 //! Wrapping the real patches of the example teddy and ball (cut along their seam files, at
 //! 150 mm with 5 mm stitches): rows a row height apart, the surface covered, in one piece.
 
+mod support;
+
 use glam::DVec3;
 use knit3d::mesh::Mesh;
 use knit3d::segment::Patch;
@@ -23,17 +25,6 @@ fn patches(mut mesh: Mesh, seam_text: &str) -> Vec<Patch> {
         .collect()
 }
 
-fn distance_to_loop(p: DVec3, l: &[DVec3]) -> f64 {
-    (0..l.len())
-        .map(|i| {
-            let (a, b) = (l[i], l[(i + 1) % l.len()]);
-            let ab = b - a;
-            let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
-            (a + ab * t).distance(p)
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
 fn check(patches: &[Patch]) {
     let settings = Settings::default();
     let h = settings.row_height_mm;
@@ -52,7 +43,7 @@ fn check(patches: &[Patch]) {
         for k in 0..c.loops.len() - 1 {
             assert!(c.loops[k + 1].len() >= 3, "{name}: loop {}", k + 1);
             for p in &c.loops[k + 1] {
-                let d = distance_to_loop(*p, &c.loops[k]);
+                let d = support::distance_to_loop(*p, &c.loops[k]);
                 total += 1;
                 if (d - h).abs() > 0.05 * h {
                     off += 1;
@@ -77,7 +68,7 @@ fn check(patches: &[Patch]) {
             let d = c
                 .loops
                 .iter()
-                .map(|l| distance_to_loop(*p, l))
+                .map(|l| support::distance_to_loop(*p, l))
                 .chain(centre.iter().map(|q| q.distance(*p)))
                 .fold(f64::INFINITY, f64::min);
             assert!(

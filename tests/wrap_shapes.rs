@@ -1,6 +1,8 @@
 //! Wrapping analytic shapes with known answers: a hemisphere, a flat disk, a cup (a capped
 //! cylinder), a peanut that must branch, an ellipse that ends in a chain.
 
+mod support;
+
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use shapes::{disk, hemisphere, rings_patch};
@@ -16,17 +18,6 @@ fn length(l: &[DVec3]) -> f64 {
     (0..l.len())
         .map(|i| l[i].distance(l[(i + 1) % l.len()]))
         .sum()
-}
-
-fn distance_to_loop(p: DVec3, l: &[DVec3]) -> f64 {
-    (0..l.len())
-        .map(|i| {
-            let (a, b) = (l[i], l[(i + 1) % l.len()]);
-            let ab = b - a;
-            let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
-            (a + ab * t).distance(p)
-        })
-        .fold(f64::INFINITY, f64::min)
 }
 
 /// Each next loop runs the same way round the z axis as the boundary.
@@ -49,7 +40,7 @@ fn assert_same_turning(c: &Contours) {
 fn assert_spacing(c: &Contours, h: f64, tol: f64) {
     for k in 0..c.loops.len() - 1 {
         for p in &c.loops[k + 1] {
-            let d = distance_to_loop(*p, &c.loops[k]);
+            let d = support::distance_to_loop(*p, &c.loops[k]);
             assert!(
                 (d - h).abs() <= tol * h,
                 "a point of loop {} is {d:.3} from loop {k}, not {h}",
@@ -69,7 +60,7 @@ fn assert_covered(patch: &Patch, c: &Contours, h: f64) {
         let d = c
             .loops
             .iter()
-            .map(|l| distance_to_loop(*p, l))
+            .map(|l| support::distance_to_loop(*p, l))
             .chain(centre.iter().map(|q| q.distance(*p)))
             .fold(f64::INFINITY, f64::min);
         assert!(d <= 1.05 * h, "vertex {p} is {d:.2} from every contour");

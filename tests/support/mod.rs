@@ -75,3 +75,10 @@ pub fn repo(relative: &str) -> PathBuf {
 pub fn fixture(name: &str) -> PathBuf {
     repo("tests/fixtures").join(name)
 }
+
+/// Distance from `p` to the closed polyline `l` (its last point joined to its first).
+pub fn distance_to_loop(p: glam::DVec3, l: &[glam::DVec3]) -> f64 {
+    (0..l.len())
+        .map(|i| knit3d::geom::closest_on_segment(p, l[i], l[(i + 1) % l.len()]).distance(p))
+        .fold(f64::INFINITY, f64::min)
+}
