@@ -3,7 +3,6 @@
 
 mod support;
 
-use glam::DVec3;
 use knit3d::mesh::Mesh;
 use knit3d::segment::Patch;
 use knit3d::settings::Settings;
