@@ -138,7 +138,11 @@ fn teapot_splits_into_body_lid_spout_and_handle() {
             ("handle", holes(1)),
         ],
     );
-    assert!(p.seams.is_empty(), "the pieces are separate surfaces");
+    // Separate surfaces, each sewn onto the body where its edge lies on it: the lid's rim, the
+    // spout's base and both ends of the handle.
+    let mut joins: Vec<[usize; 2]> = p.seams.iter().map(|s| s.patches).collect();
+    joins.sort();
+    assert_eq!(joins, [[0, 1], [0, 2], [0, 3], [0, 3]], "{:?}", p.seams);
 }
 
 #[test]

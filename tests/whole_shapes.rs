@@ -172,3 +172,35 @@ fn a_forked_tube_becomes_a_main_piece_and_a_branch_sewn_on_where_it_splits() {
         "{sew}"
     );
 }
+
+/// An axis-aligned box from `lo` to `hi`, meshed as a closed surface.
+fn cuboid(lo: DVec3, hi: DVec3) -> Mesh {
+    let (c, half) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
+    let sdf = move |p: DVec3| {
+        let q = (p - c).abs() - half;
+        q.max(DVec3::ZERO).length() + q.max_element().min(0.0)
+    };
+    knit3d::examples::implicit(&sdf, (lo - 0.3, hi + 0.3), 0.05)
+}
+
+#[test]
+fn two_boxes_that_touch_are_sewn_together_where_they_touch() {
+    // A box of 2 × 1 × 1 units and a cube of 1 on top of it, a hair apart (so the two
+    // surfaces stay separate when the model is welded): two closed pieces and one join.
+    let mut mesh = cuboid(DVec3::new(-1.0, -1.0, -0.5), DVec3::new(1.0, 0.0, 0.5));
+    let top = cuboid(DVec3::new(-0.5, 0.01, -0.5), DVec3::new(0.5, 1.01, 0.5));
+    let n = mesh.positions.len() as u32;
+    mesh.positions.extend(&top.positions);
+    mesh.triangles
+        .extend(top.triangles.iter().map(|t| t.map(|v| v + n)));
+    mesh.face_group = vec![0; mesh.triangles.len()];
+    let (project, rows) = generate("boxes", &mesh, mm(25.0));
+    assert_eq!(project.patches.len(), 2, "{rows:?}");
+    assert_eq!(project.seams.len(), 1, "{:?}", project.seams);
+    let c = covered(&project, &mesh);
+    assert!(c.fraction >= 0.98, "{c:?}");
+    let text = written_pattern(&project, Terms::Us, TextFormat::Text);
+    let assembly = &text[text.find("Assembly").expect("an assembly")..];
+    assert!(assembly.contains("Sew the "), "{assembly}");
+    assert!(assembly.contains("over round"), "{assembly}");
+}

@@ -203,6 +203,22 @@ fn assembly_step(
     sb: Option<&SeamSpan>,
 ) -> String {
     let edge = |s: Option<&SeamSpan>| s.is_some_and(|s| s.along_last_round);
+    // A piece whose first rounds lie on the seam is sewn on by its closed start (a tube's
+    // far end, closed as a filled hole, against the body).
+    let at_start =
+        |s: Option<&SeamSpan>| s.is_some_and(|s| !s.along_last_round && s.last_round <= 2);
+    let by_start = match (at_start(sa), at_start(sb), sa, sb) {
+        (true, false, _, Some(span)) => Some((a, b, span)),
+        (false, true, Some(span), _) => Some((b, a, span)),
+        _ => None,
+    };
+    if let Some((piece, onto, span)) = by_start {
+        return format!(
+            "Sew the closed start (Rnd 1) of the {} flat onto the {}.",
+            display_name(&piece.name).to_lowercase(),
+            span_words(onto, span)
+        );
+    }
     match (edge(sa), edge(sb)) {
         (true, true) => format!(
             "Sew {} to {}, stitch to stitch; stuff firmly before the gap closes.",

@@ -309,12 +309,122 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
             }
         })
         .collect();
+    seams_out.extend(touching_joins(&mut patches));
     seams_out.sort_by_key(|s| s.patches);
     Ok(Patches {
         patches,
         seams: seams_out,
         warnings,
     })
+}
+
+/// A free edge (a boundary not shared with another patch) lies on another patch when at least
+/// this share of its points are within [`TOUCH_REACH`] of that patch's surface.
+const TOUCH_SHARE: f64 = 0.8;
+/// How near a free edge must lie to another patch's surface to be sewn onto it, as a share of
+/// the model's bounding-box diagonal (the Teapot's spout ends about 5 mm, 2.5 %, inside its
+/// body at 150 mm).
+const TOUCH_REACH: f64 = 0.035;
+
+/// Joins between patches that touch without sharing edges (separate surfaces, as the
+/// Teapot's lid, spout and handle are on its body; groups exported apart): every boundary with
+/// no patch across it that lies on another patch's surface is sewn onto that patch there. The
+/// boundary's `neighbour` is set, and the join's curve is the boundary loop (closed), running
+/// along the patch whose edge it is. One join per pair of patches.
+fn touching_joins(patches: &mut [Patch]) -> Vec<SeamJoin> {
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for p in patches.iter().flat_map(|p| &p.positions) {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    let reach = TOUCH_REACH * lo.distance(hi);
+    if patches.len() < 2 || !reach.is_finite() {
+        return Vec::new();
+    }
+    // The surfaces as cut (not their hole-filling fans), built when first needed.
+    let mut index: Vec<Option<SurfaceIndex>> = (0..patches.len()).map(|_| None).collect();
+    let mut out: Vec<SeamJoin> = Vec::new();
+    // (edge's patch, the patch it lies on) of every join made.
+    let mut made: Vec<(usize, usize)> = Vec::new();
+    for p in 0..patches.len() {
+        for b in 0..patches[p].boundaries.len() {
+            if patches[p].boundaries[b].neighbour.is_some() {
+                continue;
+            }
+            let points: Vec<DVec3> = patches[p].boundaries[b]
+                .vertices
+                .iter()
+                .map(|&v| patches[p].positions[v as usize])
+                .collect();
+            let mut best: Option<(f64, usize)> = None;
+            for (q, other) in patches.iter().enumerate() {
+                if q == p {
+                    continue;
+                }
+                let surface = index[q].get_or_insert_with(|| {
+                    SurfaceIndex::new(&other.positions, &other.triangles[..other.faces])
+                });
+                let near = points
+                    .iter()
+                    .filter(|&&x| {
+                        surface
+                            .closest(x)
+                            .is_some_and(|h| h.point.distance(x) <= reach)
+                    })
+                    .count();
+                let share = near as f64 / points.len().max(1) as f64;
+                if share >= TOUCH_SHARE && best.is_none_or(|b| share > b.0) {
+                    best = Some((share, q));
+                }
+            }
+            let Some((_, q)) = best else { continue };
+            // Two rims that meet (a lid in its opening) are one join, not two.
+            if made.contains(&(q, p)) {
+                continue;
+            }
+            made.push((p, q));
+            let pair = [p.min(q), p.max(q)];
+            patches[p].boundaries[b].neighbour = Some(q);
+            let mut curve = points;
+            curve.extend(curve.first().copied());
+            out.push(SeamJoin {
+                patches: pair,
+                curve,
+            });
+        }
+        if !patches[p].boundaries.is_empty() {
+            continue;
+        }
+        // A closed patch against another (two balls, two boxes): sewn where they touch. The
+        // curve is the closed patch's vertices on the other's surface (not in order).
+        for q in 0..patches.len() {
+            if q == p || made.contains(&(q, p)) {
+                continue;
+            }
+            let other = &patches[q];
+            let surface = index[q].get_or_insert_with(|| {
+                SurfaceIndex::new(&other.positions, &other.triangles[..other.faces])
+            });
+            let contact: Vec<DVec3> = patches[p]
+                .positions
+                .iter()
+                .copied()
+                .filter(|&x| {
+                    surface
+                        .closest(x)
+                        .is_some_and(|h| h.point.distance(x) <= reach)
+                })
+                .collect();
+            if contact.len() >= 3 {
+                made.push((p, q));
+                out.push(SeamJoin {
+                    patches: [p.min(q), p.max(q)],
+                    curve: contact,
+                });
+            }
+        }
+    }
+    out
 }
 
 /// The warning for a plane that cut nothing, saying why.

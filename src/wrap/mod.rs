@@ -149,12 +149,10 @@ pub fn wrap_pieces(patch: &Patch, h: f64, w: f64) -> Vec<WrappedPiece> {
         outer_vertices,
         REFINE_ROWS * h,
     );
-    let mut wrapper = Wrapper::new(&surface, h);
-    let mut round = 0u32;
-    let first: Vec<EdgePoint> = if closed {
-        // The first contour is the circle one row round the closing pole: the last round,
-        // closed through its front loops.
-        let Some(pole) = poles::closing_pole(&surface, patch.start) else {
+    if closed {
+        let pieces = poles::closing_pole(&surface, patch.start)
+            .and_then(|pole| wrap_closed(&surface, pole, h, w));
+        let Some(mut pieces) = pieces else {
             let mut out = Contours::default();
             out.warnings.push(Warning::patch(
                 &patch.name,
@@ -162,38 +160,52 @@ pub fn wrap_pieces(patch: &Patch, h: f64, w: f64) -> Vec<WrappedPiece> {
             ));
             return single(out);
         };
-        let seed = [EdgePoint {
-            out: pole,
-            inn: pole,
-            pos: surface.positions[pole as usize],
-        }];
-        round += 1;
-        let step = wrapper.step(&seed, round);
-        match wrapper.choose(step.loops, round) {
-            Some((kept, _)) => kept,
-            None => {
-                return single(Contours {
-                    centre: Centre::Point(seed[0].pos),
-                    ..Contours::default()
-                });
-            }
-        }
-    } else {
-        let mut first: Vec<EdgePoint> = surface
-            .boundary
-            .iter()
-            .map(|&v| EdgePoint {
-                out: v,
-                inn: v,
-                pos: surface.positions[v as usize],
-            })
-            .collect();
-        if boundary_runs_backwards(&surface) {
-            first.reverse();
-        }
-        first
-    };
+        // The closing pole's cap (inside the first contour) belongs to the patch's own piece.
+        let branches: f64 = pieces[1..].iter().map(|p| p.area_mm2).sum();
+        pieces[0].area_mm2 = (patch.area - branches).max(0.0);
+        return pieces;
+    }
+    let mut first: Vec<EdgePoint> = surface
+        .boundary
+        .iter()
+        .map(|&v| EdgePoint {
+            out: v,
+            inn: v,
+            pos: surface.positions[v as usize],
+        })
+        .collect();
+    if boundary_runs_backwards(&surface) {
+        first.reverse();
+    }
+    let mut wrapper = Wrapper::new(&surface, h);
+    wrap_fronts(&mut wrapper, first, 0, false, w)
+}
 
+/// Wraps a closed surface from `pole`: the first contour is the circle one row round it (the
+/// last round, closed through its front loops). `None` when no contour fits.
+fn wrap_closed(surface: &Surface, pole: u32, h: f64, w: f64) -> Option<Vec<WrappedPiece>> {
+    let mut wrapper = Wrapper::new(surface, h);
+    let seed = [EdgePoint {
+        out: pole,
+        inn: pole,
+        pos: surface.positions[pole as usize],
+    }];
+    let step = wrapper.step(&seed, 1);
+    let (kept, _) = wrapper.choose(step.loops, 1)?;
+    Some(wrap_fronts(&mut wrapper, kept, 1, true, w))
+}
+
+/// Wraps from `first` inward until no contour is left, and every branch found on the way from
+/// its own first loop. Rounds are numbered on from `round`.
+fn wrap_fronts(
+    wrapper: &mut Wrapper,
+    first: Vec<EdgePoint>,
+    mut round: u32,
+    closed: bool,
+    w: f64,
+) -> Vec<WrappedPiece> {
+    let surface = wrapper.s;
+    let h = wrapper.h;
     // Fronts still to wrap, last first: (piece, its first loop, the vertices beyond it that
     // were set aside when it was found).
     let mut pieces: Vec<WrappedPiece> = vec![WrappedPiece {
@@ -259,11 +271,6 @@ pub fn wrap_pieces(patch: &Patch, h: f64, w: f64) -> Vec<WrappedPiece> {
         out.centre = centre::centre(last, &region, w);
         pieces[piece].contours = out;
         pieces[piece].area_mm2 = covered_area;
-    }
-    if closed {
-        // The closing pole's cap (inside the first contour) belongs to the patch's own piece.
-        let branches: f64 = pieces[1..].iter().map(|p| p.area_mm2).sum();
-        pieces[0].area_mm2 = (patch.area - branches).max(0.0);
     }
     pieces
 }

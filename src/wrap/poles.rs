@@ -14,11 +14,10 @@ use glam::{DMat3, DVec3};
 
 use super::surface::Surface;
 
-/// The vertex to close at (the wrapping's seed): the farthest from the start pole, which is
-/// the vertex nearest `start` when given, else the end of the longest axis.
+/// The vertex to close at (the wrapping's seed): the farthest along the surface from the
+/// start pole, which is the vertex nearest `start` when given, else the end of the longest axis.
 pub(crate) fn closing_pole(s: &Surface, start: Option<DVec3>) -> Option<u32> {
-    let nv = s.positions.len();
-    if nv == 0 {
+    if s.positions.is_empty() {
         return None;
     }
     let from = match start.filter(|p| p.is_finite()) {
