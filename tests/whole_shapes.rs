@@ -204,3 +204,35 @@ fn two_boxes_that_touch_are_sewn_together_where_they_touch() {
     assert!(assembly.contains("Sew the "), "{assembly}");
     assert!(assembly.contains("over round"), "{assembly}");
 }
+
+#[test]
+fn a_torus_is_refused_with_a_message_and_no_pattern() {
+    let sdf = |p: DVec3| {
+        let q = glam::DVec2::new(glam::DVec2::new(p.x, p.z).length() - 1.0, p.y);
+        q.length() - 0.4
+    };
+    let mesh = knit3d::examples::implicit(
+        &sdf,
+        (DVec3::new(-1.5, -0.5, -1.5), DVec3::new(1.5, 0.5, 1.5)),
+        0.05,
+    );
+    let path = std::env::temp_dir().join(format!("knit3d-whole-torus-{}.obj", std::process::id()));
+    std::fs::write(&path, knit3d::mesh::obj_string(&mesh, "torus")).unwrap();
+    let input = Input {
+        model: &path,
+        seams: None,
+        settings: mm(20.0),
+    };
+    let out = pipeline::generate(&input, &mut |_| {});
+    let _ = std::fs::remove_file(&path);
+    let (project, rows) = out.unwrap();
+    assert!(project.patches.is_empty(), "{rows:?}");
+    assert!(
+        project
+            .warnings
+            .iter()
+            .any(|w| w.message.contains("handle") && w.message.contains("seam")),
+        "{:?}",
+        project.warnings
+    );
+}
