@@ -29,9 +29,11 @@ pub(crate) struct Found {
 }
 
 /// The most corners one face may have. A polygon is fanned into `corners - 2` triangles, all
-/// sharing its first vertex; a toy's faces have a handful of corners, and a face of a million
-/// is a broken or hostile file, refused before it costs time and memory downstream.
-pub const MAX_FACE_CORNERS: usize = 100_000;
+/// sharing its first vertex; a toy's faces have a handful of corners (a cylinder's cap a few
+/// hundred). A fan of thousands of slivers makes the later stages slow (measured: a flat
+/// 2000-gon generates in 3 s, an 8000-gon in 35 s, growing as the square), so a larger face is
+/// a broken or hostile file, refused at its line before it costs time and memory downstream.
+pub const MAX_FACE_CORNERS: usize = 1_000;
 
 /// Statements of the OBJ format that carry nothing we use (free-form geometry, display and
 /// rendering attributes); they are skipped without a word, as `tobj` skips them.
