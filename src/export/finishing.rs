@@ -9,7 +9,7 @@
 use crate::pattern::PatchPattern;
 use crate::project::Project;
 
-use super::written::{SeamSpan, display_name, seam_span};
+use super::place::{SeamSpan, display_name, seam_span};
 
 /// The tail left on a piece whose last round is drawn closed.
 pub const CLOSE_TAIL_CM: u32 = 20;

@@ -9,6 +9,7 @@
 pub mod finishing;
 pub mod json;
 pub mod obj;
+mod place;
 mod report;
 pub mod svg;
 pub mod written;
