@@ -325,11 +325,16 @@ fn title_and_intro(doc: &mut Doc, ctx: &Context) {
     ));
     let estimate = ctx.estimate;
     if estimate.totals.minutes > 0.0 {
+        let t = &estimate.time;
         intro.push(format!(
-            "About {:.0} m of yarn and {} of crochet at {:.0} stitches a minute.",
-            estimate.totals.yarn_m.ceil(),
-            crate::format::duration(estimate.totals.minutes),
-            project.settings.yarn.stitches_per_minute
+            "About {:.0} m of yarn (the sum of the colours below) and about {} of work: {} of crochet at {:.0} stitches a minute with {} colour change{}, and {} to fasten off, stuff and sew together (see Time below).",
+            estimate.totals.yarn_m,
+            crate::format::duration(t.total),
+            crate::format::duration(t.crochet),
+            project.settings.yarn.stitches_per_minute,
+            estimate.totals.colour_changes,
+            if estimate.totals.colour_changes == 1 { "" } else { "s" },
+            crate::format::duration(t.finishing),
         ));
     }
     intro.push(format!("Written in {} crochet terms.", ctx.terms.label()));
@@ -347,7 +352,7 @@ fn materials(doc: &mut Doc, ctx: &Context) {
         let length = match ctx.estimate.colours.get(i) {
             Some(c) => format!(
                 "about {:.0} m ({} skein{} of {:.0} m)",
-                c.length_m.ceil(),
+                c.length_m,
                 c.skeins,
                 if c.skeins == 1 { "" } else { "s" },
                 project.settings.yarn.skein_m
@@ -364,6 +369,12 @@ fn materials(doc: &mut Doc, ctx: &Context) {
         "Crochet hook: {:.2} mm or the size that gives the gauge below (amigurumi is worked tighter than the yarn label suggests)",
         hook_mm(w)
     ).replace(".00 mm", " mm"));
+    if project.palette.len() > 1 {
+        materials.push(format!(
+            "Yarn in all: about {:.0} m (the lengths above added up; each is rounded up to the metre)",
+            ctx.estimate.totals.yarn_m
+        ));
+    }
     materials.push("Polyester fibrefill stuffing".into());
     materials.push("Stitch marker, tapestry needle, scissors".into());
     doc.bullets(&materials);
@@ -423,10 +434,87 @@ fn abbreviations(doc: &mut Doc, ctx: &Context) {
 fn working_notes(doc: &mut Doc, ctx: &Context) {
     let sc = ctx.sc;
     doc.heading("Notes");
-    doc.bullets(&[
+    let mut notes = vec![
         "Work in continuous rounds (a spiral): do not join at the end of a round and do not turn. Mark the first stitch of every round with the stitch marker and move it up as you go.".into(),
         format!("Every round starts where the one below started; \"{sc} 3\" means one {sc} in each of the next 3 stitches."),
         super::finishing::COLOUR_CHANGE.into(),
+    ];
+    notes.extend(colour_notes(ctx));
+    doc.bullets(&notes);
+    time_notes(doc, ctx);
+}
+
+/// The colour work: how many changes each piece has, and how to work changes inside a round.
+fn colour_notes(ctx: &Context) -> Vec<String> {
+    let e = ctx.estimate;
+    if e.totals.colour_changes == 0 {
+        return Vec::new();
+    }
+    let mut items = Vec::new();
+    let per_piece: Vec<String> = e
+        .patches
+        .iter()
+        .filter(|p| p.colour_changes > 0)
+        .map(|p| {
+            format!(
+                "{} {}",
+                display_name(&p.name).to_lowercase(),
+                p.colour_changes
+            )
+        })
+        .collect();
+    items.push(format!(
+        "Colour changes: {} in all ({}); every other piece is one colour.",
+        e.totals.colour_changes,
+        per_piece.join(", ")
+    ));
+    let inside_rounds = ctx
+        .project
+        .patches
+        .iter()
+        .flat_map(crate::colour::changes)
+        .any(|c| c.stitch > 1);
+    if inside_rounds {
+        items.push("Changes inside a round are tapestry crochet: carry the colour not in use along the top of the round below and work over it, so it hides inside the stitches (inside the toy); do not cut it between areas of the same round. Changes at the start of a round (\"change to grey at the start of Rnd 5\") are made in the last stitch of the round before.".into());
+    }
+    items
+}
+
+/// The time estimate and what it assumes.
+fn time_notes(doc: &mut Doc, ctx: &Context) {
+    use crate::format::duration;
+    let e = ctx.estimate;
+    if e.totals.minutes <= 0.0 {
+        return;
+    }
+    let (t, y) = (&e.time, &ctx.project.settings.yarn);
+    doc.heading("Time");
+    doc.bullets(&[
+        format!(
+            "Crochet: {} — {} for the stitches at {:.0} a minute (an inc counts as two), {} for {} colour changes at {} min each.",
+            duration(t.crochet),
+            duration(t.stitches),
+            y.stitches_per_minute,
+            duration(t.colour_changes),
+            e.totals.colour_changes,
+            y.minutes_per_colour_change
+        ),
+        format!(
+            "Finishing: {} — {} to fasten off {} pieces and weave in their ends ({} min each), {} to stuff ({} min per 100 stitches), {} to sew {:.0} cm of seams ({} min per cm).",
+            duration(t.finishing),
+            duration(t.fasten_off),
+            ctx.project.patches.len(),
+            y.minutes_per_piece,
+            duration(t.stuffing),
+            y.stuffing_minutes_per_100_stitches,
+            duration(t.sewing),
+            t.seam_cm,
+            y.sewing_minutes_per_cm
+        ),
+        format!(
+            "In all: about {}. Your own pace is what counts: `knit3d generate` takes --stitches-per-minute, --minutes-per-colour-change, --minutes-per-piece, --stuffing-minutes-per-100-stitches and --sewing-minutes-per-cm.",
+            duration(t.total)
+        ),
     ]);
 }
 
