@@ -455,31 +455,7 @@ mod tests {
     use crate::pattern::written::{fold, round_instructions, round_instructions_coloured};
     use StitchKind::{Dec, Inc, Sc};
 
-    fn round(kinds: &[StitchKind], magic: bool) -> Round {
-        Round {
-            stitches: kinds
-                .iter()
-                .map(|&kind| Stitch {
-                    kind,
-                    into: if magic { 0 } else { kind.into() },
-                    makes: kind.makes(),
-                    colour: 0,
-                    pos: [0.0; 3],
-                })
-                .collect(),
-        }
-    }
-
-    fn seq(parts: &[(StitchKind, usize)]) -> Vec<StitchKind> {
-        parts
-            .iter()
-            .flat_map(|&(k, n)| std::iter::repeat_n(k, n))
-            .collect()
-    }
-
-    fn rep(unit: &[(StitchKind, usize)], times: usize) -> Vec<StitchKind> {
-        (0..times).flat_map(|_| seq(unit)).collect()
-    }
+    use crate::pattern::written::tests::{rep, round, seq};
 
     #[test]
     fn folding_never_reorders_and_round_trips() {

@@ -398,12 +398,13 @@ pub fn colour_name(names: &[String], i: u16) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::pattern::Stitch;
     use StitchKind::{Dec, Inc, Sc};
 
-    fn round(kinds: &[StitchKind], magic: bool) -> Round {
+    /// A round of these kinds (shared with the import tests).
+    pub(crate) fn round(kinds: &[StitchKind], magic: bool) -> Round {
         Round {
             stitches: kinds
                 .iter()
@@ -418,14 +419,14 @@ mod tests {
         }
     }
 
-    fn seq(parts: &[(StitchKind, usize)]) -> Vec<StitchKind> {
+    pub(crate) fn seq(parts: &[(StitchKind, usize)]) -> Vec<StitchKind> {
         parts
             .iter()
             .flat_map(|&(k, n)| std::iter::repeat_n(k, n))
             .collect()
     }
 
-    fn rep(unit: &[(StitchKind, usize)], times: usize) -> Vec<StitchKind> {
+    pub(crate) fn rep(unit: &[(StitchKind, usize)], times: usize) -> Vec<StitchKind> {
         (0..times).flat_map(|_| seq(unit)).collect()
     }
 
