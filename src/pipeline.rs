@@ -282,7 +282,19 @@ pub fn generate(
         })
         .chain(branch_seams)
         .collect();
-    colour::plan(&mut patterns, &mut palette, &seams, &input.settings);
+    let colour::FaceFound { face, hidden } = colour::find_face(
+        &mesh,
+        &patterns,
+        &pattern_faces,
+        input.settings.stitch_width_mm,
+    );
+    colour::plan(
+        &mut patterns,
+        &mut palette,
+        &seams,
+        &hidden,
+        &input.settings,
+    );
     timings.push(("colour".to_string(), clock.elapsed().as_secs_f64()));
 
     let project = Project {
@@ -304,6 +316,7 @@ pub fn generate(
         timings,
         stuffed: None,
         notes: Vec::new(),
+        face,
     };
     Ok((project, rows))
 }

@@ -41,6 +41,82 @@ pub struct Project {
     /// the follower.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<Note>,
+    /// The toy's face (safety eyes, embroidery), from the model's small dark paint.
+    #[serde(default, skip_serializing_if = "Face::is_empty")]
+    pub face: Face,
+}
+
+/// The toy's face: what the model's small dark painted features become (made by
+/// `colour::face` in `generate`). A pair of eyes becomes **safety eyes**, inserted while their
+/// piece is worked, before it is stuffed and closed; a nose or a mouth becomes **embroidery**.
+///
+/// `knit3d print` writes it (the materials list the eyes, the notes carry the safety note for
+/// children under 3, each piece says when to insert or embroider), and the follower prompts
+/// from the same steps: `export::finishing::face_steps(project, piece)` gives each step of a
+/// piece with the round after which it is done (`FaceStep::after_round`) and its text.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Face {
+    /// Safety eyes, in pairs as found (usually one pair).
+    pub eyes: Vec<SafetyEye>,
+    /// Embroidered features (nose, mouth), largest first.
+    pub embroidery: Vec<Embroidery>,
+}
+
+impl Face {
+    pub fn is_empty(&self) -> bool {
+        self.eyes.is_empty() && self.embroidery.is_empty()
+    }
+}
+
+/// One safety eye. Rounds and stitches are 1-based, as the pattern prints them ("Rnd 10",
+/// "st 12", counting from the first stitch of the round).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SafetyEye {
+    /// The piece it goes into.
+    pub patch: String,
+    /// Its post goes between Rnd `round` and Rnd `round + 1`.
+    pub round: usize,
+    /// Above this stitch of Rnd `round`.
+    pub stitch: usize,
+    /// The standard size (diameter) to buy, in mm (6, 8, 9, 10, 12, 15, ...).
+    pub size_mm: u32,
+    /// The diameter of the painted eye it replaces, in mm.
+    pub painted_mm: f32,
+    /// Where the painted eye is on the surface, in millimetres (the stitches' units).
+    pub pos: [f32; 3],
+}
+
+/// How an embroidered feature is stitched.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EmbroideryStitch {
+    /// A small filled area (a nose): straight stitches side by side until it is covered.
+    Satin,
+    /// A line (a mouth): back stitch along it.
+    Back,
+}
+
+/// One embroidered feature. Rounds and stitches are 1-based, as printed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Embroidery {
+    /// The piece it is embroidered on.
+    pub patch: String,
+    /// What it is: "nose", "nostril", "mouth", "mark".
+    pub what: String,
+    pub stitch: EmbroideryStitch,
+    /// The rounds it spans, first and last.
+    pub rounds: [usize; 2],
+    /// Its middle: st `centre[1]` of Rnd `centre[0]`.
+    pub centre: [usize; 2],
+    /// For a line, its two ends as [round, stitch]; for an area, the ends of its long axis.
+    pub ends: [[usize; 2]; 2],
+    /// Its painted length and width, in mm.
+    pub size_mm: [f32; 2],
+    /// The painted colour, and the name of the yarn (or floss) to embroider it in.
+    pub rgb: [u8; 3],
+    pub yarn: String,
+    /// Where it is on the surface, in millimetres.
+    pub pos: [f32; 3],
 }
 
 /// A line of a written pattern that is not a round, where it was written.
@@ -138,6 +214,72 @@ impl Project {
     /// Total stitches over all patches.
     pub fn stitch_count(&self) -> usize {
         self.patches.iter().map(|p| p.stitch_count()).sum()
+    }
+}
+
+impl Project {
+    /// The face's pieces exist and its rounds and stitches lie on them.
+    fn check_face(&self) -> std::result::Result<(), String> {
+        let piece = |name: &str| self.patches.iter().find(|p| p.name == name);
+        let on = |p: &PatchPattern, [r, s]: [usize; 2]| {
+            r >= 1
+                && p.rounds
+                    .get(r - 1)
+                    .is_some_and(|round| s >= 1 && s <= round.stitches.len())
+        };
+        for (i, eye) in self.face.eyes.iter().enumerate() {
+            let Some(p) = piece(&eye.patch) else {
+                return Err(format!(
+                    "face, eye {}: no patch {:?}",
+                    i + 1,
+                    crate::files::printable(&eye.patch)
+                ));
+            };
+            if !on(p, [eye.round, eye.stitch]) || eye.round >= p.rounds.len() {
+                return Err(format!(
+                    "face, eye {}: not between two rounds of {:?}",
+                    i + 1,
+                    p.name
+                ));
+            }
+            if !(finite3(&eye.pos)
+                && eye.painted_mm.is_finite()
+                && (1..=100).contains(&eye.size_mm))
+            {
+                return Err(format!("face, eye {}: not a finite size and place", i + 1));
+            }
+        }
+        for (i, e) in self.face.embroidery.iter().enumerate() {
+            let Some(p) = piece(&e.patch) else {
+                return Err(format!(
+                    "face, embroidery {}: no patch {:?}",
+                    i + 1,
+                    crate::files::printable(&e.patch)
+                ));
+            };
+            let places = [e.centre, e.ends[0], e.ends[1]];
+            if !places.iter().all(|&at| on(p, at))
+                || e.rounds[0] > e.rounds[1]
+                || e.rounds[1] > p.rounds.len()
+                || e.rounds[0] == 0
+            {
+                return Err(format!(
+                    "face, embroidery {}: not on the rounds of {:?}",
+                    i + 1,
+                    p.name
+                ));
+            }
+            if let Some(problem) = name_problem(&e.yarn).or_else(|| name_problem(&e.what)) {
+                return Err(format!("face, embroidery {}: {problem}", i + 1));
+            }
+            if !(finite3(&e.pos) && e.size_mm.iter().all(|v| v.is_finite())) {
+                return Err(format!(
+                    "face, embroidery {}: not a finite size and place",
+                    i + 1
+                ));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -283,6 +425,7 @@ impl Project {
             }
             crate::pattern::check_workable(patch).map_err(|e| format!("{place}: {e}"))?;
         }
+        self.check_face()?;
         for (i, seam) in self.seams.iter().enumerate() {
             for name in &seam.patches {
                 if let Some(problem) = name_problem(name) {

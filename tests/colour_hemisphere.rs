@@ -362,3 +362,82 @@ fn fewer_colours_when_asked() {
     assert_eq!(three, again);
     let _ = PI;
 }
+
+/// Cream, with two black eyes of `EYE_MM` between round 10 and 11, 7 stitches apart, and a
+/// black nose below them: vertex paint on a fine hemisphere.
+fn a_face() -> (Mesh, PatchPattern) {
+    const EYE_MM: f64 = 9.0;
+    let mut mesh = hemisphere_of(80, 240);
+    let pattern = latitude_pattern();
+    let theta = 10.5 * STITCH / R;
+    // Round 10's stitches are 2π/n apart in longitude: the eyes are 7 of them apart.
+    let n = pattern.rounds[9].stitches.len() as f64;
+    let half = 3.5 * TAU / n;
+    let on = |theta: f64, phi: f64| {
+        R * DVec3::new(
+            theta.sin() * phi.cos(),
+            theta.cos(),
+            theta.sin() * phi.sin(),
+        )
+    };
+    let eyes = [on(theta, PI - half), on(theta, PI + half)];
+    let nose = on(theta + 3.0 * STITCH / R, PI);
+    mesh.vertex_colour = Some(
+        mesh.positions
+            .iter()
+            .map(|p| {
+                let eye = eyes.iter().any(|e| e.distance(*p) <= EYE_MM / 2.0);
+                if eye || nose.distance(*p) <= 3.5 {
+                    [0.05, 0.05, 0.05]
+                } else {
+                    [0.95, 0.9, 0.8]
+                }
+            })
+            .collect(),
+    );
+    (mesh, pattern)
+}
+
+#[test]
+fn two_dark_dots_become_safety_eyes_placed_by_round_and_a_third_a_nose() {
+    let (mesh, pattern) = a_face();
+    let patterns = vec![pattern];
+    let found = colour::find_face(&mesh, &patterns, &[], STITCH);
+    let face = &found.face;
+    assert_eq!(face.eyes.len(), 2, "{face:?}");
+    for eye in &face.eyes {
+        assert_eq!(eye.patch, "dome");
+        assert_eq!(eye.round, 10, "{eye:?}");
+        assert!((8.0..=10.0).contains(&eye.painted_mm), "{eye:?}");
+        assert_eq!(eye.size_mm, 9, "{eye:?}");
+    }
+    let n = patterns[0].rounds[9].stitches.len();
+    let (a, b) = (face.eyes[0].stitch, face.eyes[1].stitch);
+    let apart = a.abs_diff(b).min(n - a.abs_diff(b));
+    assert!((6..=8).contains(&apart), "{a} and {b} of {n}");
+    assert_eq!(face.embroidery.len(), 1, "{face:?}");
+    let nose = &face.embroidery[0];
+    assert_eq!(
+        (nose.what.as_str(), nose.stitch, nose.yarn.as_str()),
+        ("nose", knit3d::project::EmbroideryStitch::Satin, "black")
+    );
+    assert!((12..=14).contains(&nose.centre[0]), "{nose:?}");
+    // The stitches under the eyes and the nose are hidden from the colour plan; no others.
+    let hidden = found.hidden[0].iter().filter(|h| **h).count();
+    assert!((3..=20).contains(&hidden), "{hidden} hidden");
+}
+
+#[test]
+fn dark_patches_without_a_pair_are_no_face() {
+    // One dark dot is a spot, not an eye; the colour plan keeps it or not.
+    let (mut mesh, pattern) = a_face();
+    let colours = mesh.vertex_colour.as_mut().unwrap();
+    for (c, p) in colours.iter_mut().zip(&mesh.positions) {
+        if p.z > 0.0 {
+            *c = [0.95, 0.9, 0.8];
+        }
+    }
+    let found = colour::find_face(&mesh, &[pattern], &[], STITCH);
+    assert!(found.face.is_empty(), "{:?}", found.face);
+    assert!(found.hidden[0].iter().all(|h| !h));
+}

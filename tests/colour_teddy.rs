@@ -93,3 +93,57 @@ fn a_solid_colour_for_the_muzzle() {
     assert_eq!(share(muzzle, c), 1.0);
     assert_eq!(palette.len(), 3, "{palette:?}");
 }
+
+#[test]
+fn the_teddy_gets_safety_eyes_placed_by_round_and_an_embroidered_nose() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("patterns");
+    let (model, seams) = (dir.join("teddy.obj"), dir.join("teddy.seams.ron"));
+    let input = knit3d::pipeline::Input {
+        model: &model,
+        seams: Some(&seams),
+        settings: Settings::default(),
+    };
+    let (project, _) = knit3d::pipeline::generate(&input, &mut |_| {}).unwrap();
+    let face = &project.face;
+    // The painted eyes are 6.5 mm across, level, either side of the middle (x = 0).
+    assert_eq!(face.eyes.len(), 2, "{face:?}");
+    let (l, r) = (&face.eyes[0], &face.eyes[1]);
+    for eye in [l, r] {
+        assert_eq!((eye.patch.as_str(), eye.size_mm), ("head", 6), "{eye:?}");
+    }
+    assert_eq!(l.round, r.round);
+    assert!((l.pos[0] + r.pos[0]).abs() < 1.0 && l.pos[0].abs() > 5.0);
+    let nose = &face.embroidery;
+    assert_eq!(nose.len(), 1, "{nose:?}");
+    assert_eq!(
+        (nose[0].patch.as_str(), nose[0].what.as_str()),
+        ("muzzle", "nose")
+    );
+    // The printed pattern lists them and places the eyes by round, before stuffing the head.
+    let text = knit3d::export::written_pattern(
+        &project,
+        knit3d::pattern::written::Terms::Us,
+        knit3d::export::TextFormat::Text,
+    );
+    assert!(text.contains("- Safety eyes, 6 mm, black, with their washers: 1 pair"));
+    assert!(text.contains("for the nose"));
+    assert!(text.contains("children under 3"));
+    let insert = format!(
+        "Insert the 6 mm safety eyes between Rnd {} and {}, ",
+        l.round,
+        l.round + 1
+    );
+    let head = text.find("Head (make 1)").unwrap();
+    let at = text.find(&insert).expect(&insert);
+    let stuffing = head + text[head..].find("Start stuffing").unwrap();
+    assert!(
+        head < at && at < stuffing,
+        "the eyes go in before the head is stuffed"
+    );
+    assert!(text.contains("Embroider the nose in black yarn (or embroidery floss) on the muzzle"));
+    // The eyes' and nose's paint costs no colour change: the head and muzzle are one colour.
+    for name in ["head", "muzzle"] {
+        let p = project.patches.iter().find(|p| p.name == name).unwrap();
+        assert!(colour::changes(p).is_empty(), "{name}");
+    }
+}

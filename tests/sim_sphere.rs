@@ -102,6 +102,7 @@ fn project_of(pattern: PatchPattern) -> Project {
         timings: vec![],
         stuffed: None,
         notes: Vec::new(),
+        face: Default::default(),
     }
 }
 

@@ -8,10 +8,13 @@
 //!   yarn ([`names`]).
 //! * [`plan`] turns the painted stitches into colour work a crocheter would do: runs of at
 //!   least three stitches, borders on round starts, nothing spent under pieces sewn on top.
+//! * [`face`] finds the face: small dark painted features become safety eyes and
+//!   embroidery ([`crate::project::Face`]); the stitches under them are hidden from the plan.
 //! * [`changes`] lists where the yarn changes in a pattern, in working order.
 //! * [`parse_colour`] reads a seam file's `"#rrggbb"` or colour name; [`name_of`] names an RGB.
 
 mod changes;
+pub mod face;
 mod names;
 mod paint;
 mod palette;
@@ -20,6 +23,7 @@ pub mod sample;
 mod specks;
 
 pub use changes::{ColourChange, changes};
+pub use face::{FaceFound, find_face};
 pub use names::{DEFAULT_YARN, NAMES, name_of, parse_colour};
 pub use paint::{Painted, paint, paint_patches};
 pub use palette::{BLEND_DELTA_E, MIN_YARN_DELTA_E};

@@ -4,7 +4,8 @@
 //! Entry point: [`plan`]. For every piece, in this order:
 //!
 //! 1. **Covered stitches.** Stitches inside a seam that is not the piece's own edge (where the
-//!    muzzle, an ear or the head is sewn on top) are hidden: they take the colour of the stitch
+//!    muzzle, an ear or the head is sewn on top), and those under a safety eye or embroidery,
+//!    are hidden: they take the colour of the stitch
 //!    worked before them, so they never cost a change.
 //! 2. **Bands.** Each round's main colour is the colour most of its visible stitches have.
 //! 3. **Islands.** Stitches not in their round's main colour form islands (connected areas of one
@@ -49,18 +50,25 @@ pub const FRINGE_ROUNDS: usize = 2;
 
 /// Makes the colour plan of every piece (see the module doc) and drops the yarns it no longer
 /// uses from `palette` (renumbering the stitches; the order is kept). `seams` are the
-/// project's, in the same units as the stitches (millimetres). Returns how many stitches
-/// changed colour.
+/// project's, in the same units as the stitches (millimetres). `hidden[i]`: stitches of
+/// pattern `i` under the face (safety eyes, embroidery: see [`super::face`]), hidden like
+/// covered ones; may be shorter than `patterns`. Returns how many stitches changed colour.
 pub fn plan(
     patterns: &mut [PatchPattern],
     palette: &mut Vec<Yarn>,
     seams: &[Seam],
+    hidden: &[Vec<bool>],
     settings: &Settings,
 ) -> usize {
     let reach = (settings.stitch_width_mm.max(settings.row_height_mm) * 1.5) as f32;
     let mut changed = 0;
-    for p in patterns.iter_mut() {
-        let covered = covered_stitches(p, seams, reach);
+    for (i, p) in patterns.iter_mut().enumerate() {
+        let mut covered = covered_stitches(p, seams, reach);
+        if let Some(h) = hidden.get(i) {
+            for (c, h) in covered.iter_mut().zip(h) {
+                *c |= *h;
+            }
+        }
         let before: Vec<u16> = colours(p);
         let after = plan_piece(p, &covered, settings.colour_work);
         changed += before.iter().zip(&after).filter(|(a, b)| a != b).count();

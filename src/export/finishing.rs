@@ -3,8 +3,9 @@
 //! `knit3d print` writes these texts and the companion (`knit3d open`) prompts with the same
 //! ones, so the two never disagree.
 //!
-//! Entry points: [`piece_finish`] for one piece, [`assembly_steps`] for the whole toy,
-//! [`COLOUR_CHANGE`] and [`colour_change_ahead`] for colour changes.
+//! Entry points: [`piece_finish`] for one piece, [`face_steps`] for its safety eyes and
+//! embroidery, [`assembly_steps`] for the whole toy, [`COLOUR_CHANGE`] and
+//! [`colour_change_ahead`] for colour changes.
 
 use crate::pattern::PatchPattern;
 use crate::project::Project;
@@ -250,5 +251,129 @@ fn assembly_step(
                 display_name(&b.name).to_lowercase()
             ),
         },
+    }
+}
+
+/// The safety note the pattern's notes carry when a toy has safety eyes.
+pub const SAFETY_EYES_NOTE: &str = "Safety eyes are not safe for children under 3 (a pulled-off eye can be swallowed): for a toy for a child under 3, embroider the eyes instead, in satin stitch with black yarn, where the safety eyes would go.";
+
+/// What a face step is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FaceStepKind {
+    /// Insert the safety eyes: once the rounds around them are worked, before stuffing (the
+    /// washers go on from the inside, so it must still be open).
+    SafetyEyes,
+    /// Embroider a feature: after the piece is fastened off (before it is sewn on).
+    Embroidery,
+}
+
+/// One step of a piece's face (see [`crate::project::Face`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FaceStep {
+    /// Done once this many rounds of the piece are worked (1-based: after Rnd `after_round`).
+    /// Safety eyes come before that round's stuffing step, embroidery after the piece's end.
+    pub after_round: usize,
+    pub kind: FaceStepKind,
+    /// What the pattern says (and the follower prompts).
+    pub text: String,
+}
+
+/// The face steps of piece `p`, in working order: its safety eyes (one step for all of them)
+/// and each embroidered feature.
+pub fn face_steps(project: &Project, p: &PatchPattern) -> Vec<FaceStep> {
+    let mut steps = Vec::new();
+    let eyes: Vec<&crate::project::SafetyEye> = project
+        .face
+        .eyes
+        .iter()
+        .filter(|e| e.patch == p.name && e.round < p.rounds.len())
+        .collect();
+    let rounds = p.rounds.len();
+    if let Some(highest) = eyes.iter().map(|e| e.round + 1).max() {
+        let finish = piece_finish(project, p);
+        let after = finish
+            .stuff_after
+            .map_or(rounds, |s| s + 1)
+            .max(highest)
+            .min(rounds);
+        steps.push(FaceStep {
+            after_round: after,
+            kind: FaceStepKind::SafetyEyes,
+            text: eyes_text(p, &eyes),
+        });
+    }
+    for e in project.face.embroidery.iter().filter(|e| e.patch == p.name) {
+        steps.push(FaceStep {
+            after_round: rounds,
+            kind: FaceStepKind::Embroidery,
+            text: embroidery_text(p, e),
+        });
+    }
+    steps
+}
+
+fn eyes_text(p: &PatchPattern, eyes: &[&crate::project::SafetyEye]) -> String {
+    const COUNTING: &str = "counting from the first stitch of the round";
+    let sizes: Vec<u32> = eyes.iter().map(|e| e.size_mm).collect();
+    let one_size = sizes.iter().all(|&s| s == sizes[0]);
+    let what = match (eyes.len(), one_size) {
+        (1, _) => format!("the {} mm safety eye", sizes[0]),
+        (_, true) => format!("the {} mm safety eyes", sizes[0]),
+        _ => "the safety eyes".to_string(),
+    };
+    let finish = "Check that they sit level and look right, then push the washers on firmly from the inside, before you stuff.";
+    let level = eyes.len() == 2 && eyes[0].round == eyes[1].round;
+    if level && one_size {
+        let (a, b) = (
+            eyes[0].stitch.min(eyes[1].stitch),
+            eyes[0].stitch.max(eyes[1].stitch),
+        );
+        let n = p.rounds[eyes[0].round - 1].stitches.len();
+        let apart = (b - a).min(n + a - b);
+        return format!(
+            "Insert {what} between Rnd {} and {}, {apart} sts apart (above st {a} and st {b} of Rnd {}, {COUNTING}). {finish}",
+            eyes[0].round,
+            eyes[0].round + 1,
+            eyes[0].round
+        );
+    }
+    let each: Vec<String> = eyes
+        .iter()
+        .map(|e| {
+            format!(
+                "{}between Rnd {} and {} above st {} of Rnd {}",
+                if one_size {
+                    String::new()
+                } else {
+                    format!("a {} mm eye ", e.size_mm)
+                },
+                e.round,
+                e.round + 1,
+                e.stitch,
+                e.round
+            )
+        })
+        .collect();
+    format!("Insert {what}: {} ({COUNTING}). {finish}", each.join("; "))
+}
+
+fn embroidery_text(p: &PatchPattern, e: &crate::project::Embroidery) -> String {
+    use crate::project::EmbroideryStitch;
+    let rounds = if e.rounds[0] == e.rounds[1] {
+        format!("Rnd {}", e.rounds[0])
+    } else {
+        format!("Rnd {}–{}", e.rounds[0], e.rounds[1])
+    };
+    let piece = display_name(&p.name).to_lowercase();
+    let size = format!("about {:.0} × {:.0} mm", e.size_mm[0], e.size_mm[1]);
+    match e.stitch {
+        EmbroideryStitch::Satin => format!(
+            "Embroider the {} in {} yarn (or embroidery floss) on the {piece}, over {rounds}, centred on st {} of Rnd {} (counting from the first stitch of the round): {size}. Work satin stitch: straight stitches side by side across it, close together, until it is covered; hide the ends inside.",
+            e.what, e.yarn, e.centre[1], e.centre[0]
+        ),
+        EmbroideryStitch::Back => format!(
+            "Embroider the {} in {} yarn (or embroidery floss) on the {piece}: back stitch from st {} of Rnd {} to st {} of Rnd {} (counting from the first stitch of the round), {:.0} mm long; hide the ends inside.",
+            e.what, e.yarn, e.ends[0][1], e.ends[0][0], e.ends[1][1], e.ends[1][0], e.size_mm[0]
+        ),
     }
 }

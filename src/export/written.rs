@@ -11,6 +11,7 @@ use crate::pattern::written::{Terms, colour_name, round_instructions_coloured};
 use crate::pattern::{PatchPattern, Start, StitchKind};
 use crate::project::Project;
 
+use super::finishing::FaceStepKind;
 pub use super::place::{SeamSpan, display_name, seam_span};
 
 /// Plain text or Markdown.
@@ -110,8 +111,16 @@ fn pieces<'a>(project: &'a Project, terms: Terms, names: &[String]) -> Vec<Piece
     for (i, p) in project.patches.iter().enumerate() {
         let lines = round_lines(p, terms, names);
         let first_colour = first_colour(p);
+        // A piece with a face (eyes, embroidery) is worked on its own.
+        let has_face = |p: &PatchPattern| {
+            let face = &project.face;
+            face.eyes.iter().any(|e| e.patch == p.name)
+                || face.embroidery.iter().any(|e| e.patch == p.name)
+        };
         match out.iter_mut().find(|piece| {
-            piece.lines == lines
+            !has_face(p)
+                && !has_face(piece.patterns[0])
+                && piece.lines == lines
                 && first_colour == first_colour_of(piece)
                 && piece.patterns[0].start == p.start
         }) {
@@ -375,9 +384,55 @@ fn materials(doc: &mut Doc, ctx: &Context) {
             ctx.estimate.totals.yarn_m
         ));
     }
+    materials.extend(face_materials(project));
     materials.push("Polyester fibrefill stuffing".into());
     materials.push("Stitch marker, tapestry needle, scissors".into());
     doc.bullets(&materials);
+}
+
+/// The face's materials: safety eyes by size, and the yarn for each embroidery colour.
+fn face_materials(project: &Project) -> Vec<String> {
+    let face = &project.face;
+    let mut out = Vec::new();
+    let mut sizes: Vec<u32> = face.eyes.iter().map(|e| e.size_mm).collect();
+    sizes.sort_unstable();
+    sizes.dedup();
+    for size in sizes {
+        let n = face.eyes.iter().filter(|e| e.size_mm == size).count();
+        let count = match n {
+            2 => "1 pair".to_string(),
+            n if n % 2 == 0 => format!("{} pairs", n / 2),
+            1 => "1".to_string(),
+            n => format!("{n}"),
+        };
+        out.push(format!(
+            "Safety eyes, {size} mm, black, with their washers: {count} (or black yarn to embroider them: see the notes)"
+        ));
+    }
+    let mut yarns: Vec<&str> = Vec::new();
+    for e in &face.embroidery {
+        if !yarns.contains(&e.yarn.as_str()) {
+            yarns.push(&e.yarn);
+        }
+    }
+    for yarn in yarns {
+        let what: Vec<&str> = face
+            .embroidery
+            .iter()
+            .filter(|e| e.yarn == yarn)
+            .map(|e| e.what.as_str())
+            .fold(Vec::new(), |mut v, w| {
+                if !v.contains(&w) {
+                    v.push(w);
+                }
+                v
+            });
+        out.push(format!(
+            "A scrap (about 1 m) of {yarn} yarn or embroidery floss, for the {}",
+            what.join(" and ")
+        ));
+    }
+    out
 }
 
 /// Step 3: the gauge.
@@ -440,6 +495,9 @@ fn working_notes(doc: &mut Doc, ctx: &Context) {
         super::finishing::COLOUR_CHANGE.into(),
     ];
     notes.extend(colour_notes(ctx));
+    if !ctx.project.face.eyes.is_empty() {
+        notes.push(super::finishing::SAFETY_EYES_NOTE.into());
+    }
     doc.bullets(&notes);
     time_notes(doc, ctx);
 }
@@ -525,8 +583,16 @@ fn piece_section(doc: &mut Doc, ctx: &Context, piece: &Piece) {
     doc.heading(&piece_heading(&piece.patterns));
     piece_opening(doc, ctx, p);
     let finish = super::finishing::piece_finish(ctx.project, p);
+    let face = super::finishing::face_steps(ctx.project, p);
     for line in &piece.lines {
         doc.step(Some(&line.label()), &line.text);
+        for step in face.iter().filter(|s| {
+            s.kind == FaceStepKind::SafetyEyes
+                && s.after_round >= line.first
+                && s.after_round <= line.last
+        }) {
+            doc.step(None, &step.text);
+        }
         if finish
             .stuff_after
             .is_some_and(|r| r + 1 >= line.first && r < line.last)
@@ -535,6 +601,9 @@ fn piece_section(doc: &mut Doc, ctx: &Context, piece: &Piece) {
         }
     }
     doc.step(None, &finish.end);
+    for step in face.iter().filter(|s| s.kind == FaceStepKind::Embroidery) {
+        doc.step(None, &step.text);
+    }
     doc.end_steps();
 }
 

@@ -261,6 +261,7 @@ pub fn import(text: &str, source: &str, options: &Options) -> Result<Imported, I
         timings: Vec::new(),
         stuffed: None,
         notes,
+        face: Default::default(),
     };
     project.check().map_err(ImportError::Project)?;
     Ok(Imported {
