@@ -1,12 +1,15 @@
 //! The knitted toy as a mesh: a vertex per stitch, links with the pattern's rest lengths, and
 //! triangles between neighbouring rounds (for normals).
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use glam::DVec3;
 
 use crate::pattern::{PatchPattern, Start};
 use crate::project::Project;
+
+/// The links made so far, by their ends (smaller first).
+type Seen = HashSet<(u32, u32), foldhash::fast::FixedState>;
 
 /// A link that resists stretching past `rest`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,7 +55,7 @@ pub fn skin(project: &Project) -> Skin {
         }
     }
     skin.stitches = skin.positions.len();
-    let mut seen = HashSet::new();
+    let mut seen = Seen::default();
     for (p, patch) in project.patches.iter().enumerate() {
         let tri_start = skin.triangles.len();
         patch_strips(&mut skin, &mut seen, patch, p, firsts[p], w, h);
@@ -62,7 +65,7 @@ pub fn skin(project: &Project) -> Skin {
     skin
 }
 
-fn add_link(skin: &mut Skin, seen: &mut HashSet<(u32, u32)>, a: u32, b: u32, rest: f64) {
+fn add_link(skin: &mut Skin, seen: &mut Seen, a: u32, b: u32, rest: f64) {
     if a != b && seen.insert((a.min(b), a.max(b))) {
         skin.links.push(Link { a, b, rest });
     }
@@ -70,7 +73,7 @@ fn add_link(skin: &mut Skin, seen: &mut HashSet<(u32, u32)>, a: u32, b: u32, res
 
 fn patch_strips(
     skin: &mut Skin,
-    seen: &mut HashSet<(u32, u32)>,
+    seen: &mut Seen,
     patch: &PatchPattern,
     p: usize,
     first: usize,
@@ -206,14 +209,7 @@ fn sample_polyline(pts: &[DVec3], t: f64) -> DVec3 {
 
 /// Triangulates the strip between two rounds by walking both in order of their loop fractions,
 /// and links each upper stitch to the lower stitches beside it.
-fn zip(
-    skin: &mut Skin,
-    seen: &mut HashSet<(u32, u32)>,
-    lower: &Side,
-    upper: &Side,
-    w: f64,
-    h: f64,
-) {
+fn zip(skin: &mut Skin, seen: &mut Seen, lower: &Side, upper: &Side, w: f64, h: f64) {
     let (m, n) = (lower.vertex.len(), upper.vertex.len());
     if m == 0 || n == 0 {
         return;
@@ -276,13 +272,7 @@ fn orient_patch(skin: &mut Skin, tri_start: usize) {
 
 /// Sews each patch's last round onto the patch it is joined to: every stitch of the last round
 /// is tied to the nearest stitch of the other patch.
-fn sew(
-    skin: &mut Skin,
-    seen: &mut HashSet<(u32, u32)>,
-    project: &Project,
-    firsts: &[usize],
-    h: f64,
-) {
+fn sew(skin: &mut Skin, seen: &mut Seen, project: &Project, firsts: &[usize], h: f64) {
     let index_of = |name: &str| project.patches.iter().position(|p| p.name == name);
     for seam in &project.seams {
         let (Some(a), Some(b)) = (index_of(&seam.patches[0]), index_of(&seam.patches[1])) else {
@@ -310,16 +300,87 @@ fn sew(
                 continue;
             }
             let other = firsts[y]..firsts[y] + project.patches[y].stitch_count();
+            let grid = PointGrid::new(&skin.positions, other, h);
             for v in last_verts {
-                let p = skin.positions[v];
-                if let Some(nearest) = other.clone().min_by(|&i, &j| {
-                    p.distance_squared(skin.positions[i])
-                        .total_cmp(&p.distance_squared(skin.positions[j]))
-                }) {
-                    add_link(skin, seen, v as u32, nearest as u32, 0.25 * h);
+                if let Some(nearest) = grid.nearest(&skin.positions, skin.positions[v]) {
+                    add_link(skin, seen, v as u32, nearest, 0.25 * h);
                 }
             }
         }
+    }
+}
+
+/// A uniform hash grid over a range of the skin's vertices, for nearest-vertex queries in time
+/// independent of how many there are (sewing every stitch of a last round onto the nearest
+/// stitch of the other patch was quadratic).
+struct PointGrid {
+    cell: f64,
+    cells: HashMap<[i64; 3], Vec<u32>, foldhash::fast::FixedState>,
+    /// The range of cell coordinates in use, to know when a search has seen every cell.
+    lo: [i64; 3],
+    hi: [i64; 3],
+}
+
+impl PointGrid {
+    fn new(positions: &[DVec3], vertices: std::ops::Range<usize>, cell: f64) -> PointGrid {
+        let cell = cell.max(1e-9);
+        let mut grid = PointGrid {
+            cell,
+            cells: HashMap::default(),
+            lo: [i64::MAX; 3],
+            hi: [i64::MIN; 3],
+        };
+        for v in vertices {
+            let key = grid.key(positions[v]);
+            for (k, &c) in key.iter().enumerate() {
+                grid.lo[k] = grid.lo[k].min(c);
+                grid.hi[k] = grid.hi[k].max(c);
+            }
+            grid.cells.entry(key).or_default().push(v as u32);
+        }
+        grid
+    }
+
+    fn key(&self, p: DVec3) -> [i64; 3] {
+        (p / self.cell).floor().as_i64vec3().to_array()
+    }
+
+    /// The nearest vertex to `p`, the lowest-numbered of equally near ones (as a scan in
+    /// order finds).
+    fn nearest(&self, positions: &[DVec3], p: DVec3) -> Option<u32> {
+        let c = self.key(p);
+        let mut best: Option<(f64, u32)> = None;
+        // Shells of cells at Chebyshev distance r from p's cell: a vertex in shell r + 1 or
+        // beyond is at least r cells away.
+        for r in 0i64.. {
+            for dx in -r..=r {
+                for dy in -r..=r {
+                    let on_face = dx.abs() == r || dy.abs() == r;
+                    let dzs: &mut dyn Iterator<Item = i64> = if on_face {
+                        &mut (-r..=r)
+                    } else {
+                        &mut [-r, r].into_iter()
+                    };
+                    for dz in dzs {
+                        let Some(vs) = self.cells.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) else {
+                            continue;
+                        };
+                        for &v in vs {
+                            let d = p.distance_squared(positions[v as usize]);
+                            if best.is_none_or(|(bd, bv)| d < bd || (d == bd && v < bv)) {
+                                best = Some((d, v));
+                            }
+                        }
+                    }
+                }
+            }
+            let reach = r as f64 * self.cell;
+            let seen_all = (0..3).all(|k| c[k] - r <= self.lo[k] && c[k] + r >= self.hi[k]);
+            if seen_all || best.is_some_and(|(d, _)| d < reach * reach) {
+                break;
+            }
+        }
+        best.map(|(_, v)| v)
     }
 }
 
@@ -330,4 +391,40 @@ fn distance_to_polyline(p: DVec3, pts: &[DVec3]) -> f64 {
     pts.windows(2)
         .map(|s| p.distance(crate::geom::closest_on_segment(p, s[0], s[1])))
         .fold(f64::INFINITY, f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_grid_finds_what_a_scan_finds() {
+        // Points on a lumpy sphere, some repeated (ties go to the lower index, as a scan's).
+        let pts: Vec<DVec3> = (0..900)
+            .map(|i| {
+                let (a, b) = ((i % 30) as f64 * 0.21, (i / 30) as f64 * 0.1);
+                DVec3::new(a.cos() * b.sin(), a.sin() * b.sin(), b.cos()) * (20.0 + (i % 7) as f64)
+            })
+            .chain([DVec3::ZERO, DVec3::ZERO])
+            .collect();
+        let range = 10..pts.len();
+        let grid = PointGrid::new(&pts, range.clone(), 3.0);
+        for k in 0..300 {
+            let q = DVec3::new(
+                (k as f64 * 0.37).sin() * 40.0,
+                (k as f64 * 0.91).cos() * 30.0,
+                (k as f64 * 0.13).sin() * 60.0,
+            );
+            let scan = range.clone().min_by(|&i, &j| {
+                q.distance_squared(pts[i])
+                    .total_cmp(&q.distance_squared(pts[j]))
+            });
+            assert_eq!(grid.nearest(&pts, q), scan.map(|v| v as u32), "{q}");
+        }
+        assert_eq!(grid.nearest(&pts, DVec3::ZERO), Some(900));
+        assert_eq!(
+            PointGrid::new(&pts, 0..0, 3.0).nearest(&pts, DVec3::ZERO),
+            None
+        );
+    }
 }
