@@ -45,6 +45,8 @@ pub struct PatchRow {
     pub topology: Topology,
     /// For a branch cut off where the rounds split: the piece it is sewn onto.
     pub branch_of: Option<String>,
+    /// For a limb cut off automatically (no seam file): the piece it is sewn onto.
+    pub limb_of: Option<String>,
     /// `None` when the patch was not knitted (one with a handle, say).
     pub knitted: Option<PatchCounts>,
 }
@@ -173,7 +175,23 @@ pub fn generate(
             input.model.display()
         )));
     }
-    let seam_file = seam_file.map(|s| s.scaled(model_unit_mm));
+    let mut seam_file = seam_file.map(|s| s.scaled(model_unit_mm));
+    let single_group = (1..mesh.triangles.len()).all(|t| {
+        mesh.face_group.get(t).copied().unwrap_or(0)
+            == mesh.face_group.first().copied().unwrap_or(0)
+    });
+    let auto = if seam_file.is_none() && single_group {
+        segment::auto_seams(
+            &mesh,
+            input.settings.row_height_mm,
+            input.settings.stitch_width_mm,
+        )
+    } else {
+        None
+    };
+    if let Some(auto) = &auto {
+        seam_file = Some(auto.seams.clone());
+    }
     timings.push(("load".to_string(), clock.elapsed().as_secs_f64()));
 
     progress(Stage::Segmentation);
@@ -186,6 +204,14 @@ pub fn generate(
     warnings.extend(seg_warnings);
     timings.push(("segmentation".to_string(), clock.elapsed().as_secs_f64()));
 
+    // The automatic cut's limbs are sewn onto its main piece.
+    let limb_of = |name: &str| {
+        let auto = auto.as_ref()?;
+        auto.limbs
+            .iter()
+            .any(|l| l.name == name)
+            .then(|| segment::AUTO_BODY.to_string())
+    };
     let mut wrapping = 0.0;
     let mut meshing = 0.0;
     let mut rows = Vec::new();
@@ -207,6 +233,7 @@ pub fn generate(
                 boundaries: patch.boundaries.len(),
                 topology: patch.topology,
                 branch_of: None,
+                limb_of: limb_of(&patch.name),
                 knitted: None,
             });
             continue;
@@ -242,6 +269,7 @@ pub fn generate(
                 boundaries: if k == 0 { patch.boundaries.len() } else { 1 },
                 topology: patch.topology,
                 branch_of: piece.parent.map(|p| names[p].clone()),
+                limb_of: if k == 0 { limb_of(&patch.name) } else { None },
                 knitted: Some(PatchCounts::of(&pattern)),
             });
             if let (Some(parent), Some(cut)) = (piece.parent, contours.loops.first()) {

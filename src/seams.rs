@@ -101,6 +101,11 @@ pub struct NamedPatch {
     /// to the far side of the patch and closed there.
     #[serde(default)]
     pub start: Option<[f64; 3]>,
+    /// Work the patch closed, pole to pole, even where it was cut: every cut is a hole that is
+    /// closed (the pieces cut off there are sewn on over it), as a body with its limbs cut
+    /// off is made.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub closed: bool,
 }
 
 /// Parses a seam file's text.

@@ -551,6 +551,7 @@ fn bad_meshes_are_errors_not_panics() {
             inside: [f64::NAN; 3],
             colour: None,
             start: None,
+            closed: false,
         }],
     };
     let p = segment(&m, Some(&s)).unwrap();

@@ -118,16 +118,61 @@ fn the_teapot_places_its_lid_spout_and_handle() {
     assert!(assembly.contains("onto the body over rounds"), "{assembly}");
 }
 
+/// Without a seam file the model is cut automatically: a closed body and its limbs, each
+/// sewn on where it was cut, every round workable and (almost) every point covered.
+fn cut_automatically(model: &std::path::Path, at_least: usize) -> Project {
+    let project = generate(model, None);
+    let names: Vec<&str> = project.patches.iter().map(|p| p.name.as_str()).collect();
+    eprintln!("{}: {names:?}", model.display());
+    assert!(names.len() >= at_least, "{names:?}");
+    assert_eq!(names[0], "body", "{names:?}");
+    let text = written_pattern(&project, Terms::Us, TextFormat::Text);
+    let assembly = &text[text.find("Assembly").expect("an assembly")..];
+    for name in &names[1..] {
+        assert!(
+            assembly
+                .lines()
+                .any(|l| l.contains(&format!("the {name} ")) && l.contains("onto the body")),
+            "{name} is not placed on the body:\n{assembly}"
+        );
+    }
+    project
+}
+
 #[test]
-fn closed_models_without_seam_files_are_worked_whole() {
+fn spot_without_a_seam_file_is_cut_into_a_body_and_its_limbs() {
     let Some(model) = support::model("spot/spot.obj") else {
         return;
     };
-    // Spot closed, no seams: one piece from a pole, every round workable. Its short legs are
-    // reached from one side first, so the rounds run down them rather than splitting round
-    // them (no branch pieces yet: that needs cuts at the legs' roots), and the rounds that
-    // turn on a leg leave 2 % of the surface more than a stitch from a stitch.
-    let project = generate(&model, None);
+    // Before: one piece worked pole to pole, its legs reached from one side (98.0 %).
+    let project = cut_automatically(&model, 4);
+    let names: Vec<&str> = project.patches.iter().map(|p| p.name.as_str()).collect();
+    for limb in [
+        "front left leg",
+        "front right leg",
+        "back left leg",
+        "back right leg",
+        "left ear",
+        "right ear",
+    ] {
+        assert!(names.contains(&limb), "{limb} missing: {names:?}");
+    }
     let (all, _) = coverages(&project, &model);
-    assert!(all.fraction >= 0.975, "{all:?}");
+    assert!(all.fraction >= 0.98, "{all:?}");
+}
+
+#[test]
+fn the_bunny_and_suzanne_without_seam_files_are_workable_and_covered() {
+    for (model, at_least) in [
+        (support::model("stanford-bunny/stanford-bunny.obj"), 3),
+        (support::model("suzanne/suzanne.obj"), 1),
+    ] {
+        let Some(model) = model else { continue };
+        let project = generate(&model, None);
+        let names: Vec<&str> = project.patches.iter().map(|p| p.name.as_str()).collect();
+        eprintln!("{}: {names:?}", model.display());
+        assert!(names.len() >= at_least, "{names:?}");
+        let (all, _) = coverages(&project, &model);
+        assert!(all.fraction >= 0.98, "{}: {all:?}", model.display());
+    }
 }

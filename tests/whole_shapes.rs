@@ -21,16 +21,31 @@ use knit3d::settings::{Scale, Settings};
 
 /// Generates a project from `mesh` (written to a temporary OBJ) with no seam file.
 fn generate(name: &str, mesh: &Mesh, settings: Settings) -> (Project, Vec<pipeline::PatchRow>) {
+    generate_with(name, mesh, settings, None)
+}
+
+/// Generates a project from `mesh` with the seam file `seams` (its text), if any.
+fn generate_with(
+    name: &str,
+    mesh: &Mesh,
+    settings: Settings,
+    seams: Option<&str>,
+) -> (Project, Vec<pipeline::PatchRow>) {
     let path: PathBuf =
         std::env::temp_dir().join(format!("knit3d-whole-{name}-{}.obj", std::process::id()));
     std::fs::write(&path, knit3d::mesh::obj_string(mesh, name)).unwrap();
+    let seams_path = path.with_extension("seams.ron");
+    if let Some(text) = seams {
+        std::fs::write(&seams_path, text).unwrap();
+    }
     let input = Input {
         model: &path,
-        seams: None,
+        seams: seams.map(|_| seams_path.as_path()),
         settings,
     };
     let out = pipeline::generate(&input, &mut |_| {});
     let _ = std::fs::remove_file(&path);
+    let _ = std::fs::remove_file(&seams_path);
     let (project, rows) = out.unwrap_or_else(|e| panic!("{name}: {e}"));
     for p in &project.patches {
         check_workable(p).unwrap_or_else(|e| panic!("{name}: {}: {e}", p.name));
@@ -133,7 +148,9 @@ fn y_tube(r: f64) -> Mesh {
 fn a_forked_tube_becomes_a_main_piece_and_a_branch_sewn_on_where_it_splits() {
     let mesh = y_tube(0.5);
     // 20 mm per unit: the tubes are 20 mm across (about 12 stitches round), the Y 100 mm tall.
-    let (project, rows) = generate("y", &mesh, mm(20.0));
+    // An empty seam file: the Y is one closed patch (not cut automatically), and its rounds
+    // split at the fork.
+    let (project, rows) = generate_with("y", &mesh, mm(20.0), Some("(seams: [])"));
     let names: Vec<&str> = project.patches.iter().map(|p| p.name.as_str()).collect();
     assert_eq!(names.len(), 2, "{names:?} {rows:?}");
     // (Surface nets leave a few degenerate faces for the loader to drop.)
@@ -171,6 +188,125 @@ fn a_forked_tube_becomes_a_main_piece_and_a_branch_sewn_on_where_it_splits() {
         sew.contains("over rounds") || sew.contains("over round"),
         "{sew}"
     );
+}
+
+#[test]
+fn a_forked_tube_without_a_seam_file_is_cut_where_its_arms_join() {
+    let mesh = y_tube(0.5);
+    let (project, rows) = generate("y-auto", &mesh, mm(20.0));
+    assert!(project.patches.len() >= 3, "{rows:?}");
+    let c = covered(&project, &mesh);
+    assert!(c.fraction >= 0.99, "{c:?}");
+    assert_every_piece_is_sewn_on(&project);
+}
+
+/// Every piece but the first is sewn onto another, and the printed Assembly says where.
+fn assert_every_piece_is_sewn_on(project: &Project) {
+    let text = written_pattern(project, Terms::Us, TextFormat::Text);
+    let assembly = &text[text.find("Assembly").expect("an assembly")..];
+    for p in &project.patches[1..] {
+        assert!(
+            project.seams.iter().any(|s| s.patches.contains(&p.name)),
+            "{} is not sewn on",
+            p.name
+        );
+        assert!(
+            assembly
+                .lines()
+                .any(|l| l.contains(&format!("the {} ", p.name)) && l.contains("over round")),
+            "{} is not placed:\n{assembly}",
+            p.name
+        );
+    }
+}
+
+/// A four-legged animal: an ellipsoid body, 3 × 1.6 × 1.6 units along z, on four legs of
+/// radius 0.3 reaching 1.2 below it, blended smoothly.
+fn four_legs() -> Mesh {
+    let sdf = |p: DVec3| {
+        let body = {
+            let r = DVec3::new(0.8, 0.8, 1.5);
+            let q = p / r;
+            (q.length() - 1.0) * r.min_element()
+        };
+        let leg = |x: f64, z: f64| {
+            let a = DVec3::new(x, -0.3, z);
+            let b = DVec3::new(x, -1.6, z);
+            let ab = b - a;
+            let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+            (p - (a + ab * t)).length() - 0.3
+        };
+        let k = 0.1;
+        let smin = |a: f64, b: f64| {
+            let h = (0.5 + 0.5 * (b - a) / k).clamp(0.0, 1.0);
+            b + (a - b) * h - k * h * (1.0 - h)
+        };
+        [
+            leg(0.45, 0.9),
+            leg(-0.45, 0.9),
+            leg(0.45, -0.9),
+            leg(-0.45, -0.9),
+        ]
+        .into_iter()
+        .fold(body, smin)
+    };
+    knit3d::examples::implicit(
+        &sdf,
+        (DVec3::new(-1.0, -2.0, -1.8), DVec3::new(1.0, 1.0, 1.8)),
+        0.05,
+    )
+}
+
+#[test]
+fn a_body_on_four_legs_without_a_seam_file_is_five_pieces() {
+    let mesh = four_legs();
+    // 25 mm per unit: legs 15 mm across (about 9 stitches round) and 30 mm long, the body
+    // 75 mm long.
+    let (project, rows) = generate("four-legs", &mesh, mm(25.0));
+    let mut names: Vec<&str> = project.patches.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names[0], "body", "{rows:?}");
+    names.sort_unstable();
+    assert_eq!(
+        names,
+        [
+            "back left leg",
+            "back right leg",
+            "body",
+            "front left leg",
+            "front right leg"
+        ],
+        "{rows:?}"
+    );
+    // Facing +z (no ears to say otherwise), its own left is +x.
+    let leg = |name: &str| {
+        let p = project.patches.iter().find(|p| p.name == name).unwrap();
+        let n = p.stitch_count() as f64;
+        let mean: [f64; 3] = p
+            .rounds
+            .iter()
+            .flat_map(|r| &r.stitches)
+            .fold([0.0; 3], |acc, s| {
+                [0, 1, 2].map(|k| acc[k] + s.pos[k] as f64 / n)
+            });
+        DVec3::from_array(mean) / project.model_unit_mm
+    };
+    let fl = leg("front left leg");
+    assert!(fl.x > 0.3 && fl.z > 0.6 && fl.y < -0.5, "{fl}");
+    let br = leg("back right leg");
+    assert!(br.x < -0.3 && br.z < -0.6, "{br}");
+    // The body is closed, the legs worked from the foot to the cut: 30 mm is about 6 rounds
+    // (with the foot's cap), 9 or so stitches round.
+    let body = &project.patches[0];
+    assert_eq!(body.start, Start::MagicRing);
+    for p in &project.patches[1..] {
+        let counts: Vec<u32> = p.rounds.iter().map(|r| r.count()).collect();
+        assert!((4..=10).contains(&counts.len()), "{}: {counts:?}", p.name);
+        let last = *counts.last().unwrap();
+        assert!((7..=13).contains(&last), "{}: {counts:?}", p.name);
+    }
+    let c = covered(&project, &mesh);
+    assert!(c.fraction >= 0.99, "{c:?}");
+    assert_every_piece_is_sewn_on(&project);
 }
 
 /// An axis-aligned box from `lo` to `hi`, meshed as a closed surface.

@@ -25,6 +25,9 @@ pub fn report(project: &Project, rows: &[PatchRow]) -> String {
     for row in rows {
         let topology = match (&row.branch_of, row.topology) {
             (Some(parent), _) => format!("branch of {parent}"),
+            (None, _) if row.limb_of.is_some() => {
+                format!("cut off {}", row.limb_of.as_deref().unwrap_or(""))
+            }
             (None, Topology::Disk) => "disk".to_string(),
             (None, Topology::DiskWithHoles { holes }) => format!("disk, {holes} holes filled"),
             (None, Topology::Sphere) => "closed, pole to pole".to_string(),
@@ -47,6 +50,26 @@ pub fn report(project: &Project, rows: &[PatchRow]) -> String {
             }
             None => out.push_str("      (not knitted)\n"),
         }
+    }
+    let limbs: Vec<&PatchRow> = rows.iter().filter(|r| r.limb_of.is_some()).collect();
+    if let Some(first) = limbs.first() {
+        let body = first.limb_of.as_deref().unwrap_or("");
+        let _ = writeln!(
+            out,
+            "\nno seam file, so cut automatically: the {body}, worked closed pole to pole, and {} {} cut off where {} it and sewn on there ({}; knit3d print's Assembly says over which rounds and stitches). A seam file (--seams) decides the cuts instead.",
+            limbs.len(),
+            if limbs.len() == 1 { "piece" } else { "pieces" },
+            if limbs.len() == 1 {
+                "it joins"
+            } else {
+                "they join"
+            },
+            limbs
+                .iter()
+                .map(|r| r.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+        );
     }
     out.push('\n');
     out.push_str(&yarn_summary(&crate::yarn::estimate(project)));

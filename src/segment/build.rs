@@ -251,6 +251,26 @@ fn majority(vertices: &[u32], neighbours: &[Option<usize>], positions: &[DVec3])
         .map(|e| e.0)
 }
 
+/// Makes a disk (with holes or not) a closed patch, worked pole to pole: its outer boundary is
+/// filled too. Its boundaries stay listed (they are where the pieces cut off are sewn on).
+pub(crate) fn close(patch: &mut Patch) {
+    if !matches!(
+        patch.topology,
+        Topology::Disk | Topology::DiskWithHoles { .. }
+    ) {
+        return;
+    }
+    if let Some(outer) = patch.boundaries.first() {
+        fill(
+            &mut patch.positions,
+            &mut patch.triangles,
+            &mut patch.source_face,
+            outer,
+        );
+    }
+    patch.topology = Topology::Sphere;
+}
+
 /// Closes a hole with a fan around a new centre vertex (the loop's length-weighted centroid).
 fn fill(
     positions: &mut Vec<DVec3>,

@@ -16,6 +16,7 @@
 
 mod build;
 mod cut;
+mod limbs;
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -25,6 +26,7 @@ use crate::mesh::closest::SurfaceIndex;
 use crate::seams::{Seam, SeamFile};
 use crate::{Error, Warning};
 use cut::{CutMesh, EdgeMap, Selection, key};
+pub use limbs::{AUTO_BODY, AutoCut, Limb, auto_seams};
 
 /// What kind of surface a patch is, from its boundaries and Euler characteristic.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -195,6 +197,7 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
     let mut names: Vec<Option<String>> = vec![None; pieces.len()];
     let mut rank: Vec<(u8, usize)> = vec![(2, 0); pieces.len()];
     let mut starts: Vec<Option<DVec3>> = vec![None; pieces.len()];
+    let mut closes: Vec<bool> = vec![false; pieces.len()];
     if let Some(file) = seams.filter(|f| !f.patches.is_empty()) {
         let index = SurfaceIndex::new(&cm.positions, &cm.triangles);
         for (k, named) in file.patches.iter().enumerate() {
@@ -210,6 +213,7 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
                 None => {
                     names[p] = Some(named.name.clone());
                     starts[p] = named.start.map(DVec3::from_array);
+                    closes[p] = named.closed;
                     rank[p] = (0, k);
                 }
             }
@@ -277,6 +281,9 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
         };
         patch.name = final_names[p].clone();
         patch.start = starts[p];
+        if closes[p] {
+            build::close(&mut patch);
+        }
         for b in &mut patch.boundaries {
             b.neighbour = b.neighbour.map(|q| new_index[q]);
         }

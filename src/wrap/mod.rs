@@ -19,7 +19,7 @@ mod surface;
 use glam::DVec3;
 
 use crate::Warning;
-use crate::segment::Patch;
+use crate::segment::{Patch, Topology};
 
 use march::{EdgePoint, loop_length};
 use nearest::PolylineDistance;
@@ -112,7 +112,11 @@ pub fn wrap(patch: &Patch, h: f64, w: f64) -> Contours {
 /// `BRANCH_MIN_STITCHES` stitches are left to the rounds around them.
 pub fn wrap_pieces(patch: &Patch, h: f64, w: f64) -> Vec<WrappedPiece> {
     let n = patch.positions.len() as u32;
-    let outer = patch.boundaries.first();
+    // A closed patch may still list the cuts that were filled (where pieces are sewn on).
+    let outer = match patch.topology {
+        Topology::Sphere => None,
+        _ => patch.boundaries.first(),
+    };
     let boundary: Vec<DVec3> = outer
         .map(|b| {
             b.vertices
