@@ -358,6 +358,9 @@ fn generate(args: GenerateArgs) -> Result<()> {
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
+    // Notes for the person generating, not the crocheter: on stderr (never in print or the
+    // follower). Not eprint!: it panics when standard error is closed.
+    let _ = std::io::stderr().write_all(knit3d::export::notes(&project).as_bytes());
     files::stdout(&format!(
         "{}wrote {}\n",
         knit3d::export::report(&project, &rows),

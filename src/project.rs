@@ -328,6 +328,18 @@ fn finite3(p: &[f32; 3]) -> bool {
 }
 
 impl Project {
+    /// The warnings meant for the crocheter: those of reading a written pattern (`knit3d
+    /// import`: a round that does not add up). A generated project's warnings are notes for
+    /// the person generating it (`generate` prints them on stderr); the printed pattern and
+    /// the follower leave them out.
+    pub fn crocheter_warnings(&self) -> &[Warning] {
+        if self.model.faces == 0 {
+            &self.warnings
+        } else {
+            &[]
+        }
+    }
+
     /// Checks what the file format cannot: the settings within `generate`'s limits, every patch
     /// workable (DESIGN.md §3) and within the stitch limits, colours in the palette, names
     /// usable, numbers finite. Returns the place and what is wrong.

@@ -1,5 +1,7 @@
 //! `knit3d print PROJECT [--terms us|uk] [--format text|markdown]`.
 
+mod support;
+
 use std::process::Command;
 
 use knit3d::fixtures::samples;
@@ -39,5 +41,44 @@ fn print_writes_the_pattern_in_us_and_uk_terms() {
     assert!(err.contains("teddy.knit.ron"), "{err}");
     let (code, _, _) = run(&["print", p, "--terms", "fr"]);
     assert_eq!(code, Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The generator's notes ("the contour wants 21 stitches but is worked with 16") are for the
+/// person generating: `generate` writes them on stderr, and neither its report on stdout nor
+/// `print` carries them (issue #11, item 8). Spot's body needs such notes on today's counts.
+#[test]
+fn generator_notes_go_to_stderr_not_into_the_pattern() {
+    let Some(spot) = support::model("spot/spot.obj") else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("knit3d-notes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("spot.knit.ron");
+    let seams = support::fixture("spot.seams.ron");
+    let (code, out, err) = run(&[
+        "generate",
+        spot.to_str().unwrap(),
+        "--seams",
+        seams.to_str().unwrap(),
+        "-o",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.lines().any(|l| l.starts_with("note: ")), "{err}");
+    for line in err.lines().filter(|l| !l.trim().is_empty()) {
+        assert!(line.starts_with("note: "), "{line:?} in\n{err}");
+    }
+    assert!(
+        !out.contains("note: ") && !out.contains("warnings:"),
+        "{out}"
+    );
+    let (code, pattern, _) = run(&["print", path.to_str().unwrap()]);
+    assert_eq!(code, Some(0));
+    assert!(
+        !pattern.contains("Notes from the pattern generator"),
+        "{pattern}"
+    );
+    assert!(!pattern.contains("the contour wants"), "{pattern}");
     let _ = std::fs::remove_dir_all(&dir);
 }

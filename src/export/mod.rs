@@ -14,7 +14,7 @@ mod report;
 pub mod svg;
 pub mod written;
 
-pub use report::{fidelity_report, report, yarn_summary};
+pub use report::{fidelity_report, notes, report, yarn_summary};
 pub use written::{TextFormat, written_pattern};
 
 use std::path::{Path, PathBuf};

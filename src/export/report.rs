@@ -1,4 +1,5 @@
-//! The report `knit3d generate` prints: a table per patch, the timings, the warnings.
+//! The report `knit3d generate` prints: a table per patch and the timings on stdout, the
+//! generator's notes on stderr.
 
 use std::fmt::Write;
 
@@ -78,13 +79,17 @@ pub fn report(project: &Project, rows: &[PatchRow]) -> String {
     for (stage, seconds) in &project.timings {
         let _ = writeln!(out, "{stage:<14} {seconds:>10.4}");
     }
-    if !project.warnings.is_empty() {
-        out.push_str("\nwarnings:\n");
-        for w in &project.warnings {
-            let _ = writeln!(out, "  - {w}");
-        }
-    }
     out
+}
+
+/// The generator's notes for the person generating (`generate` prints them on stderr): where
+/// a round's count was adjusted, a contour skipped, the mesh repaired. One line each.
+pub fn notes(project: &Project) -> String {
+    project
+        .warnings
+        .iter()
+        .map(|w| format!("note: {w}\n"))
+        .collect()
 }
 
 /// What `knit3d simulate` prints: steps, time and the fidelity table.

@@ -639,13 +639,15 @@ fn assembly(doc: &mut Doc, ctx: &Context) {
     doc.bullets(&steps);
 }
 
-/// Step 8: the generator's warnings, if any.
+/// Step 8: for a pattern read from a written one, what did not add up (a generated project's
+/// warnings are notes for the person generating it, printed by `generate`, not here).
 fn generator_notes(doc: &mut Doc, project: &Project) {
-    if project.warnings.is_empty() {
+    let warnings = project.crocheter_warnings();
+    if warnings.is_empty() {
         return;
     }
     doc.heading("Notes from the pattern generator");
-    let warnings: Vec<String> = project.warnings.iter().map(|w| w.to_string()).collect();
+    let warnings: Vec<String> = warnings.iter().map(|w| w.to_string()).collect();
     doc.bullets(&warnings);
 }
 
@@ -673,6 +675,22 @@ mod tests {
             assert!(text.contains(want), "missing {want:?} in\n{text}");
         }
         assert!(text.contains("over rounds 4–6"), "{text}");
+    }
+
+    #[test]
+    fn generator_notes_are_for_imported_patterns_only() {
+        let mut project = samples::ball();
+        project.warnings.push(crate::Warning::new(
+            "the contour wants 21 stitches but is worked with 16",
+        ));
+        // Read from a written pattern (no model): what did not add up is the crocheter's.
+        let text = written_pattern(&project, Terms::Us, TextFormat::Text);
+        assert!(text.contains("wants 21 stitches"), "{text}");
+        // Generated from a model: a note for the person generating, not in the pattern.
+        project.model.faces = 100;
+        let text = written_pattern(&project, Terms::Us, TextFormat::Text);
+        assert!(!text.contains("wants 21"), "{text}");
+        assert!(!text.contains("Notes from the pattern generator"), "{text}");
     }
 
     #[test]

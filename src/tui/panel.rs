@@ -243,10 +243,10 @@ pub fn lines(app: &App, totals: &Totals) -> Vec<Line<'static>> {
     out.push(Line::default());
     out.push(heading("Time"));
     out.extend(time_lines(app, totals));
-    if !app.project.warnings.is_empty() {
+    if !app.project.crocheter_warnings().is_empty() {
         out.push(Line::default());
         out.push(heading("Warnings"));
-        for w in &app.project.warnings {
+        for w in app.project.crocheter_warnings() {
             out.push(Line::from(format!("• {w}")));
         }
     }
@@ -255,7 +255,7 @@ pub fn lines(app: &App, totals: &Totals) -> Vec<Line<'static>> {
 
 /// One line for narrow screens, under the written round.
 pub fn summary(app: &App, totals: &Totals) -> Line<'static> {
-    let warnings = match app.project.warnings.len() {
+    let warnings = match app.project.crocheter_warnings().len() {
         0 => String::new(),
         1 => " · 1 warning".into(),
         n => format!(" · {n} warnings"),
