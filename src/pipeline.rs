@@ -175,13 +175,18 @@ pub fn generate(
             input.model.display()
         )));
     }
-    let mut seam_file = seam_file.map(|s| s.scaled(model_unit_mm));
+    let seam_file = seam_file.map(|s| s.scaled(model_unit_mm));
+    timings.push(("load".to_string(), clock.elapsed().as_secs_f64()));
+
+    progress(Stage::Segmentation);
+    let clock = Instant::now();
+    // Without a seam file or groups, a closed model is cut into a body and its limbs.
     let single_group = (1..mesh.triangles.len()).all(|t| {
         mesh.face_group.get(t).copied().unwrap_or(0)
             == mesh.face_group.first().copied().unwrap_or(0)
     });
-    let auto = if seam_file.is_none() && single_group {
-        segment::auto_seams(
+    let automatic = if seam_file.is_none() && single_group {
+        segment::cut_automatically(
             &mesh,
             input.settings.row_height_mm,
             input.settings.stitch_width_mm,
@@ -189,18 +194,15 @@ pub fn generate(
     } else {
         None
     };
-    if let Some(auto) = &auto {
-        seam_file = Some(auto.seams.clone());
-    }
-    timings.push(("load".to_string(), clock.elapsed().as_secs_f64()));
-
-    progress(Stage::Segmentation);
-    let clock = Instant::now();
+    let (cut, auto) = match automatic {
+        Some((patches, auto)) => (patches, Some(auto)),
+        None => (segment::segment(&mesh, seam_file.as_ref())?, None),
+    };
     let Patches {
         patches,
         seams: joins,
         warnings: seg_warnings,
-    } = segment::segment(&mesh, seam_file.as_ref())?;
+    } = cut;
     warnings.extend(seg_warnings);
     timings.push(("segmentation".to_string(), clock.elapsed().as_secs_f64()));
 

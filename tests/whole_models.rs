@@ -128,7 +128,9 @@ fn cut_automatically(model: &std::path::Path, at_least: usize) -> Project {
     assert_eq!(names[0], "body", "{names:?}");
     let text = written_pattern(&project, Terms::Us, TextFormat::Text);
     let assembly = &text[text.find("Assembly").expect("an assembly")..];
-    for name in &names[1..] {
+    // Every limb cut off (not the separate parts: Suzanne's eyeballs) is placed on the body.
+    let limbs = names[1..].iter().filter(|n| !n.starts_with("patch "));
+    for name in limbs {
         assert!(
             assembly
                 .lines()
@@ -162,17 +164,28 @@ fn spot_without_a_seam_file_is_cut_into_a_body_and_its_limbs() {
 }
 
 #[test]
-fn the_bunny_and_suzanne_without_seam_files_are_workable_and_covered() {
-    for (model, at_least) in [
-        (support::model("stanford-bunny/stanford-bunny.obj"), 3),
-        (support::model("suzanne/suzanne.obj"), 1),
-    ] {
-        let Some(model) = model else { continue };
-        let project = generate(&model, None);
-        let names: Vec<&str> = project.patches.iter().map(|p| p.name.as_str()).collect();
-        eprintln!("{}: {names:?}", model.display());
-        assert!(names.len() >= at_least, "{names:?}");
-        let (all, _) = coverages(&project, &model);
-        assert!(all.fraction >= 0.98, "{}: {all:?}", model.display());
+fn the_bunny_without_a_seam_file_is_a_body_its_ears_and_tail() {
+    let Some(model) = support::model("stanford-bunny/stanford-bunny.obj") else {
+        return;
+    };
+    // Before: one piece from its base (the holes' rim) with its ears as branches (99.3 %).
+    let project = cut_automatically(&model, 4);
+    let names: Vec<&str> = project.patches.iter().map(|p| p.name.as_str()).collect();
+    for limb in ["left ear", "right ear", "tail"] {
+        assert!(names.contains(&limb), "{limb} missing: {names:?}");
     }
+    let (all, _) = coverages(&project, &model);
+    assert!(all.fraction >= 0.98, "{all:?}");
+}
+
+#[test]
+fn suzanne_without_a_seam_file_is_workable_and_covered() {
+    let Some(model) = support::model("suzanne/suzanne.obj") else {
+        return;
+    };
+    // A head, open at the eyes, with separate eyeballs: the chin and an ear are cut off (the
+    // other ear's cut cannot be followed on so coarse a mesh: it stays a branch of the body).
+    let project = cut_automatically(&model, 2);
+    let (all, _) = coverages(&project, &model);
+    assert!(all.fraction >= 0.98, "{all:?}");
 }

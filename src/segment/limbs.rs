@@ -131,6 +131,13 @@ pub fn auto_seams(mesh: &Mesh, h: f64, w: f64) -> Option<AutoCut> {
             kept.push(c);
         }
     }
+    // The body's point: the most central vertex on no limb.
+    let body = (0..graph.positions.len())
+        .filter(|&v| {
+            d[v].is_finite() && kept.iter().all(|c| c.tip_distance[v] >= c.level + 2.0 * h)
+        })
+        .min_by(|&a, &b| d[a].total_cmp(&d[b]).then(a.cmp(&b)))
+        .unwrap_or(centre as usize);
     let mut limbs: Vec<Limb> = kept.into_iter().map(|c| c.limb).collect();
     if limbs.is_empty() {
         return None;
@@ -166,7 +173,7 @@ pub fn auto_seams(mesh: &Mesh, h: f64, w: f64) -> Option<AutoCut> {
         0,
         NamedPatch {
             name: AUTO_BODY.to_string(),
-            inside: graph.positions[centre as usize].to_array(),
+            inside: graph.positions[body].to_array(),
             colour: None,
             start: None,
             closed: true,
@@ -299,6 +306,101 @@ fn name_limbs(limbs: &[Limb], graph: &Graph) -> Vec<String> {
     names
 }
 
+/// Cuts `mesh` (no seam file) automatically: [`auto_seams`], then [`super::segment`] along
+/// them. A limb whose cut did not come out clean (a line that could not be followed, a piece
+/// that is not a disk, a sliver) is left on the body and the mesh is cut again without it.
+/// `None` when there is no limb to cut (or none cut clean).
+pub fn cut_automatically(mesh: &Mesh, h: f64, w: f64) -> Option<(super::Patches, AutoCut)> {
+    let mut auto = auto_seams(mesh, h, w)?;
+    let parts = {
+        let mut uf = super::cut::UnionFind::new(mesh.positions.len());
+        for t in &mesh.triangles {
+            uf.union(t[0], t[1]);
+            uf.union(t[1], t[2]);
+        }
+        let mut roots: Vec<u32> = mesh.triangles.iter().map(|t| uf.find(t[0])).collect();
+        roots.sort_unstable();
+        roots.dedup();
+        roots.len()
+    };
+    let mut tries: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    for _ in 0..6 {
+        let patches = super::segment(mesh, Some(&auto.seams)).ok()?;
+        let bad: Vec<String> = auto
+            .limbs
+            .iter()
+            .filter(|l| {
+                let label = format!("\"{}\"", l.name);
+                patches
+                    .warnings
+                    .iter()
+                    .any(|w| w.message.contains(&label) || w.patch.as_deref() == Some(&l.name))
+                    || !patches
+                        .patches
+                        .iter()
+                        .any(|p| p.name == l.name && p.topology == super::Topology::Disk)
+            })
+            .map(|l| l.name.clone())
+            .collect();
+        let clean = patches.patches.len() == auto.limbs.len() + parts;
+        if bad.is_empty() && clean {
+            return Some((patches, auto));
+        }
+        if bad.is_empty() {
+            // A sliver between cuts: give up the smallest limb.
+            if let Some(l) = auto.limbs.iter().min_by(|a, b| a.area.total_cmp(&b.area)) {
+                let name = l.name.clone();
+                auto.drop(&name);
+            }
+        }
+        for name in bad {
+            // A line that could not be followed: once more with a point between every two,
+            // then without it.
+            let Some(limb) = auto.limbs.iter_mut().find(|l| l.name == name) else {
+                continue;
+            };
+            if tries.insert(name.clone(), limb.ring.len()).is_none() {
+                limb.ring = densify(&limb.ring);
+                let points: Vec<[f64; 3]> = limb.ring.iter().map(|p| p.to_array()).collect();
+                for seam in &mut auto.seams.seams {
+                    if let Seam::Line {
+                        name: Some(n),
+                        points: p,
+                        ..
+                    } = seam
+                        && *n == name
+                    {
+                        *p = points.clone();
+                    }
+                }
+            } else {
+                auto.drop(&name);
+            }
+        }
+        if auto.limbs.is_empty() {
+            return None;
+        }
+    }
+    None
+}
+
+impl AutoCut {
+    /// Leaves the limb `name` on the body: no cut, no piece.
+    fn drop(&mut self, name: &str) {
+        self.limbs.retain(|l| l.name != name);
+        self.seams.seams.retain(|s| s.name() != Some(name));
+        self.seams.patches.retain(|p| p.name != name);
+    }
+}
+
+/// A closed polyline with a point added halfway along every side.
+fn densify(points: &[DVec3]) -> Vec<DVec3> {
+    let n = points.len();
+    (0..n)
+        .flat_map(|i| [points[i], points[i].lerp(points[(i + 1) % n], 0.5)])
+        .collect()
+}
+
 /// A region of the merge tree that merged into a larger one.
 struct Death {
     tip: u32,
@@ -373,9 +475,10 @@ impl Graph {
             .iter()
             .map(|t| tri_area(t.map(|v| positions[v as usize])))
             .sum();
-        // Small holes are allowed (the Bunny's base): all of them together shorter than a
-        // fifth of the round of a disk of the part's area.
-        if border_length > 0.2 * 2.0 * (std::f64::consts::PI * area_total).sqrt() {
+        // Small holes are allowed (the Bunny's base, 327 mm at 150 mm, is 0.4 of it): all of
+        // them together shorter than half the round of a disk of the part's area (an open
+        // hemisphere's rim is 0.71 of it).
+        if border_length > 0.5 * 2.0 * (std::f64::consts::PI * area_total).sqrt() {
             return None;
         }
         // No handle: V − E + F + holes = 2 (a border vertex on one loop each, counted by the
