@@ -238,6 +238,27 @@ pub fn generate(
                 limb_of: limb_of(&patch.name),
                 knitted: None,
             });
+            // Say where a seam would open the handle, in the model's own units.
+            if let Some((point, normal, radius)) = segment::handle_cut(
+                &patch.positions,
+                &patch.triangles,
+                input.settings.row_height_mm,
+            ) {
+                let p = point / model_unit_mm;
+                warnings.push(Warning::patch(
+                    &patch.name,
+                    format!(
+                        "to open its handle, add this seam to a seam file (model units) and pass --seams: Plane(name: \"handle\", point: ({:.4}, {:.4}, {:.4}), normal: ({:.3}, {:.3}, {:.3}), radius: {:.4})",
+                        p.x,
+                        p.y,
+                        p.z,
+                        normal.x,
+                        normal.y,
+                        normal.z,
+                        radius / model_unit_mm
+                    ),
+                ));
+            }
             continue;
         }
         let clock = Instant::now();

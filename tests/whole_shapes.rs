@@ -371,4 +371,19 @@ fn a_torus_is_refused_with_a_message_and_no_pattern() {
         "{:?}",
         project.warnings
     );
+    // The message says where: a plane across the tube, which a seam file can take as it is.
+    let plane = project
+        .warnings
+        .iter()
+        .find_map(|w| w.message.find("Plane(").map(|i| w.message[i..].to_string()))
+        .unwrap_or_else(|| panic!("no plane in {:?}", project.warnings));
+    let (opened, rows) = generate_with(
+        "torus-opened",
+        &mesh,
+        mm(20.0),
+        Some(&format!("(seams: [{plane}])")),
+    );
+    assert_eq!(opened.patches.len(), 1, "{plane}: {rows:?}");
+    let c = covered(&opened, &mesh);
+    assert!(c.fraction >= 0.98, "{c:?}");
 }

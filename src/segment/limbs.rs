@@ -384,6 +384,53 @@ pub fn cut_automatically(mesh: &Mesh, h: f64, w: f64) -> Option<(super::Patches,
     None
 }
 
+/// Where to cut across a handle of a patch that has one (a torus, a mug's handle) so that it
+/// can be worked: a plane `(point, normal, radius)` in the patch's units, fitted to a ring of
+/// the surface round the handle. From a vertex, the rings at a growing distance along the
+/// surface are one loop, then split in two where they run round the handle both ways (each
+/// of the two a ring round it), and meet again beyond it; the ring chosen is the shorter of
+/// the two halfway through that stretch. `None` when no ring splits (no handle found).
+pub fn handle_cut(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    h: f64,
+) -> Option<(DVec3, DVec3, f64)> {
+    if positions.is_empty() || triangles.is_empty() || !(h.is_finite() && h > 0.0) {
+        return None;
+    }
+    let mut unique: Vec<(u32, u32)> = triangles
+        .iter()
+        .flat_map(|t| (0..3).map(move |i| (t[i].min(t[(i + 1) % 3]), t[i].max(t[(i + 1) % 3]))))
+        .collect();
+    unique.sort_unstable();
+    unique.dedup();
+    let graph = Graph::from_parts(positions.to_vec(), triangles.to_vec(), &unique);
+    let d = graph.distances(&[0], f64::INFINITY);
+    let far = (0..d.len())
+        .filter(|&v| d[v].is_finite())
+        .max_by(|&a, &b| d[a].total_cmp(&d[b]))? as u32;
+    let d = graph.distances(&[far], f64::INFINITY);
+    let top = d
+        .iter()
+        .copied()
+        .filter(|x| x.is_finite())
+        .fold(0.0, f64::max);
+    let band = RING_ROWS * h;
+    let split: Vec<(f64, Vec<Vec<DVec3>>)> = (1..)
+        .map(|k| k as f64 * band)
+        .take_while(|&r| r < top)
+        .map(|r| (r, level_loops(&graph.positions, &graph.triangles, &d, r)))
+        .filter(|(_, loops)| loops.len() == 2)
+        .collect();
+    let (_, loops) = split.get(split.len() / 2)?;
+    let ring = loops
+        .iter()
+        .min_by(|a, b| loop_length(a).total_cmp(&loop_length(b)))?;
+    let (point, normal) = plane_fit(ring)?;
+    let radius = 1.3 * ring.iter().map(|p| p.distance(point)).fold(0.0, f64::max);
+    Some((point, normal, radius))
+}
+
 impl AutoCut {
     /// Leaves the limb `name` on the body: no cut, no piece.
     fn drop(&mut self, name: &str) {
@@ -507,9 +554,14 @@ impl Graph {
         if euler + holes != 2 {
             return None;
         }
+        Some(Graph::from_parts(positions, triangles, &unique))
+    }
+
+    /// The graph of `triangles` over `positions`, `unique` its undirected edges (each once).
+    fn from_parts(positions: Vec<DVec3>, triangles: Vec<[u32; 3]>, unique: &[(u32, u32)]) -> Graph {
         let n = positions.len();
         let mut start = vec![0u32; n + 1];
-        for &(a, b) in &unique {
+        for &(a, b) in unique {
             start[a as usize + 1] += 1;
             start[b as usize + 1] += 1;
         }
@@ -518,7 +570,7 @@ impl Graph {
         }
         let mut fill = start.clone();
         let mut nbr = vec![0u32; 2 * unique.len()];
-        for &(a, b) in &unique {
+        for &(a, b) in unique {
             nbr[fill[a as usize] as usize] = b;
             fill[a as usize] += 1;
             nbr[fill[b as usize] as usize] = a;
@@ -531,13 +583,13 @@ impl Graph {
                 area[v as usize] += a;
             }
         }
-        Some(Graph {
+        Graph {
             positions,
             start,
             nbr,
             area,
             triangles,
-        })
+        }
     }
 
     fn neighbours(&self, v: u32) -> &[u32] {

@@ -26,7 +26,7 @@ use crate::mesh::closest::SurfaceIndex;
 use crate::seams::{Seam, SeamFile};
 use crate::{Error, Warning};
 use cut::{CutMesh, EdgeMap, Selection, key};
-pub use limbs::{AUTO_BODY, AutoCut, Limb, auto_seams, cut_automatically};
+pub use limbs::{AUTO_BODY, AutoCut, Limb, auto_seams, cut_automatically, handle_cut};
 
 /// What kind of surface a patch is, from its boundaries and Euler characteristic.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
