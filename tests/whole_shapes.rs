@@ -387,3 +387,49 @@ fn a_torus_is_refused_with_a_message_and_no_pattern() {
     let c = covered(&opened, &mesh);
     assert!(c.fraction >= 0.98, "{c:?}");
 }
+
+#[test]
+fn progress_survives_regeneration_by_piece_name_and_new_pieces_come_in_working_order() {
+    use knit3d::tui::progress::Progress;
+    let mesh = four_legs();
+    // Worked before automatic cutting: one closed piece (an empty seam file stops the cut).
+    let (whole, _) = generate_with("legs-whole", &mesh, mm(25.0), Some("(seams: [])"));
+    let mut progress = Progress::new(&whole);
+    progress.patches[0].made = vec![(0, 20)];
+    // Regenerated, cut automatically: the old piece's progress is kept aside (it may come
+    // back), and the new pieces are there in the order they are made, each from round 1.
+    let (cut, _) = generate("legs-cut", &mesh, mm(25.0));
+    let notes = progress.reconcile(&cut);
+    let order: Vec<&str> = cut.patches.iter().map(|p| p.name.as_str()).collect();
+    let kept: Vec<&str> = progress.patches.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(&kept[..order.len()], &order[..], "{notes:?}");
+    assert_eq!(order[0], "body");
+    for name in &order {
+        assert!(
+            notes
+                .iter()
+                .any(|n| n.starts_with(&format!("{name}: new patch"))),
+            "{name}: {notes:?}"
+        );
+    }
+    assert!(
+        notes.iter().any(|n| n.contains("no longer in the project")),
+        "{notes:?}"
+    );
+    assert_eq!(progress.absent(&cut).len(), whole.patches.len());
+    // Stitches made on a leg, then the toy regenerated a little larger: same pieces by name,
+    // the leg's place carried over.
+    let leg = order.iter().position(|n| *n == "front left leg").unwrap();
+    progress.patches[leg].made = vec![(0, 10)];
+    progress.patches[leg].cursor = (1, 3);
+    progress.current = "front left leg".to_string();
+    let (larger, _) = generate("legs-larger", &mesh, mm(27.0));
+    let names: Vec<&str> = larger.patches.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, order);
+    let notes = progress.reconcile(&larger);
+    assert_eq!(progress.current, "front left leg", "{notes:?}");
+    let p = &progress.patches[leg];
+    assert_eq!(p.name, "front left leg");
+    assert_eq!(p.made, [(0, 10)], "{notes:?}");
+    assert_eq!(p.cursor, (1, 3), "{notes:?}");
+}
