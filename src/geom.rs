@@ -1,4 +1,5 @@
-//! Small geometry the stages share, written once: the nearest point of a segment.
+//! Small geometry the stages share, written once: the nearest point of a segment, distances
+//! along a mesh's edges.
 
 use glam::DVec3;
 
@@ -17,6 +18,53 @@ pub fn segment_param(p: DVec3, a: DVec3, b: DVec3) -> f64 {
 /// The point of the segment `a`–`b` nearest to `p`.
 pub fn closest_on_segment(p: DVec3, a: DVec3, b: DVec3) -> DVec3 {
     a + (b - a) * segment_param(p, a, b)
+}
+
+/// Distances from the nearest of `from` along the edges of a mesh (Dijkstra), each no more
+/// than `limit` (beyond it, and where unreachable, infinite). `neighbours(v)` lists the
+/// vertices joined to `v` by an edge.
+pub fn edge_distances<'a>(
+    positions: &[DVec3],
+    from: &[u32],
+    limit: f64,
+    neighbours: impl Fn(u32) -> &'a [u32],
+) -> Vec<f64> {
+    use std::cmp::Ordering;
+    #[derive(PartialEq)]
+    struct Item(f64, u32);
+    impl Eq for Item {}
+    impl PartialOrd for Item {
+        fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+            Some(self.cmp(o))
+        }
+    }
+    impl Ord for Item {
+        fn cmp(&self, o: &Self) -> Ordering {
+            o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+        }
+    }
+    let mut dist = vec![f64::INFINITY; positions.len()];
+    let mut heap = std::collections::BinaryHeap::new();
+    for &f in from {
+        if let Some(d) = dist.get_mut(f as usize) {
+            *d = 0.0;
+            heap.push(Item(0.0, f));
+        }
+    }
+    while let Some(Item(d, v)) = heap.pop() {
+        if d > dist[v as usize] {
+            continue;
+        }
+        let p = positions[v as usize];
+        for &u in neighbours(v) {
+            let du = d + p.distance(positions[u as usize]);
+            if du < dist[u as usize] && du <= limit {
+                dist[u as usize] = du;
+                heap.push(Item(du, u));
+            }
+        }
+    }
+    dist
 }
 
 #[cfg(test)]

@@ -11,9 +11,6 @@
 //! limb's girth along the limb and widen suddenly where it joins the body; the cut is the
 //! plane best fitting the ring just before that widening.
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
 use glam::{DMat3, DVec3};
 
 use crate::mesh::Mesh;
@@ -599,39 +596,7 @@ impl Graph {
     /// Distances along the edges from the nearest of `from` (Dijkstra), up to `limit` (beyond
     /// it, and where unreachable, infinite).
     fn distances(&self, from: &[u32], limit: f64) -> Vec<f64> {
-        #[derive(PartialEq)]
-        struct Item(f64, u32);
-        impl Eq for Item {}
-        impl PartialOrd for Item {
-            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-                Some(self.cmp(o))
-            }
-        }
-        impl Ord for Item {
-            fn cmp(&self, o: &Self) -> Ordering {
-                o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-            }
-        }
-        let mut dist = vec![f64::INFINITY; self.positions.len()];
-        let mut heap = BinaryHeap::new();
-        for &f in from {
-            dist[f as usize] = 0.0;
-            heap.push(Item(0.0, f));
-        }
-        while let Some(Item(d, v)) = heap.pop() {
-            if d > dist[v as usize] {
-                continue;
-            }
-            let p = self.positions[v as usize];
-            for &u in self.neighbours(v) {
-                let du = d + p.distance(self.positions[u as usize]);
-                if du < dist[u as usize] && du <= limit {
-                    dist[u as usize] = du;
-                    heap.push(Item(du, u));
-                }
-            }
-        }
-        dist
+        crate::geom::edge_distances(&self.positions, from, limit, |v| self.neighbours(v))
     }
 
     /// The mean distance along the surface from every vertex to the rest of the surface,

@@ -7,9 +7,6 @@
 //! pole, which is the seam file's `start` point when there is one, else the end of the patch's
 //! longest axis that points up (+y; +x, then +z, for an axis across y).
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
 use glam::{DMat3, DVec3};
 
 use super::surface::Surface;
@@ -108,38 +105,12 @@ fn principal(m: DMat3) -> (DVec3, f64) {
 /// a fraction of a row the path lengths are within a few percent of geodesic ones, plenty to
 /// pick a pole). Ties go to the lower index.
 pub(crate) fn farthest(s: &Surface, from: u32) -> u32 {
-    #[derive(PartialEq)]
-    struct Item(f64, u32);
-    impl Eq for Item {}
-    impl PartialOrd for Item {
-        fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-            Some(self.cmp(o))
-        }
-    }
-    impl Ord for Item {
-        fn cmp(&self, o: &Self) -> Ordering {
-            o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-        }
-    }
-    let mut dist = vec![f64::INFINITY; s.positions.len()];
-    let mut heap = BinaryHeap::new();
-    dist[from as usize] = 0.0;
-    heap.push(Item(0.0, from));
+    let dist =
+        crate::geom::edge_distances(&s.positions, &[from], f64::INFINITY, |v| s.neighbours(v));
     let mut best = (0.0, from);
-    while let Some(Item(d, v)) = heap.pop() {
-        if d > dist[v as usize] {
-            continue;
-        }
-        if d > best.0 || (d == best.0 && v < best.1) {
-            best = (d, v);
-        }
-        let p = s.positions[v as usize];
-        for &u in s.neighbours(v) {
-            let du = d + p.distance(s.positions[u as usize]);
-            if du < dist[u as usize] {
-                dist[u as usize] = du;
-                heap.push(Item(du, u));
-            }
+    for (v, &d) in dist.iter().enumerate() {
+        if d.is_finite() && (d > best.0 || (d == best.0 && (v as u32) < best.1)) {
+            best = (d, v as u32);
         }
     }
     best.1
