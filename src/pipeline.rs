@@ -308,6 +308,14 @@ pub fn generate(
             pattern_faces.push(source_faces(patch));
         }
     }
+    // Mirror pieces (a left and a right ear) are worked stitch for stitch the same.
+    let clock = Instant::now();
+    for (_, b) in pattern::make_twins(&mut patterns, input.settings.stitch_width_mm) {
+        if let Some(row) = rows.iter_mut().find(|r| r.name == patterns[b].name) {
+            row.knitted = Some(PatchCounts::of(&patterns[b]));
+        }
+    }
+    meshing += clock.elapsed().as_secs_f64();
     timings.push(("wrapping".to_string(), wrapping));
     timings.push(("meshing".to_string(), meshing));
 

@@ -21,8 +21,8 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
     (
         "patterns/teddy.obj",
         "patterns/teddy.seams.ron",
-        1506,
-        "8ed9fb55a3f29634",
+        1505,
+        "59b3ff763ab04516",
     ),
     (
         "patterns/ball.obj",
@@ -34,13 +34,13 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
         "spot/spot.obj",
         "tests/fixtures/spot.seams.ron",
         1817,
-        "d41e30afb254c572",
+        "3ac5749f1f6877a9",
     ),
     (
         "spot/spot_textured.obj",
         "tests/fixtures/spot.seams.ron",
         1817,
-        "64a603bfabe369be",
+        "22e9dd7889f63297",
     ),
     (
         "stanford-bunny/stanford-bunny.obj",

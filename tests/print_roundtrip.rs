@@ -82,7 +82,10 @@ fn identical_pieces_are_made_twice_and_still_round_trip() {
     project.patches[1].name = "left_ear".into();
     project.patches.push(ear);
     let text = written_pattern(&project, Terms::Us, TextFormat::Text);
-    assert!(text.contains("Left ear, right ear (make 2)"), "{text}");
+    assert!(
+        text.contains("Ears (make 2: left ear, right ear)"),
+        "{text}"
+    );
     check_round_trip(&project);
 }
 

@@ -99,6 +99,16 @@ pub fn yarn_weight(stitch_width_mm: f64) -> &'static str {
 }
 
 /// Pieces with the same written rounds are worked the same way: "make 2".
+/// Whether two starts are worked the same: both magic rings, or chains of as many loops
+/// (where the chain lies, mirrored for a twin, does not change the instructions).
+fn same_start(a: &Start, b: &Start) -> bool {
+    match (a, b) {
+        (Start::MagicRing, Start::MagicRing) => true,
+        (Start::Chain { base: x, .. }, Start::Chain { base: y, .. }) => x == y,
+        _ => false,
+    }
+}
+
 struct Piece<'a> {
     patterns: Vec<&'a PatchPattern>,
     /// Their indices in the project's patches.
@@ -122,7 +132,7 @@ fn pieces<'a>(project: &'a Project, terms: Terms, names: &[String]) -> Vec<Piece
                 && !has_face(piece.patterns[0])
                 && piece.lines == lines
                 && first_colour == first_colour_of(piece)
-                && piece.patterns[0].start == p.start
+                && same_start(&piece.patterns[0].start, &p.start)
         }) {
             Some(piece) => {
                 piece.patterns.push(p);
@@ -160,17 +170,44 @@ fn first_colour_of(piece: &Piece) -> Option<u16> {
     first_colour(piece.patterns[0])
 }
 
-/// The heading of a piece: `Head (make 1)`, `Left arm, right arm (make 2)`.
+/// The heading of a piece: `Head (make 1)`; for twins and copies, what they have in common,
+/// then their names: `Ears (make 2: left ear, right ear)`.
 fn piece_heading(patterns: &[&PatchPattern]) -> String {
-    let names: Vec<String> = patterns
+    let names: Vec<String> = patterns.iter().map(|p| display_name(&p.name)).collect();
+    if names.len() == 1 {
+        return format!("{} (make 1)", names[0]);
+    }
+    let lower: Vec<String> = names.iter().map(|n| n.to_lowercase()).collect();
+    let words: Vec<Vec<&str>> = lower
         .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            let d = display_name(&p.name);
-            if i == 0 { d } else { d.to_lowercase() }
-        })
+        .map(|n| n.split_whitespace().collect())
         .collect();
-    format!("{} (make {})", names.join(", "), patterns.len())
+    // The words every name has in the same place, when all have as many words.
+    let common: Vec<&str> = if words.iter().all(|w| w.len() == words[0].len()) {
+        (0..words[0].len())
+            .filter(|&k| words.iter().all(|w| w[k] == words[0][k]))
+            .map(|k| words[0][k])
+            .collect()
+    } else {
+        Vec::new()
+    };
+    if common.is_empty() {
+        let mut list = names.clone();
+        for n in list.iter_mut().skip(1) {
+            *n = n.to_lowercase();
+        }
+        return format!("{} (make {})", list.join(", "), names.len());
+    }
+    let mut group = common.join(" ");
+    if !group.ends_with('s') {
+        group.push('s');
+    }
+    let mut first = group.chars();
+    let group: String = first
+        .next()
+        .map(|c| c.to_uppercase().chain(first).collect())
+        .unwrap_or_default();
+    format!("{group} (make {}: {})", names.len(), lower.join(", "))
 }
 
 /// A small writer that knows the two formats.

@@ -452,8 +452,17 @@ const STITCH_WORDS: &[&str] = &[
     "sc", "dc", "inc", "dec", "sc2tog", "dc2tog", "ch", "slst", "mr", "hdc", "tr", "htr",
 ];
 
-/// The names and copies of a heading: `Left ear, right ear (make 2)`, `Arms (make 2):`,
-/// `Legs x2`, `EARS (MAKE 2 IN BROWN)`.
+/// A name with its first letter upper case (`left ear` → `Left ear`).
+fn capitalised(name: &str) -> String {
+    let mut chars = name.chars();
+    chars
+        .next()
+        .map(|c| c.to_uppercase().chain(chars).collect())
+        .unwrap_or_default()
+}
+
+/// The names and copies of a heading: `Ears (make 2: left ear, right ear)`,
+/// `Left ear, right ear (make 2)`, `Arms (make 2):`, `Legs x2`, `EARS (MAKE 2 IN BROWN)`.
 fn heading_names(text: &str) -> (Vec<String>, usize) {
     let mut head = text.trim().trim_end_matches(':').trim().to_string();
     let mut copies = 1usize;
@@ -468,6 +477,19 @@ fn heading_names(text: &str) -> (Vec<String>, usize) {
         && lower[open..].contains(')')
     {
         copies = n.max(1);
+        // `Ears (make 2: left ear, right ear)`: the pieces are named inside.
+        let inside = head[open + 1..].split(')').next().unwrap_or("");
+        if let Some((_, list)) = inside.split_once(':') {
+            let names: Vec<String> = list
+                .split(',')
+                .map(str::trim)
+                .filter(|s| !s.is_empty())
+                .map(capitalised)
+                .collect();
+            if names.len() == copies {
+                return (names, copies);
+            }
+        }
         head.truncate(open);
     } else if let Some(rest) = lower.rsplit_once(" x")
         && let Ok(n) = rest.1.trim().parse::<usize>()
@@ -1680,6 +1702,17 @@ mod tests {
         assert_eq!(
             heading_names("Left ear, right ear (make 2)"),
             (vec!["Left ear".to_string(), "right ear".to_string()], 2)
+        );
+        assert_eq!(
+            heading_names("Ears (make 2: left ear, right ear)"),
+            (vec!["Left ear".to_string(), "Right ear".to_string()], 2)
+        );
+        assert_eq!(
+            heading_names("Front legs (make 2: front left leg, front right leg):"),
+            (
+                vec!["Front left leg".to_string(), "Front right leg".to_string()],
+                2
+            )
         );
         assert_eq!(heading_names("Head:"), (vec!["Head".to_string()], 1));
         assert_eq!(

@@ -6,9 +6,11 @@
 //! made, and round 1 consumes exactly what the start provides. [`check_workable`] checks it.
 
 mod build;
+mod twins;
 pub mod written;
 
 pub use build::build;
+pub use twins::make_twins;
 pub use written::{Terms, round_instructions};
 
 /// The sc / inc / dec vocabulary, defined by the stitch stage below.

@@ -1,0 +1,232 @@
+//! Mirror twins: patches that are mirror images (or copies) of each other — a left and a
+//! right ear — are worked stitch for stitch the same, so the pattern can say "make 2".
+//!
+//! Two patterns are twins when they start the same way, have about the same number of
+//! stitches (their areas agree within a few percent) and their stitches' positions match
+//! after moving one onto the other by a reflection or rigid motion that maps the model's axes
+//! onto themselves (the left and right of a symmetric toy, or a copy moved along). The second
+//! then takes the first's rounds, its stitch positions carried across by that motion.
+
+use glam::{DMat3, DVec3};
+
+use super::{PatchPattern, Start};
+
+/// How much the two stitch counts may differ, as a fraction.
+const AREA: f64 = 0.05;
+/// Stitch positions compared per patch (evenly through its stitches).
+const SAMPLES: usize = 160;
+
+/// Finds mirror twins among `patterns` and gives the second of every pair the first's rounds.
+/// `w`: the stitch width in mm, the scale of how closely the shapes must match. Returns the
+/// pairs `(first, second)`, each pattern in at most one.
+pub fn make_twins(patterns: &mut [PatchPattern], w: f64) -> Vec<(usize, usize)> {
+    let clouds: Vec<Vec<DVec3>> = patterns.iter().map(cloud).collect();
+    let mut paired = vec![false; patterns.len()];
+    let mut pairs = Vec::new();
+    for a in 0..patterns.len() {
+        for b in a + 1..patterns.len() {
+            if paired[a] || paired[b] || !similar(&patterns[a], &patterns[b]) {
+                continue;
+            }
+            if let Some(motion) = matching_motion(&clouds[a], &clouds[b], w) {
+                let rounds = patterns[a]
+                    .rounds
+                    .iter()
+                    .map(|round| {
+                        let mut round = round.clone();
+                        for s in &mut round.stitches {
+                            s.pos = motion.apply(s.pos);
+                        }
+                        round
+                    })
+                    .collect();
+                let start = match &patterns[a].start {
+                    Start::MagicRing => Start::MagicRing,
+                    Start::Chain { base, path } => Start::Chain {
+                        base: *base,
+                        path: path.iter().map(|&p| motion.apply(p)).collect(),
+                    },
+                };
+                patterns[b].rounds = rounds;
+                patterns[b].start = start;
+                paired[a] = true;
+                paired[b] = true;
+                pairs.push((a, b));
+            }
+        }
+    }
+    pairs
+}
+
+/// Same kind of start, stitch counts within [`AREA`], as many rounds, and every round's
+/// count within a tenth (at least one stitch) of the other's: the twin's edge, sewn on,
+/// keeps about its own length.
+fn similar(a: &PatchPattern, b: &PatchPattern) -> bool {
+    let (sa, sb) = (a.stitch_count() as f64, b.stitch_count() as f64);
+    std::mem::discriminant(&a.start) == std::mem::discriminant(&b.start)
+        && (sa - sb).abs() <= AREA * sa.max(sb)
+        && a.rounds.len() == b.rounds.len()
+        && a.rounds.iter().zip(&b.rounds).all(|(x, y)| {
+            let (m, n) = (x.count(), y.count());
+            m.abs_diff(n) <= (m.max(n) / 10).max(1)
+        })
+}
+
+/// Up to [`SAMPLES`] stitch positions, evenly through the pattern.
+fn cloud(p: &PatchPattern) -> Vec<DVec3> {
+    let all: Vec<DVec3> = p
+        .rounds
+        .iter()
+        .flat_map(|r| &r.stitches)
+        .map(|s| DVec3::new(s.pos[0] as f64, s.pos[1] as f64, s.pos[2] as f64))
+        .filter(|p| p.is_finite())
+        .collect();
+    let step = (all.len() / SAMPLES).max(1);
+    all.into_iter().step_by(step).collect()
+}
+
+/// A reflection or rigid motion `p ↦ axes · (p − from) + to`.
+struct Motion {
+    axes: DMat3,
+    from: DVec3,
+    to: DVec3,
+}
+
+impl Motion {
+    fn apply(&self, p: [f32; 3]) -> [f32; 3] {
+        let p = DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64);
+        (self.axes * (p - self.from) + self.to).as_vec3().to_array()
+    }
+}
+
+/// The motion, among those mapping the axes onto themselves (with any signs) after moving
+/// centroid onto centroid, that carries `a` onto `b` best (the simplest, among those that fit
+/// about as well), if its mean distance from each point to the other cloud is under a stitch.
+fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
+    if a.is_empty() || b.is_empty() {
+        return None;
+    }
+    let centroid = |c: &[DVec3]| c.iter().copied().sum::<DVec3>() / c.len() as f64;
+    let (ca, cb) = (centroid(a), centroid(b));
+    let mut best: Option<(f64, f64, Motion)> = None;
+    for perm in [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ] {
+        for signs in 0..8u32 {
+            let col = |k: usize| {
+                let mut v = DVec3::ZERO;
+                v[perm[k]] = if signs & (1 << k) != 0 { -1.0 } else { 1.0 };
+                v
+            };
+            let motion = Motion {
+                axes: DMat3::from_cols(col(0), col(1), col(2)),
+                from: ca,
+                to: cb,
+            };
+            let moved: Vec<DVec3> = a.iter().map(|&p| motion.axes * (p - ca) + cb).collect();
+            let d = 0.5 * (mean_nearest(&moved, b) + mean_nearest(b, &moved));
+            // A thin piece (an ear) fits turned over nearly as well as mirrored, with its
+            // inside out: the simplest motion (fewest flips, axes kept) wins unless another
+            // fits clearly better.
+            let flips = signs.count_ones() as f64;
+            let turned = if perm == [0, 1, 2] { 0.0 } else { 1.0 };
+            let score = d * (1.0 + 0.15 * flips + 0.5 * turned);
+            if best.as_ref().is_none_or(|(bs, _, _)| score < *bs) {
+                best = Some((score, d, motion));
+            }
+        }
+    }
+    best.filter(|(_, d, _)| *d < w).map(|(_, _, m)| m)
+}
+
+/// The mean distance from each point of `a` to its nearest in `b`.
+fn mean_nearest(a: &[DVec3], b: &[DVec3]) -> f64 {
+    a.iter()
+        .map(|p| {
+            b.iter()
+                .map(|q| p.distance_squared(*q))
+                .fold(f64::INFINITY, f64::min)
+                .sqrt()
+        })
+        .sum::<f64>()
+        / a.len().max(1) as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pattern::{Round, Stitch, StitchKind};
+
+    fn cup(x: f32, mirror: bool, extra: usize) -> PatchPattern {
+        let mut rounds = Vec::new();
+        for r in 0..6 {
+            let n = 6 * (r + 1) + if r == 5 { extra } else { 0 };
+            let stitches = (0..n)
+                .map(|j| {
+                    let a = std::f32::consts::TAU * j as f32 / n as f32;
+                    let rr = 5.0 * (r + 1) as f32;
+                    // Lopsided, so that the mirror image is not the same shape turned.
+                    let lean = 0.3 * rr * a.cos().max(0.0);
+                    Stitch {
+                        kind: if j % 3 == 0 {
+                            StitchKind::Inc
+                        } else {
+                            StitchKind::Sc
+                        },
+                        into: 1,
+                        makes: 1,
+                        colour: 0,
+                        pos: [
+                            x + rr * a.cos() * if mirror { -1.0 } else { 1.0 },
+                            rr * a.sin(),
+                            lean + r as f32 * 5.0,
+                        ],
+                    }
+                })
+                .collect();
+            rounds.push(Round { stitches });
+        }
+        PatchPattern {
+            name: "cup".into(),
+            start: Start::MagicRing,
+            rounds,
+        }
+    }
+
+    #[test]
+    fn mirror_images_become_twins() {
+        let mut p = vec![
+            cup(100.0, false, 0),
+            cup(-100.0, true, 2),
+            cup(0.0, false, 30),
+        ];
+        let pairs = make_twins(&mut p, 5.0);
+        assert_eq!(pairs, [(0, 1)]);
+        assert_eq!(p[0].rounds.len(), p[1].rounds.len());
+        for (a, b) in p[0].rounds.iter().zip(&p[1].rounds) {
+            assert_eq!(a.stitches.len(), b.stitches.len());
+            for (s, t) in a.stitches.iter().zip(&b.stitches) {
+                assert_eq!(s.kind, t.kind);
+                // The second's stitches sit on its own side, mirrored.
+                assert!((s.pos[0] + t.pos[0]).abs() < 0.5, "{:?} {:?}", s.pos, t.pos);
+                assert!((s.pos[2] - t.pos[2]).abs() < 0.5, "{:?} {:?}", s.pos, t.pos);
+            }
+        }
+    }
+
+    #[test]
+    fn different_shapes_stay_apart() {
+        let mut a = cup(100.0, false, 0);
+        let b = a.clone();
+        for s in a.rounds.iter_mut().flat_map(|r| &mut r.stitches) {
+            s.pos[2] *= 3.0;
+        }
+        let mut p = vec![a, b];
+        assert!(make_twins(&mut p, 5.0).is_empty());
+    }
+}
