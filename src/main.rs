@@ -168,6 +168,9 @@ struct GenerateArgs {
     /// Where to write the project (default: the model's name with .knit.ron).
     #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Also write the cuts made without a seam file, as a seam file to edit and pass to --seams.
+    #[arg(long, conflicts_with = "seams")]
+    write_seams: Option<PathBuf>,
     /// Millimetres per model unit (instead of --size-mm).
     #[arg(long, conflicts_with = "size_mm")]
     unit_mm: Option<f64>,
@@ -361,10 +364,24 @@ fn generate(args: GenerateArgs) -> Result<()> {
     // Notes for the person generating, not the crocheter: on stderr (never in print or the
     // follower). Not eprint!: it panics when standard error is closed.
     let _ = std::io::stderr().write_all(knit3d::export::notes(&project).as_bytes());
+    let mut wrote = format!("wrote {}\n", output.display());
+    if let Some(path) = &args.write_seams {
+        files::refuse_inputs(path, &inputs)?;
+        match pipeline::automatic_seams(&input)? {
+            Some(seams) => {
+                let text = ron::ser::to_string_pretty(&seams, ron::ser::PrettyConfig::default())
+                    .map_err(|e| Error::Usage(format!("cannot write the seams: {e}")))?;
+                files::write(path, format!("// The cuts knit3d made without a seam file (model units): edit them and pass --seams.\n{text}\n").as_bytes())?;
+                wrote.push_str(&format!("wrote {}\n", path.display()));
+            }
+            None => {
+                wrote.push_str("no automatic cut to write: the model was not cut automatically\n")
+            }
+        }
+    }
     files::stdout(&format!(
-        "{}wrote {}\n",
+        "{}{wrote}",
         knit3d::export::report(&project, &rows),
-        output.display()
     ))
 }
 

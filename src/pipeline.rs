@@ -439,6 +439,28 @@ fn sha256_hex(bytes: &[u8]) -> String {
         .collect()
 }
 
+/// The seam file the automatic cut makes for `input`'s model (no seam file, one group), in the
+/// model's own units, to be saved and edited (`generate --write-seams`); `None` when the model
+/// is not cut automatically.
+pub fn automatic_seams(input: &Input) -> Result<Option<seams::SeamFile>> {
+    input.settings.validate()?;
+    let loaded = load_scaled(input.model, input.settings.scale)?;
+    let single_group = loaded
+        .mesh
+        .face_group
+        .iter()
+        .all(|&g| g == loaded.mesh.face_group.first().copied().unwrap_or(0));
+    if input.seams.is_some() || !single_group {
+        return Ok(None);
+    }
+    Ok(segment::cut_automatically(
+        &loaded.mesh,
+        input.settings.row_height_mm,
+        input.settings.stitch_width_mm,
+    )
+    .map(|(_, auto)| auto.seams.scaled(1.0 / loaded.model_unit_mm)))
+}
+
 /// `knit3d simulate`: stuffs the project's pattern and stores the shape in the project.
 ///
 /// The fidelity is measured against the input model when it can still be read (its path as

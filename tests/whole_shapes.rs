@@ -433,3 +433,25 @@ fn progress_survives_regeneration_by_piece_name_and_new_pieces_come_in_working_o
     assert_eq!(p.made, [(0, 10)], "{notes:?}");
     assert_eq!(p.cursor, (1, 3), "{notes:?}");
 }
+
+#[test]
+fn the_automatic_cuts_written_as_a_seam_file_give_the_same_pieces() {
+    let mesh = four_legs();
+    let (cut, _) = generate("legs-auto", &mesh, mm(25.0));
+    let path = std::env::temp_dir().join(format!(
+        "knit3d-whole-legs-seams-{}.obj",
+        std::process::id()
+    ));
+    std::fs::write(&path, knit3d::mesh::obj_string(&mesh, "legs")).unwrap();
+    let input = Input {
+        model: &path,
+        seams: None,
+        settings: mm(25.0),
+    };
+    let seams = pipeline::automatic_seams(&input).unwrap().expect("a cut");
+    let _ = std::fs::remove_file(&path);
+    let text = ron::ser::to_string_pretty(&seams, ron::ser::PrettyConfig::default()).unwrap();
+    let (again, rows) = generate_with("legs-again", &mesh, mm(25.0), Some(&text));
+    let names = |p: &Project| p.patches.iter().map(|p| p.name.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&again), names(&cut), "{rows:?}");
+}
