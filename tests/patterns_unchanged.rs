@@ -59,9 +59,9 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
 /// (model, seams, mean %, 95th percentile %) of the stuffed shape's distance to the model, as
 /// measured when this table was written; a change may only keep or lower them.
 const FIDELITY: &[(&str, &str, f64, f64)] = &[
-    ("patterns/ball.obj", "patterns/ball.seams.ron", 1.83, 2.83),
-    ("patterns/teddy.obj", "patterns/teddy.seams.ron", 1.29, 3.54),
-    ("spot/spot.obj", "tests/fixtures/spot.seams.ron", 2.22, 5.04),
+    ("patterns/ball.obj", "patterns/ball.seams.ron", 1.54, 2.72),
+    ("patterns/teddy.obj", "patterns/teddy.seams.ron", 1.12, 2.97),
+    ("spot/spot.obj", "tests/fixtures/spot.seams.ron", 2.17, 5.01),
 ];
 
 /// How much worse than the table a figure may measure (rounding, not regression).

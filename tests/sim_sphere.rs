@@ -159,6 +159,23 @@ fn a_ball_stuffed_stays_a_ball() {
 }
 
 #[test]
+fn a_fine_ball_is_stuffed_coarse_to_fine_and_stays_as_round() {
+    // 2 mm stitches: six times the stitches, stuffed from the shape of two coarser levels.
+    let mut project = project_of(ball_pattern(40.0, 2.0, 2.0, 1.0));
+    project.settings.stitch_width_mm = 2.0;
+    project.settings.row_height_mm = 2.0;
+    let settings = sim::SimSettings::default();
+    assert!(project.stitch_count() > 4 * settings.coarse_above);
+    let stuffed = sim::stuff(&project, Some(&sphere_surface(40.0)));
+    assert!(stuffed.positions.iter().flatten().all(|c| c.is_finite()));
+    let f = stuffed.fidelity.unwrap();
+    eprintln!("fine ball: {:?}, steps {}", f.overall, stuffed.steps);
+    assert!(f.overall.mean_percent < 3.0, "{:?}", f.overall);
+    assert!(f.overall.p95_percent < 6.0, "{:?}", f.overall);
+    assert!(stuffed.steps <= settings.settle_steps);
+}
+
+#[test]
 fn a_loose_pattern_bulges_but_stays_bounded() {
     // 30% too many stitches per round: the ball puffs out, but nothing explodes.
     let project = project_of(ball_pattern(40.0, 5.0, 5.0, 1.3));

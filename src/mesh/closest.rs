@@ -219,7 +219,8 @@ pub fn closest_on_triangle(p: DVec3, t: &[DVec3; 3]) -> (DVec3, [f64; 3]) {
     }
     let vc = d1 * d4 - d3 * d2;
     if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        let v = d1 / (d1 - d3);
+        // d1 - d3 = |ab|², zero only when a and b coincide (then a is as near as any).
+        let v = if d1 - d3 > 0.0 { d1 / (d1 - d3) } else { 0.0 };
         return (a + ab * v, [1.0 - v, v, 0.0]);
     }
     let cp = p - c;
@@ -229,12 +230,13 @@ pub fn closest_on_triangle(p: DVec3, t: &[DVec3; 3]) -> (DVec3, [f64; 3]) {
     }
     let vb = d5 * d2 - d1 * d6;
     if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        let w = d2 / (d2 - d6);
+        let w = if d2 - d6 > 0.0 { d2 / (d2 - d6) } else { 0.0 };
         return (a + ac * w, [1.0 - w, 0.0, w]);
     }
     let va = d3 * d6 - d5 * d4;
     if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        let span = (d4 - d3) + (d5 - d6);
+        let w = if span > 0.0 { (d4 - d3) / span } else { 0.0 };
         return (b + (c - b) * w, [0.0, 1.0 - w, w]);
     }
     let denom = va + vb + vc;
@@ -249,6 +251,26 @@ pub fn closest_on_triangle(p: DVec3, t: &[DVec3; 3]) -> (DVec3, [f64; 3]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_triangle_with_two_corners_in_one_place_is_a_segment_not_nan() {
+        let t = [DVec3::ZERO, DVec3::ZERO, DVec3::X];
+        for p in [
+            DVec3::new(0.5, 1.0, 0.0),
+            DVec3::new(-1.0, 0.2, 0.0),
+            DVec3::Y,
+        ] {
+            let (q, bary) = closest_on_triangle(p, &t);
+            assert!(
+                q.is_finite() && bary.iter().all(|b| b.is_finite()),
+                "{p}: {q}"
+            );
+            assert!((q.y).abs() < 1e-12 && q.x >= 0.0 && q.x <= 1.0, "{p}: {q}");
+        }
+        let t = [DVec3::X, DVec3::ZERO, DVec3::ZERO];
+        let (q, _) = closest_on_triangle(DVec3::new(0.5, 1.0, 0.0), &t);
+        assert!(q.distance(DVec3::new(0.5, 0.0, 0.0)) < 1e-12, "{q}");
+    }
 
     /// A unit icosahedron-ish test surface: a subdivided octahedron projected to a sphere.
     fn sphere(levels: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {

@@ -310,10 +310,10 @@ fn sew(skin: &mut Skin, seen: &mut Seen, project: &Project, firsts: &[usize], h:
     }
 }
 
-/// A uniform hash grid over a range of the skin's vertices, for nearest-vertex queries in time
+/// A uniform hash grid over some of the skin's vertices, for nearest-vertex queries in time
 /// independent of how many there are (sewing every stitch of a last round onto the nearest
 /// stitch of the other patch was quadratic).
-struct PointGrid {
+pub(super) struct PointGrid {
     cell: f64,
     cells: HashMap<[i64; 3], Vec<u32>, foldhash::fast::FixedState>,
     /// The range of cell coordinates in use, to know when a search has seen every cell.
@@ -322,7 +322,11 @@ struct PointGrid {
 }
 
 impl PointGrid {
-    fn new(positions: &[DVec3], vertices: std::ops::Range<usize>, cell: f64) -> PointGrid {
+    pub(super) fn new(
+        positions: &[DVec3],
+        vertices: impl IntoIterator<Item = usize>,
+        cell: f64,
+    ) -> PointGrid {
         let cell = cell.max(1e-9);
         let mut grid = PointGrid {
             cell,
@@ -347,7 +351,7 @@ impl PointGrid {
 
     /// The nearest vertex to `p`, the lowest-numbered of equally near ones (as a scan in
     /// order finds).
-    fn nearest(&self, positions: &[DVec3], p: DVec3) -> Option<u32> {
+    pub(super) fn nearest(&self, positions: &[DVec3], p: DVec3) -> Option<u32> {
         let c = self.key(p);
         let mut best: Option<(f64, u32)> = None;
         // Shells of cells at Chebyshev distance r from p's cell: a vertex in shell r + 1 or

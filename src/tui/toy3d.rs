@@ -23,12 +23,7 @@ pub struct Toy3d {
 
 impl Toy3d {
     pub fn new(project: &Project) -> Toy3d {
-        let skin = sim::skin(project);
-        let (positions, _) = sim::simulate(
-            &skin,
-            project.settings.row_height_mm,
-            &SimSettings::default(),
-        );
+        let (skin, positions, _) = sim::settle(project, &SimSettings::default());
         let fallback = [200, 200, 200];
         let mut colours = Vec::with_capacity(skin.positions.len());
         let mut round_first = Vec::new();
