@@ -215,6 +215,12 @@ impl Project {
     pub fn stitch_count(&self) -> usize {
         self.patches.iter().map(|p| p.stitch_count()).sum()
     }
+
+    /// Read from a written pattern (`knit3d import`): no model behind it, so its pieces lie
+    /// apart, side by side, not where they are sewn.
+    pub fn is_imported(&self) -> bool {
+        self.model.faces == 0
+    }
 }
 
 impl Project {

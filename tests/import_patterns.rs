@@ -348,3 +348,148 @@ fn our_own_printed_patterns_import_to_our_stitches() {
         }
     }
 }
+
+/// The pattern's own lines of `patch`: (rounds worked before it, text).
+fn notes_of(project: &Project) -> Vec<(Option<String>, usize, String)> {
+    project
+        .notes
+        .iter()
+        .map(|n| (n.patch.clone(), n.after_round, n.text.clone()))
+        .collect()
+}
+
+#[test]
+fn print_says_an_imported_patterns_own_lines_where_it_wrote_them() {
+    let chick = import_fixture("chick.md");
+    let text = written_pattern(&chick, Terms::Us, TextFormat::Text);
+    for said in [
+        "Rnd 6–11: sc in each st around (30)\nInsert the safety eyes between rounds 8 and 9.\nRnd 12:",
+        "Rnd 13: [sc 2, sc2tog] x6 (18)\nStuff firmly.\nRnd 14:",
+        "Rnd 15: sc2tog x6 (6)\nFasten off and close the hole.\n",
+        "Rnd 3–5: sc in each st around (10)\nFasten off, leaving a tail for sewing. Do not stuff.\n",
+        "- Sew the wings to the sides of the body at round 9.\n- Sew the beak",
+    ] {
+        assert!(text.contains(said), "{said:?} not in:\n{text}");
+    }
+    // Its words, not ours: no stuffing worked out from the counts, no made-up tail.
+    assert!(!text.contains("Start stuffing firmly now"), "{text}");
+    assert!(!text.contains("Stuff it firmly as you sew it on"), "{text}");
+    // Twins are one piece made twice, the chain-started feet too; the pieces are measured
+    // apart, not as a toy of the model's shape.
+    assert_eq!(text.matches("(make 2").count(), 2, "{text}");
+    assert!(!text.contains("shape of the model"), "{text}");
+    assert!(
+        text.contains("the largest piece, the body, is about 5 cm"),
+        "{text}"
+    );
+    // A colour change line is said where it happens, in the round it opens.
+    let striped = import_fixture("ball_joined.txt");
+    let text = written_pattern(&striped, Terms::Us, TextFormat::Text);
+    assert!(text.contains("Rnd 4: change to red,"), "{text}");
+    assert!(text.contains("Rnd 5: change to white,"), "{text}");
+    assert!(!text.contains("\nChange to red."), "said twice:\n{text}");
+}
+
+#[test]
+fn an_imported_patterns_lines_survive_print_and_import() {
+    for name in [
+        "chick.md",
+        "ball.txt",
+        "ball_joined.txt",
+        "body.txt",
+        "head.txt",
+    ] {
+        let first = import_fixture(name);
+        assert!(!first.notes.is_empty(), "{name}");
+        for terms in [Terms::Us, Terms::Uk] {
+            for format in [TextFormat::Text, TextFormat::Markdown] {
+                let again = reimport(&first, terms, format);
+                assert_eq!(
+                    notes_of(&again),
+                    notes_of(&first),
+                    "{name} {terms:?} {format:?}"
+                );
+            }
+        }
+    }
+}
+
+/// Marks stitches of the current piece, acknowledging nothing, until a prompt stops it.
+fn work_until_prompt(app: &mut knit3d::tui::App) -> knit3d::tui::app::Prompt {
+    for _ in 0..10_000 {
+        if let Some(p) = &app.prompt {
+            return p.clone();
+        }
+        app.update(knit3d::tui::Action::Made);
+    }
+    panic!("no prompt");
+}
+
+#[test]
+fn the_companion_follows_an_imported_pattern_with_its_prompts_twins_and_assembly() {
+    use knit3d::tui::{Action, App, Colours, Look, Progress};
+    let chick = import_fixture("chick.md");
+    let look = Look {
+        colours: Colours::None,
+        ascii: false,
+    };
+    let mut app = App::new(chick.clone(), &Progress::new(&chick), "chick".into(), look);
+    // The pattern's lines, at the end of the rounds they follow, waiting for Enter.
+    let p = work_until_prompt(&mut app);
+    assert_eq!(app.cursor(), (10, 29));
+    assert_eq!(p.lines, ["Insert the safety eyes between rounds 8 and 9."]);
+    app.update(Action::Acknowledge);
+    assert_eq!(app.cursor(), (11, 0));
+    let p = work_until_prompt(&mut app);
+    assert_eq!(app.cursor().0, 12);
+    assert_eq!(p.title, "Body: time to stuff");
+    assert_eq!(p.lines, ["Stuff firmly."]);
+    app.update(Action::Acknowledge);
+    let p = work_until_prompt(&mut app);
+    assert_eq!(p.title, "Body is finished");
+    assert_eq!(p.lines, ["Fasten off and close the hole."]);
+    app.update(Action::Acknowledge);
+    // Then the first wing, one of two.
+    assert_eq!(app.project.patches[app.patch].name, "wings_1");
+    let p = work_until_prompt(&mut app);
+    assert_eq!(p.title, "Wings 1 is finished (piece 1 of 2)");
+    assert_eq!(
+        p.lines,
+        ["Fasten off, leaving a tail for sewing. Do not stuff."]
+    );
+    app.update(Action::Acknowledge);
+    assert_eq!(app.pieces[app.patch], (2, 2));
+    // The assembly checklist is the pattern's.
+    assert_eq!(
+        app.assembly,
+        [
+            "Sew the wings to the sides of the body at round 9.",
+            "Sew the beak between the eyes and the feet under the body."
+        ]
+    );
+    // What is saved reopens at the same place.
+    let saved = app.progress();
+    let again = App::new(chick.clone(), &saved, "chick".into(), look);
+    assert_eq!(again.patch, app.patch);
+    assert_eq!(again.cursor(), app.cursor());
+    assert_eq!(again.progress(), saved);
+
+    // A colour change from a line of its own is announced one stitch ahead.
+    let striped = import_fixture("ball_joined.txt");
+    let mut app = App::new(
+        striped.clone(),
+        &Progress::new(&striped),
+        "striped".into(),
+        look,
+    );
+    // Stitches as worked (an inc is one stitch into one): round 3's last is its 12th.
+    for _ in 0..6 + 6 + 11 {
+        app.update(Action::Made);
+        if app.prompt.is_some() {
+            app.update(Action::Acknowledge);
+        }
+    }
+    assert_eq!(app.cursor(), (2, 11));
+    let ahead = app.ahead().expect("the change is announced");
+    assert!(ahead.starts_with("next stitch: change to red"), "{ahead}");
+}

@@ -6,6 +6,10 @@
 //! Entry points: [`piece_finish`] for one piece, [`face_steps`] for its safety eyes and
 //! embroidery, [`assembly_steps`] for the whole toy, [`COLOUR_CHANGE`] and
 //! [`colour_change_ahead`] for colour changes.
+//!
+//! A pattern read by `knit3d import` brings its own words (its stuffing, closing and sewing
+//! lines, kept as the project's notes): where a piece has them they are what is said, in the
+//! places the pattern says them, instead of the texts worked out here.
 
 use crate::pattern::PatchPattern;
 use crate::project::Project;
@@ -26,7 +30,7 @@ pub fn colour_change_ahead(to: &str) -> String {
 }
 
 /// How one piece is finished.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct PieceFinish {
     /// Stuffing starts at the end of this round (0-based), once the piece narrows to about
     /// 70% of its widest round, well before the opening is too small for fingers.
@@ -39,6 +43,46 @@ pub struct PieceFinish {
     pub tail_cm: u32,
     /// The last round is drawn closed (else the open edge is sewn onto another piece).
     pub closes: bool,
+    /// The piece's own written lines (an imported pattern's notes), each with the rounds worked
+    /// before it (0: before round 1), in the pattern's order, the end ones excluded (they are
+    /// [`PieceFinish::end`]). When the piece has any, they replace the stuffing worked out here.
+    pub notes: Vec<(usize, String)>,
+    /// [`PieceFinish::end`] is the pattern's own last lines.
+    pub own_end: bool,
+}
+
+impl PieceFinish {
+    /// What is said at the end of 0-based round `r` (not the piece's last): the pattern's own
+    /// lines after it, else the stuffing reminder on the round stuffing starts.
+    pub fn after_round(&self, r: usize) -> Vec<String> {
+        if self.from_pattern() {
+            return self
+                .notes
+                .iter()
+                .filter(|(after, _)| *after == r + 1)
+                .map(|(_, t)| t.clone())
+                .collect();
+        }
+        if self.stuff_after == Some(r) {
+            vec![self.stuff.clone()]
+        } else {
+            Vec::new()
+        }
+    }
+
+    /// What is said before round 1 (after the magic ring or the chain): the pattern's own lines.
+    pub fn before_start(&self) -> Vec<String> {
+        self.notes
+            .iter()
+            .filter(|(after, _)| *after == 0)
+            .map(|(_, t)| t.clone())
+            .collect()
+    }
+
+    /// The piece is finished as its written pattern says (it was imported with notes).
+    pub fn from_pattern(&self) -> bool {
+        !self.notes.is_empty() || self.own_end
+    }
 }
 
 /// How far from a seam's curve a stitch still counts as on it, for a project's gauge.
@@ -47,8 +91,67 @@ pub fn seam_reach(project: &Project) -> f32 {
     (s.stitch_width_mm.max(s.row_height_mm) * 1.5) as f32
 }
 
-/// How the piece `p` of `project` is stuffed and finished.
+/// How the piece `p` of `project` is stuffed and finished: as its written pattern says, if it
+/// was imported with notes ([`Project::notes`]), else worked out from its rounds.
 pub fn piece_finish(project: &Project, p: &PatchPattern) -> PieceFinish {
+    let generated = worked_out(project, p);
+    let last = p.rounds.len();
+    let own: Vec<(usize, String)> = project
+        .notes
+        .iter()
+        .filter(|n| n.patch.as_deref() == Some(p.name.as_str()))
+        .map(|n| (n.after_round.min(last), n.text.clone()))
+        .collect();
+    if own.is_empty() {
+        return generated;
+    }
+    let (end, notes): (Vec<_>, Vec<_>) = own
+        .into_iter()
+        .partition(|(after, _)| *after == last && last > 0);
+    let stuffing = notes
+        .iter()
+        .find(|(after, t)| *after > 0 && t.to_lowercase().contains("stuff"));
+    let end_text = end
+        .iter()
+        .map(|(_, t)| t.as_str())
+        .collect::<Vec<_>>()
+        .join(" ");
+    let lower = end_text.to_lowercase();
+    PieceFinish {
+        stuff_after: stuffing.map(|(after, _)| after - 1),
+        stuff: stuffing.map_or_else(String::new, |(_, t)| t.clone()),
+        closes: if end.is_empty() {
+            generated.closes
+        } else {
+            lower.contains("close") || lower.contains("pull tight")
+        },
+        tail_cm: tail_in(&lower).unwrap_or(generated.tail_cm),
+        own_end: !end.is_empty(),
+        end: if end.is_empty() {
+            generated.end
+        } else {
+            end_text
+        },
+        notes,
+    }
+}
+
+/// The tail a written line asks for: `leaving a 30 cm tail`.
+fn tail_in(lower: &str) -> Option<u32> {
+    let at = lower.find(" cm")?;
+    let digits: String = lower[..at]
+        .chars()
+        .rev()
+        .take_while(|c| c.is_ascii_digit())
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
+    digits.parse().ok()
+}
+
+/// How the piece is finished, worked out from its rounds and the seams.
+fn worked_out(project: &Project, p: &PatchPattern) -> PieceFinish {
     let reach = seam_reach(project);
     let counts: Vec<u32> = p.rounds.iter().map(|r| r.count()).collect();
     let max = counts.iter().copied().max().unwrap_or(0);
@@ -107,14 +210,23 @@ pub fn piece_finish(project: &Project, p: &PatchPattern) -> PieceFinish {
         end,
         tail_cm,
         closes,
+        notes: Vec::new(),
+        own_end: false,
     }
 }
 
 /// The assembly, step by step: one step per seam (pin and sew, with the rounds it lies
-/// over), then weaving in the ends. Empty for a toy of one piece without seams.
+/// over), then weaving in the ends; an imported pattern's own assembly lines (its notes of no
+/// piece) after them. Empty for a toy of one piece without seams or such lines.
 pub fn assembly_steps(project: &Project) -> Vec<String> {
+    let written: Vec<String> = project
+        .notes
+        .iter()
+        .filter(|n| n.patch.is_none())
+        .map(|n| n.text.clone())
+        .collect();
     if project.seams.is_empty() {
-        return Vec::new();
+        return written;
     }
     let reach = seam_reach(project);
     let mut steps = Vec::new();
@@ -133,6 +245,7 @@ pub fn assembly_steps(project: &Project) -> Vec<String> {
         steps.push(assembly_step(a, sa.as_ref(), b, sb.as_ref()));
     }
     steps.push("Weave in all the ends.".into());
+    steps.extend(written);
     steps
 }
 

@@ -148,6 +148,15 @@ fn pieces<'a>(project: &'a Project, terms: Terms, names: &[String]) -> Vec<Piece
     out
 }
 
+/// Both start alike: a magic ring, or a chain of as many loops (wherever it lies).
+fn same_start(a: &Start, b: &Start) -> bool {
+    match (a, b) {
+        (Start::MagicRing, Start::MagicRing) => true,
+        (Start::Chain { base: x, .. }, Start::Chain { base: y, .. }) => x == y,
+        _ => false,
+    }
+}
+
 /// The patches worked alike, as the written pattern groups them under one heading
 /// ("Left arm, right arm (make 2)"): indices into the project's patches, in order.
 pub fn piece_groups(project: &Project) -> Vec<Vec<usize>> {
@@ -355,7 +364,9 @@ fn title_and_intro(doc: &mut Doc, ctx: &Context) {
     }
     let total_stitches = project.stitch_count();
     let mut intro = Vec::new();
-    if total_stitches > 0 {
+    if project.is_imported() {
+        intro.extend(largest_piece(project));
+    } else if total_stitches > 0 {
         let ext: Vec<f32> = (0..3).map(|k| (hi[k] - lo[k]) / 10.0).collect();
         let longest = ext.iter().copied().fold(0.0, f32::max);
         intro.push(format!(
@@ -385,6 +396,57 @@ fn title_and_intro(doc: &mut Doc, ctx: &Context) {
     }
     intro.push(format!("Written in {} crochet terms.", ctx.terms.label()));
     doc.para(&intro.join(" "));
+}
+
+/// The size of an imported pattern's largest piece, stuffed (its pieces lie apart: the size
+/// of the whole toy is not known).
+fn largest_piece(project: &Project) -> Option<String> {
+    let mut at = 0;
+    let mut best: Option<(&str, [f32; 3])> = None;
+    for p in &project.patches {
+        let n = p.stitch_count();
+        let mut lo = [f32::INFINITY; 3];
+        let mut hi = [f32::NEG_INFINITY; 3];
+        let stuffed = project
+            .stuffed
+            .as_ref()
+            .and_then(|s| s.positions.get(at..at + n));
+        let points: Vec<[f32; 3]> = match stuffed {
+            Some(points) => points.to_vec(),
+            None => p
+                .rounds
+                .iter()
+                .flat_map(|r| &r.stitches)
+                .map(|s| s.pos)
+                .collect(),
+        };
+        at += n;
+        for q in &points {
+            for k in 0..3 {
+                lo[k] = lo[k].min(q[k]);
+                hi[k] = hi[k].max(q[k]);
+            }
+        }
+        let ext = [0, 1, 2].map(|k| ((hi[k] - lo[k]) / 10.0).max(0.0));
+        let longest = |e: &[f32; 3]| e.iter().copied().fold(0.0, f32::max);
+        if best.is_none_or(|(_, b)| longest(&ext) > longest(&b)) {
+            best = Some((&p.name, ext));
+        }
+    }
+    let (name, ext) = best?;
+    let longest = ext.iter().copied().fold(0.0, f32::max);
+    Some(format!(
+        "Finished size: the largest piece, the {}, is about {longest:.0} cm at its longest ({:.1} × {:.1} × {:.1} cm){} at the gauge below; the pieces are measured apart, before they are sewn together.",
+        display_name(name).to_lowercase(),
+        ext[0],
+        ext[1],
+        ext[2],
+        if project.stuffed.is_some() {
+            " stuffed"
+        } else {
+            ""
+        }
+    ))
 }
 
 /// Step 2: the materials: each yarn with its length, the hook, stuffing and notions.
@@ -603,7 +665,7 @@ fn time_notes(doc: &mut Doc, ctx: &Context) {
             duration(t.stuffing),
             y.stuffing_minutes_per_100_stitches,
             duration(t.sewing),
-            t.seam_cm,
+            t.seam_cm.abs(),
             y.sewing_minutes_per_cm
         ),
         format!(
@@ -613,28 +675,35 @@ fn time_notes(doc: &mut Doc, ctx: &Context) {
     ]);
 }
 
-/// Step 6, for each piece: its heading, how to start, its rounds with where to start stuffing,
-/// and how to finish it.
+/// Step 6, for each piece: its heading, how to start, its rounds with what to do between them
+/// (where to start stuffing, or the written pattern's own lines), and how to finish it.
 fn piece_section(doc: &mut Doc, ctx: &Context, piece: &Piece) {
     let p = piece.patterns[0];
     doc.heading(&piece_heading(&piece.patterns));
     piece_opening(doc, ctx, p);
     let finish = super::finishing::piece_finish(ctx.project, p);
     let face = super::finishing::face_steps(ctx.project, p);
-    for line in &piece.lines {
+    let eyes_after = |r: usize| {
+        face.iter()
+            .filter(move |s| s.kind == FaceStepKind::SafetyEyes && s.after_round == r + 1)
+    };
+    for text in finish.before_start() {
+        doc.step(None, &text);
+    }
+    let last = p.rounds.len();
+    for line in split_where_said(&piece.lines, |r| {
+        r + 1 < last && (!finish.after_round(r).is_empty() || eyes_after(r).next().is_some())
+    }) {
         doc.step(Some(&line.label()), &line.text);
-        for step in face.iter().filter(|s| {
-            s.kind == FaceStepKind::SafetyEyes
-                && s.after_round >= line.first
-                && s.after_round <= line.last
-        }) {
-            doc.step(None, &step.text);
+        for r in line.first - 1..line.last {
+            for step in eyes_after(r) {
+                doc.step(None, &step.text);
+            }
         }
-        if finish
-            .stuff_after
-            .is_some_and(|r| r + 1 >= line.first && r < line.last)
-        {
-            doc.step(None, &finish.stuff);
+        if line.last < last {
+            for text in finish.after_round(line.last - 1) {
+                doc.step(None, &text);
+            }
         }
     }
     doc.step(None, &finish.end);
@@ -642,6 +711,32 @@ fn piece_section(doc: &mut Doc, ctx: &Context, piece: &Piece) {
         doc.step(None, &step.text);
     }
     doc.end_steps();
+}
+
+/// The lines split after every round `r` (0-based) that `said(r)` holds for, so that what is
+/// said there follows its round ("Rnd 6–8", the stuffing, "Rnd 9–11").
+fn split_where_said(lines: &[RoundLine], said: impl Fn(usize) -> bool) -> Vec<RoundLine> {
+    let mut out = Vec::new();
+    for line in lines {
+        let mut first = line.first;
+        for r in line.first..line.last {
+            // Round r (1-based) is 0-based r - 1.
+            if said(r - 1) {
+                out.push(RoundLine {
+                    first,
+                    last: r,
+                    text: line.text.clone(),
+                });
+                first = r + 1;
+            }
+        }
+        out.push(RoundLine {
+            first,
+            last: line.last,
+            text: line.text.clone(),
+        });
+    }
+    out
 }
 
 /// How a piece starts: its first yarn and the magic ring or the chain.

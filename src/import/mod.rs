@@ -315,6 +315,11 @@ pub fn import_file(path: &Path, options: &Options) -> crate::Result<(Project, St
         seconds * 1000.0,
         stuffed.steps
     ));
+    if project.patches.len() > 1 {
+        report.push_str(
+            "the pieces are stuffed apart, side by side: knit3d does not read where the assembly sews them\n",
+        );
+    }
     for w in &project.warnings {
         report.push_str(&format!("warning: {w}\n"));
     }

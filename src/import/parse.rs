@@ -131,7 +131,10 @@ pub fn parse_pattern(
         out: &mut out,
         pending_heading: None,
         in_assembly: false,
+        generator_notes: false,
         start_pending: None,
+        waiting: Vec::new(),
+        pending_colour: None,
     };
     let lines: Vec<&str> = text.lines().collect();
     for (i, raw) in lines.iter().enumerate() {
@@ -153,12 +156,16 @@ pub fn parse_pattern(
             reader.round(number, first, last, body, lenient)?;
             continue;
         }
-        if marked_heading || underlined || looks_like_heading(&line) {
+        let lower = line.to_lowercase();
+        // `With pink` and `Change to white` look like headings but name the yarn.
+        let yarn = leading_colour(&lower).is_some() || colour_change_line(&lower).is_some();
+        if marked_heading || underlined || (looks_like_heading(&line) && !yarn) {
             reader.heading(number, &line);
             continue;
         }
         reader.statement(number, &line);
     }
+    reader.flush_waiting();
     if out.pieces.iter().all(|p| p.rounds.is_empty()) {
         return Err(ImportError::NoRounds);
     }
@@ -172,12 +179,20 @@ struct Reader<'a> {
     pending_heading: Option<(usize, String)>,
     /// Under an assembly / finishing heading: lines are the project's notes.
     in_assembly: bool,
+    /// Under the heading of our own printed generator warnings: not the crocheter's lines.
+    generator_notes: bool,
+    /// Lines after a heading or a start line, before a round says whose they are.
+    waiting: Vec<NoteText>,
+    /// A colour named on a line of its own, for the next round.
+    pending_colour: Option<String>,
     /// A start line (`ch 7`, `make a magic ring`) read before round 1 of the next piece.
     start_pending: Option<(StartText, Option<String>)>,
 }
 
 impl Reader<'_> {
     fn heading(&mut self, line: usize, text: &str) {
+        // The lines under the heading before this one, if no round followed them.
+        self.flush_waiting();
         let lower = text.to_lowercase();
         let assembly = [
             "assembly",
@@ -189,25 +204,61 @@ impl Reader<'_> {
             "putting it together",
         ];
         self.in_assembly = assembly.iter().any(|a| lower.starts_with(a));
+        self.generator_notes = lower.starts_with(GENERATOR_NOTES);
+        if self.in_assembly || self.generator_notes {
+            return;
+        }
+        self.pending_heading = Some((line, text.to_string()));
         // Kept as a note too, in case it is not a heading after all ("Stuff firmly").
         self.note(line, text);
-        self.pending_heading = Some((line, text.to_string()));
     }
 
     fn note(&mut self, line: usize, text: &str) {
-        let note = |after_round| NoteText {
+        if self.generator_notes {
+            return;
+        }
+        let mut note = NoteText {
             line,
-            after_round,
+            after_round: 0,
             text: text.to_string(),
         };
-        match self.out.pieces.last_mut() {
-            Some(piece) if !self.in_assembly && self.start_pending.is_none() => {
-                let after = piece.rounds.last().map_or(0, |r| r.last);
-                piece.notes.push(note(after));
+        if self.in_assembly {
+            if !self.out.pieces.is_empty() {
+                self.out.notes.push(note);
             }
-            Some(_) => self.out.notes.push(note(0)),
-            None => {}
+            return;
         }
+        match self.out.pieces.last_mut() {
+            Some(piece) if self.pending_heading.is_none() && self.start_pending.is_none() => {
+                note.after_round = piece.rounds.last().map_or(0, |r| r.last);
+                piece.notes.push(note);
+            }
+            // After a heading or a start line: the next piece's, or a section's of its own.
+            _ => self.waiting.push(note),
+        }
+    }
+
+    /// Lines under a heading that no round followed: a section of their own, the toy's notes
+    /// (before the first piece: the preamble, not kept); a heading-like line alone is the
+    /// last piece's after all.
+    fn flush_waiting(&mut self) {
+        let waiting = std::mem::take(&mut self.waiting);
+        let heading = self.pending_heading.take().map(|(l, _)| l);
+        let Some(piece) = self.out.pieces.last_mut() else {
+            return;
+        };
+        if let [lone] = waiting.as_slice()
+            && Some(lone.line) == heading
+        {
+            piece.notes.push(NoteText {
+                after_round: piece.rounds.last().map_or(0, |r| r.last),
+                ..lone.clone()
+            });
+            return;
+        }
+        self.out
+            .notes
+            .extend(waiting.into_iter().filter(|n| Some(n.line) != heading));
     }
 
     /// A line that is not a round: a start, a colour, or a note.
@@ -220,46 +271,35 @@ impl Reader<'_> {
             return;
         }
         if let Some(name) = colour.or_else(|| colour_change_line(&lower))
-            && let Some(piece) = self.out.pieces.last_mut()
             && !self.in_assembly
         {
-            // A colour for the next round: kept as a change at its start.
-            let after = piece.rounds.last().map_or(0, |r| r.last);
-            piece.notes.push(NoteText {
-                line,
-                after_round: after,
-                text: text.to_string(),
-            });
-            pending_colour_for(piece, name);
+            // A colour for the next round: kept as a change at its start (the stitches carry
+            // it, so print and the follower say it where it happens, not as a note too).
+            self.pending_colour = Some(name);
             return;
         }
         self.note(line, text);
     }
 
+    /// A piece named by the pending heading (if any), with the lines written under it.
     fn new_piece(&mut self, line: usize) {
-        let (names, copies, heading_line) = match self.pending_heading.take() {
-            Some((l, text)) => {
-                // The heading was also kept as a note of the piece before: it was a heading.
-                for piece in &mut self.out.pieces {
-                    piece.notes.retain(|n| n.line != l);
-                }
-                self.out.notes.retain(|n| n.line != l);
-                let (names, copies) = heading_names(&text);
-                (names, copies, l)
-            }
-            None => (
-                vec![format!("Piece {}", self.out.pieces.len() + 1)],
-                1,
-                line,
-            ),
-        };
-        self.in_assembly = false;
-        self.out.pieces.push(PieceText {
-            line: heading_line,
-            names,
-            copies,
+        let mut piece = PieceText {
+            line,
+            names: vec![format!("Piece {}", self.out.pieces.len() + 1)],
+            copies: 1,
             ..PieceText::default()
-        });
+        };
+        if let Some((l, text)) = self.pending_heading.take() {
+            (piece.names, piece.copies) = heading_names(&text);
+            piece.line = l;
+        }
+        piece.notes = std::mem::take(&mut self.waiting)
+            .into_iter()
+            .filter(|n| n.line != piece.line)
+            .collect();
+        self.in_assembly = false;
+        self.generator_notes = false;
+        self.out.pieces.push(piece);
     }
 
     fn round(
@@ -281,17 +321,20 @@ impl Reader<'_> {
             None => true,
             Some(p) => first == 1 && !p.rounds.is_empty(),
         };
-        if needs_piece || (first == 1 && self.pending_heading.is_some() && self.in_assembly) {
+        if needs_piece || (first == 1 && self.pending_heading.is_some()) {
             self.new_piece(line);
-        } else if self.pending_heading.is_some() && first == 1 {
-            // A heading before round 1 of the open (still empty) piece names it.
-            let (l, text) = self.pending_heading.take().unwrap_or_default();
-            let piece = self.out.pieces.last_mut().expect("checked above");
-            piece.notes.retain(|n| n.line != l);
-            let (names, copies) = heading_names(&text);
-            piece.names = names;
-            piece.copies = copies;
-            piece.line = l;
+        } else if let Some(piece) = self.out.pieces.last_mut() {
+            // Lines waiting in the middle of a piece (after a heading-like line that was not
+            // one): the piece's, after its last round.
+            let after = piece.rounds.last().map_or(0, |r| r.last);
+            piece.notes.extend(
+                std::mem::take(&mut self.waiting)
+                    .into_iter()
+                    .map(|n| NoteText {
+                        after_round: after,
+                        ..n
+                    }),
+            );
         }
         self.pending_heading = None;
         let terms = self.out.terms;
@@ -337,9 +380,13 @@ impl Reader<'_> {
                 piece.start = StartText::MagicRing;
             }
         }
-        // A colour named on the line before this round opens it.
-        if let Some(name) = piece_pending_colour(piece) {
-            round.parts.insert(0, Part::Colour(name));
+        // A colour named on the line before this round opens it (round 1: the piece starts in it).
+        if let Some(name) = self.pending_colour.take() {
+            if piece.rounds.is_empty() && piece.colour.is_none() {
+                piece.colour = Some(name);
+            } else {
+                round.parts.insert(0, Part::Colour(name));
+            }
         }
         piece.rounds.push(RoundText {
             line,
@@ -356,31 +403,8 @@ impl Reader<'_> {
     }
 }
 
-/// A colour named on its own line waits in the piece's notes as `\u{0}colour NAME` until the
-/// next round takes it.
-const PENDING: &str = "\u{0}colour ";
-
-fn pending_colour_for(piece: &mut PieceText, name: String) {
-    piece.notes.push(NoteText {
-        line: 0,
-        after_round: usize::MAX,
-        text: format!("{PENDING}{name}"),
-    });
-}
-
-fn piece_pending_colour(piece: &mut PieceText) -> Option<String> {
-    let at = piece
-        .notes
-        .iter()
-        .rposition(|n| n.text.starts_with(PENDING))?;
-    let name = piece.notes[at].text[PENDING.len()..].to_string();
-    piece.notes.retain(|n| !n.text.starts_with(PENDING));
-    if piece.rounds.is_empty() && piece.colour.is_none() {
-        piece.colour = Some(name);
-        return None;
-    }
-    Some(name)
-}
+/// The heading `knit3d print` puts over the generator's warnings (lowercase).
+const GENERATOR_NOTES: &str = "notes from the pattern generator";
 
 /// `Rnd 4` or `Rnd 5–8`.
 pub fn label_of(first: usize, last: usize) -> String {
@@ -418,7 +442,10 @@ fn strip_markdown(raw: &str) -> (String, bool) {
     let cleaned = cleaned.trim();
     // A whole line in emphasis: `*Head*`.
     let cleaned = match cleaned.strip_prefix('*').and_then(|s| s.strip_suffix('*')) {
-        Some(inner) if !inner.contains('*') && !inner.contains(',') => inner.trim(),
+        // (Not a repeat `*sc, inc*`: a sentence ends with a full stop.)
+        Some(inner) if !inner.contains('*') && (!inner.contains(',') || inner.ends_with('.')) => {
+            inner.trim()
+        }
         _ => cleaned,
     };
     (cleaned.to_string(), heading)
@@ -1691,6 +1718,28 @@ mod tests {
         );
         assert!(parse_round_body("dc2tog x6", Terms::Uk, false).is_ok());
         assert!(parse_round_body("sc 3", Terms::Uk, false).is_err());
+    }
+
+    #[test]
+    fn lines_belong_where_they_were_written() {
+        let text = "Toy\nMaterials\nSome yarn\n\nHead\nRnd 1: 6 sc in MR (6)\nStuff firmly\nRnd 2: inc x6 (12)\n\nArm (make 2)\nWork in back loops.\nWith pink\nRnd 1: 6 sc in MR (6)\nFasten off.\n\nFace\nEmbroider the nose.\n";
+        let p = parse_pattern(text, TermsChoice::Auto, false).unwrap();
+        let notes = |i: usize| -> Vec<(usize, &str)> {
+            p.pieces[i]
+                .notes
+                .iter()
+                .map(|n| (n.after_round, n.text.as_str()))
+                .collect()
+        };
+        // A heading-like line inside a piece is its line; the preamble is not kept.
+        assert_eq!(notes(0), [(1, "Stuff firmly")]);
+        // Lines under a heading before round 1 are that piece's; its colour too.
+        assert_eq!(notes(1), [(0, "Work in back loops."), (1, "Fasten off.")]);
+        assert_eq!(p.pieces[1].colour.as_deref(), Some("pink"));
+        assert_eq!(p.pieces[0].colour, None);
+        // A section of no rounds after the pieces is the toy's.
+        let toy: Vec<&str> = p.notes.iter().map(|n| n.text.as_str()).collect();
+        assert_eq!(toy, ["Embroider the nose."]);
     }
 
     #[test]

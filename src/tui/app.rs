@@ -503,11 +503,13 @@ impl App {
             let f = &self.finishes[self.patch];
             let mut lines = Vec::new();
             let mut title = format!("{name}: end of round {}", r + 1);
-            if f.stuff_after == Some(r) {
-                title = format!("{name}: time to stuff");
-                lines.push(f.stuff.clone());
-            }
             let piece_done = r + 1 == self.rounds();
+            if !piece_done {
+                lines = f.after_round(r);
+                if f.stuff_after == Some(r) {
+                    title = format!("{name}: time to stuff");
+                }
+            }
             if piece_done {
                 let (k, n) = self.pieces[self.patch];
                 title = if n > 1 {

@@ -127,11 +127,8 @@ pub fn explain(topic: Topic, terms: Terms, project: &Project) -> (String, Vec<St
     let finish = |patch: usize| match project.patches.get(patch) {
         Some(p) => finishing::piece_finish(project, p),
         None => finishing::PieceFinish {
-            stuff_after: None,
-            stuff: String::new(),
-            end: String::new(),
             tail_cm: finishing::SEW_TAIL_CM,
-            closes: false,
+            ..Default::default()
         },
     };
     match topic {

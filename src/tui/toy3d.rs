@@ -19,6 +19,9 @@ pub struct Toy3d {
     colours: Vec<[u8; 3]>,
     /// Per patch, per round: the skin vertex of the round's first stitch.
     round_first: Vec<Vec<usize>>,
+    /// The pieces lie apart (an imported pattern: nothing says where they are sewn), so the
+    /// view shows the cursor's piece on its own, as big as the view.
+    apart: bool,
 }
 
 impl Toy3d {
@@ -55,6 +58,7 @@ impl Toy3d {
             positions,
             colours,
             round_first,
+            apart: project.is_imported() && project.patches.len() > 1,
         }
     }
 
@@ -81,11 +85,22 @@ impl Toy3d {
                 .unwrap_or(self.skin.stitches);
             marked[start..end].iter_mut().for_each(|m| *m = true);
         }
-        let scene = Scene {
-            positions: &self.positions,
-            triangles: &self.skin.triangles,
-            colours: &self.colours,
-            highlight: &marked,
+        let piece;
+        let scene = if self.apart {
+            piece = self.piece(highlight.0 as u32, &marked);
+            Scene {
+                positions: &piece.0,
+                triangles: &piece.1,
+                colours: &piece.2,
+                highlight: &piece.3,
+            }
+        } else {
+            Scene {
+                positions: &self.positions,
+                triangles: &self.skin.triangles,
+                colours: &self.colours,
+                highlight: &marked,
+            }
         };
         // A terminal cell is about twice as tall as it is wide: two pixels per cell are square.
         let (w, h) = (area.width as usize, area.height as usize * 2);
@@ -125,6 +140,37 @@ impl Toy3d {
                 }
             }
         }
+    }
+}
+
+impl Toy3d {
+    /// The vertices, triangles, colours and highlight of patch `patch` alone.
+    #[allow(clippy::type_complexity)]
+    fn piece(
+        &self,
+        patch: u32,
+        marked: &[bool],
+    ) -> (Vec<DVec3>, Vec<[u32; 3]>, Vec<[u8; 3]>, Vec<bool>) {
+        let mut index = vec![u32::MAX; self.positions.len()];
+        let (mut positions, mut colours, mut highlight) = (Vec::new(), Vec::new(), Vec::new());
+        for (v, &p) in self.skin.vertex_patch.iter().enumerate() {
+            if p == patch && v < self.positions.len() {
+                index[v] = positions.len() as u32;
+                positions.push(self.positions[v]);
+                colours.push(self.colours[v]);
+                highlight.push(marked[v]);
+            }
+        }
+        let triangles = self
+            .skin
+            .triangles
+            .iter()
+            .filter_map(|t| {
+                let t = t.map(|v| index[v as usize]);
+                t.iter().all(|&v| v != u32::MAX).then_some(t)
+            })
+            .collect();
+        (positions, triangles, colours, highlight)
     }
 }
 
