@@ -5,7 +5,7 @@ use super::Terms;
 use super::keymap::{Action, Context};
 use super::progress::{self, Mark, PatchProgress, Progress};
 use super::style::Look;
-use crate::export::finishing::{self, PieceFinish};
+use crate::export::finishing::{self, FaceStep, FaceStepKind, PieceFinish};
 use crate::pattern::Stitch;
 use crate::project::Project;
 
@@ -71,6 +71,8 @@ pub struct App {
     pub toy_view: Option<crate::preview::View>,
     /// Per patch: how it is stuffed and finished (the written pattern's texts).
     pub finishes: Vec<PieceFinish>,
+    /// Per patch: its face steps (safety eyes, embroidery), as `print` says them.
+    pub faces: Vec<Vec<FaceStep>>,
     /// Per patch: piece k of n (1-based) among the pieces worked alike ("make 2").
     pub pieces: Vec<(usize, usize)>,
     /// The assembly steps, their done flags and the checklist's cursor.
@@ -140,6 +142,11 @@ impl App {
             .iter()
             .map(|p| finishing::piece_finish(&project, p))
             .collect();
+        let faces = project
+            .patches
+            .iter()
+            .map(|p| finishing::face_steps(&project, p))
+            .collect();
         let mut pieces = vec![(1, 1); project.patches.len()];
         for group in crate::export::written::piece_groups(&project) {
             for (k, &i) in group.iter().enumerate() {
@@ -165,6 +172,7 @@ impl App {
             toy: None,
             toy_view: None,
             finishes,
+            faces,
             pieces,
             assembly_cursor: progress
                 .assembly_cursor
@@ -501,14 +509,25 @@ impl App {
         if !was && self.is_made(r, s) && last_of_round {
             let name = crate::export::written::display_name(&self.project.patches[self.patch].name);
             let f = &self.finishes[self.patch];
-            let mut lines = Vec::new();
-            let mut title = format!("{name}: end of round {}", r + 1);
+            let face = &self.faces[self.patch];
+            let face_here = |kind: FaceStepKind| {
+                face.iter()
+                    .filter(move |st| st.kind == kind && st.after_round == r + 1)
+                    .map(|st| st.text.clone())
+            };
+            // Safety eyes first: they go in before the stuffing.
+            let mut lines: Vec<String> = face_here(FaceStepKind::SafetyEyes).collect();
+            let eyes = !lines.is_empty();
             let piece_done = r + 1 == self.rounds();
+            let stuff = !piece_done && f.stuff_after == Some(r);
+            let mut title = match (eyes, stuff) {
+                (true, true) => format!("{name}: insert safety eyes now, then stuff"),
+                (true, false) => format!("{name}: insert safety eyes now"),
+                (false, true) => format!("{name}: time to stuff"),
+                (false, false) => format!("{name}: end of round {}", r + 1),
+            };
             if !piece_done {
-                lines = f.after_round(r);
-                if f.stuff_after == Some(r) {
-                    title = format!("{name}: time to stuff");
-                }
+                lines.extend(f.after_round(r));
             }
             if piece_done {
                 let (k, n) = self.pieces[self.patch];
@@ -518,6 +537,7 @@ impl App {
                     format!("{name} is finished")
                 };
                 lines.push(f.end.clone());
+                lines.extend(face_here(FaceStepKind::Embroidery));
                 let (done, total) = self.patch_done(self.patch);
                 if done < total {
                     lines.push(format!(
@@ -1009,6 +1029,50 @@ mod tests {
         let before = a.patch_done(0).0;
         a.update(Action::Undo);
         assert_eq!(a.patch_done(0).0, before - 1);
+    }
+
+    #[test]
+    fn safety_eyes_prompt_on_their_round_with_the_printed_text() {
+        let mut project = samples::ball_project();
+        let name = project.patches[0].name.clone();
+        for stitch in [3, 8] {
+            project.face.eyes.push(crate::project::SafetyEye {
+                patch: name.clone(),
+                round: 3,
+                stitch,
+                size_mm: 6,
+                painted_mm: 6.0,
+                pos: [0.0; 3],
+            });
+        }
+        let progress = Progress::new(&project);
+        let look = Look {
+            colours: Colours::None,
+            ascii: false,
+        };
+        let mut a = App::new(project, &progress, "ball.knit.ron".into(), look);
+        let steps = &a.faces[0];
+        assert_eq!(steps.len(), 1);
+        let eyes = steps[0].clone();
+        // They go in once the rounds around them are worked, at the latest before stuffing.
+        let after = eyes.after_round - 1;
+        let stuffed = a.finishes[0].stuff_after == Some(after);
+        let last = a.round_len(after) - 1;
+        work_to(&mut a, after, last);
+        assert_eq!(a.prompt, None);
+        a.update(Action::Made);
+        let prompt = a.prompt.clone().expect("the eyes are a reminder");
+        assert!(
+            prompt.title.contains("insert safety eyes now"),
+            "{prompt:?}"
+        );
+        assert_eq!(prompt.lines[0], eyes.text);
+        assert_eq!(prompt.lines.len(), if stuffed { 2 } else { 1 });
+        let printed =
+            crate::export::written_pattern(&a.project, Terms::Us, crate::export::TextFormat::Text);
+        assert!(printed.contains(&eyes.text), "one source of truth");
+        a.update(Action::Acknowledge);
+        assert_eq!(a.cursor(), (after + 1, 0));
     }
 
     #[test]
