@@ -339,7 +339,7 @@ impl Project {
     /// the person generating it (`generate` prints them on stderr); the printed pattern and
     /// the follower leave them out.
     pub fn crocheter_warnings(&self) -> &[Warning] {
-        if self.model.faces == 0 {
+        if self.is_imported() {
             &self.warnings
         } else {
             &[]

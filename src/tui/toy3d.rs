@@ -58,7 +58,7 @@ impl Toy3d {
             positions,
             colours,
             round_first,
-            apart: project.is_imported() && project.patches.len() > 1,
+            apart: project.is_imported() && project.seams.is_empty() && project.patches.len() > 1,
         }
     }
 
@@ -186,7 +186,9 @@ mod tests {
 
     #[test]
     fn the_stuffed_toy_fills_the_middle_and_the_cursor_round_stands_out() {
-        let project = samples::ball_project();
+        let mut project = samples::ball_project();
+        // Made from a model: the whole toy (an imported pattern's pieces are shown one by one).
+        project.model.faces = 12;
         let toy = Toy3d::new(&project);
         let area = Rect::new(0, 0, 40, 20);
         let mut plain = Buffer::empty(area);
