@@ -98,7 +98,6 @@ pub fn yarn_weight(stitch_width_mm: f64) -> &'static str {
     }
 }
 
-/// Pieces with the same written rounds are worked the same way: "make 2".
 /// Whether two starts are worked the same: both magic rings, or chains of as many loops
 /// (where the chain lies, mirrored for a twin, does not change the instructions).
 fn same_start(a: &Start, b: &Start) -> bool {
@@ -109,6 +108,7 @@ fn same_start(a: &Start, b: &Start) -> bool {
     }
 }
 
+/// Pieces with the same written rounds are worked the same way: "make 2".
 struct Piece<'a> {
     patterns: Vec<&'a PatchPattern>,
     /// Their indices in the project's patches.
@@ -146,15 +146,6 @@ fn pieces<'a>(project: &'a Project, terms: Terms, names: &[String]) -> Vec<Piece
         }
     }
     out
-}
-
-/// Both start alike: a magic ring, or a chain of as many loops (wherever it lies).
-fn same_start(a: &Start, b: &Start) -> bool {
-    match (a, b) {
-        (Start::MagicRing, Start::MagicRing) => true,
-        (Start::Chain { base: x, .. }, Start::Chain { base: y, .. }) => x == y,
-        _ => false,
-    }
 }
 
 /// The patches worked alike, as the written pattern groups them under one heading
