@@ -123,6 +123,8 @@ enum ColourWorkArg {
     Auto,
     Rounds,
     Tapestry,
+    #[value(alias = "appliqué")]
+    Applique,
 }
 
 impl From<ColourWorkArg> for ColourWork {
@@ -131,6 +133,7 @@ impl From<ColourWorkArg> for ColourWork {
             ColourWorkArg::Auto => ColourWork::Auto,
             ColourWorkArg::Rounds => ColourWork::Rounds,
             ColourWorkArg::Tapestry => ColourWork::Tapestry,
+            ColourWorkArg::Applique => ColourWork::Applique,
         }
     }
 }
@@ -189,8 +192,9 @@ struct GenerateArgs {
     /// The most yarn colours the pattern may use.
     #[arg(long = "colors", visible_alias = "colours", default_value_t = 6)]
     colours: usize,
-    /// How colour areas are worked: auto (bands at round starts, islands of 8+ stitches in
-    /// tapestry), rounds (changes only at round starts) or tapestry (every island).
+    /// How colour areas are worked: auto (bands at round starts, big wide islands in
+    /// tapestry, smaller ones as appliqué), rounds (changes only at round starts), tapestry
+    /// (every island) or applique (every island a small piece sewn on; also `appliqué`).
     #[arg(long = "colour-work", visible_alias = "color-work", value_enum, default_value_t = ColourWorkArg::Auto)]
     colour_work: ColourWorkArg,
     /// Yarn one single crochet uses, in cm (default: from the stitch size, ≈ 3.1 cm at 5 mm).

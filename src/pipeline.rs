@@ -47,6 +47,8 @@ pub struct PatchRow {
     pub branch_of: Option<String>,
     /// For a limb cut off automatically (no seam file): the piece it is sewn onto.
     pub limb_of: Option<String>,
+    /// For an appliqué (a colour island made as a piece of its own): the piece it is sewn on.
+    pub applique_on: Option<String>,
     /// `None` when the patch was not knitted (one with a handle, say).
     pub knitted: Option<PatchCounts>,
 }
@@ -236,6 +238,7 @@ pub fn generate(
                 topology: patch.topology,
                 branch_of: None,
                 limb_of: limb_of(&patch.name),
+                applique_on: None,
                 knitted: None,
             });
             // Say where a seam would open the handle, in the model's own units.
@@ -293,6 +296,7 @@ pub fn generate(
                 topology: patch.topology,
                 branch_of: piece.parent.map(|p| names[p].clone()),
                 limb_of: if k == 0 { limb_of(&patch.name) } else { None },
+                applique_on: None,
                 knitted: Some(PatchCounts::of(&pattern)),
             });
             if let (Some(parent), Some(cut)) = (piece.parent, contours.loops.first()) {
@@ -302,6 +306,7 @@ pub fn generate(
                 branch_seams.push(project::Seam {
                     patches: [names[parent].clone(), names[k].clone()],
                     curve,
+                    applique: false,
                 });
             }
             patterns.push(pattern);
@@ -333,11 +338,12 @@ pub fn generate(
         input.settings.max_colours,
     );
     warnings.extend(colour_warnings);
-    let seams: Vec<project::Seam> = joins
+    let mut seams: Vec<project::Seam> = joins
         .iter()
         .map(|j| project::Seam {
             patches: j.patches.map(|i| patches[i].name.clone()),
             curve: j.curve.iter().map(|p| p.as_vec3().to_array()).collect(),
+            applique: false,
         })
         .chain(branch_seams)
         .collect();
@@ -347,13 +353,33 @@ pub fn generate(
         &pattern_faces,
         input.settings.stitch_width_mm,
     );
+    let pieces = patterns.len();
     colour::plan(
         &mut patterns,
         &mut palette,
-        &seams,
+        &mut seams,
         &hidden,
         &input.settings,
     );
+    for (p, seam) in patterns[pieces..]
+        .iter()
+        .zip(&seams[seams.len() + pieces - patterns.len()..])
+    {
+        rows.push(PatchRow {
+            name: p.name.clone(),
+            faces: 0,
+            area_cm2: p.stitch_count() as f64
+                * input.settings.stitch_width_mm
+                * input.settings.row_height_mm
+                / 100.0,
+            boundaries: 1,
+            topology: Topology::Disk,
+            branch_of: None,
+            limb_of: None,
+            applique_on: Some(seam.patches[0].clone()),
+            knitted: Some(PatchCounts::of(p)),
+        });
+    }
     timings.push(("colour".to_string(), clock.elapsed().as_secs_f64()));
 
     let project = Project {

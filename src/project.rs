@@ -149,6 +149,10 @@ pub struct Seam {
     pub patches: [String; 2],
     /// The shared boundary on the surface, in millimetres.
     pub curve: Vec<[f32; 3]>,
+    /// The second piece is an appliqué (a colour island made as a flat piece) sewn flat onto
+    /// the first along its last round; `curve` is that round.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub applique: bool,
 }
 
 /// One yarn of the palette.

@@ -40,14 +40,18 @@ pub struct Settings {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ColourWork {
-    /// Bands change at round starts; islands of paint big enough to see are worked in
-    /// tapestry, smaller ones left out.
+    /// Bands change at round starts; big, wide islands of paint are worked in tapestry,
+    /// smaller ones (of four stitches or more) as appliqué, specks left out.
     #[default]
     Auto,
     /// Colour changes only at round starts: every round is one colour.
     Rounds,
     /// Every island of paint is worked in, carrying the unused yarn inside the piece.
     Tapestry,
+    /// Every island of paint (of at least four stitches) that is not a band becomes a small
+    /// flat piece of its own, sewn on where it was.
+    #[serde(alias = "appliqué")]
+    Applique,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

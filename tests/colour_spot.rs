@@ -3,7 +3,7 @@
 //! around the band), so the colour stage is checked on its own, and once through `generate`
 //! with Spot's seam file. Spot's texture (1024²):
 //! cream body, dark grey spots, grey hooves, light grey inner ears, brown horns, pink muzzle
-//! and udder, black eyes (smaller than a stitch at 150 mm, so they merge away).
+//! and udder, black eyes (through `generate` they become a pair of safety eyes).
 
 mod support;
 
@@ -338,7 +338,7 @@ fn spot_in_the_default_colour_work_has_few_changes_and_still_its_spots() {
             point_at_pixel(&mesh, x, y),
         )
     };
-    let dark = [(295.0, 355.0), (710.0, 805.0), (900.0, 745.0)]
+    let dark = BIG_SPOTS
         .iter()
         .filter(|(x, y)| {
             dark_near(
@@ -348,11 +348,25 @@ fn spot_in_the_default_colour_work_has_few_changes_and_still_its_spots() {
             )
         })
         .count();
-    // Measured: only the spot at (900, 745) keeps dark stitches in the default colour work;
-    // the others are worked in cream (not yet good enough: see the README).
-    assert!(dark >= 1, "{dark} of the 3 big spots are dark");
+    // Every big spot is dark: in tapestry where it is big and wide, else as appliqué.
+    assert_eq!(dark, BIG_SPOTS.len(), "{dark} of the big spots are dark");
     assert_eq!(at(275.0, 830.0).name, "pink");
     assert_eq!(at(143.0, 58.0).name, "grey");
+    // The inner ears are light grey appliqués on the ears.
+    for (x, y) in [(60.0, 440.0), (500.0, 478.0)] {
+        assert!(
+            light_grey_near(&project, point_at_pixel(&mesh, x, y)),
+            "inner ear at ({x}, {y})"
+        );
+    }
+    check_appliques(&project);
+    // The eyes are a pair of safety eyes on the head, one size.
+    let eyes = &project.face.eyes;
+    assert_eq!(eyes.len(), 2, "{:?}", project.face);
+    assert!(
+        eyes.iter()
+            .all(|e| e.patch == "head" && e.size_mm == eyes[0].size_mm)
+    );
     // A whole Spot takes hours, not minutes.
     assert!(knit3d::yarn::estimate(&project).totals.minutes >= 180.0);
 }
@@ -364,4 +378,79 @@ fn dark_near(patterns: &[PatchPattern], palette: &[knit3d::project::Yarn], p: DV
         .flat_map(|p| p.rounds.iter().flat_map(|r| &r.stitches))
         .filter(|s| glam::Vec3::from_array(s.pos).as_dvec3().distance(p) <= 6.0)
         .any(|s| lightness(palette[s.colour as usize].rgb) < 90.0)
+}
+
+/// Whether a stitch within 6 mm of `p` is light grey (an inner ear).
+fn light_grey_near(project: &knit3d::project::Project, p: DVec3) -> bool {
+    project
+        .patches
+        .iter()
+        .flat_map(|p| p.rounds.iter().flat_map(|r| &r.stitches))
+        .filter(|s| glam::Vec3::from_array(s.pos).as_dvec3().distance(p) <= 6.0)
+        .any(|s| project.palette[s.colour as usize].name == "light grey")
+}
+
+/// Every appliqué is a workable flat piece of one yarn, sewn on by an appliqué seam, and the
+/// assembly says where.
+fn check_appliques(project: &knit3d::project::Project) {
+    let steps = knit3d::export::finishing::assembly_steps(project);
+    let appliques: Vec<&PatchPattern> = project
+        .patches
+        .iter()
+        .filter(|p| p.name.contains("appliqué"))
+        .collect();
+    assert!(!appliques.is_empty());
+    for a in appliques {
+        knit3d::pattern::check_workable(a).unwrap();
+        let colours: Vec<u16> = a
+            .rounds
+            .iter()
+            .flat_map(|r| &r.stitches)
+            .map(|s| s.colour)
+            .collect();
+        assert!(colours.iter().all(|c| *c == colours[0]), "{}", a.name);
+        let seam = project
+            .seams
+            .iter()
+            .find(|s| s.patches[1] == a.name)
+            .unwrap_or_else(|| panic!("no seam for {}", a.name));
+        assert!(seam.applique);
+        let said = format!("Sew the {} flat onto the {} over", a.name, seam.patches[0]);
+        assert!(
+            steps.iter().any(|s| s.starts_with(&said)),
+            "{said}: {steps:#?}"
+        );
+    }
+}
+
+#[test]
+fn spot_in_appliqué_has_its_spots_as_pieces_and_almost_no_changes() {
+    let Some(spot_path) = support::model("spot/spot_textured.obj") else {
+        return;
+    };
+    let seams = support::fixture("spot.seams.ron");
+    let mut settings = Settings::default();
+    settings.colour_work = knit3d::settings::ColourWork::Applique;
+    let input = knit3d::pipeline::Input {
+        model: &spot_path,
+        seams: Some(&seams),
+        settings,
+    };
+    let (project, _) = knit3d::pipeline::generate(&input, &mut |_| {}).unwrap();
+    // Only the hooves' bands and the head's change of colour are left.
+    check_plan(&project, 10);
+    let mesh = knit3d::pipeline::load_scaled(&spot_path, Scale::UnitMm(project.model_unit_mm))
+        .unwrap()
+        .mesh;
+    for &(x, y) in &BIG_SPOTS {
+        assert!(
+            dark_near(
+                &project.patches,
+                &project.palette,
+                point_at_pixel(&mesh, x, y)
+            ),
+            "no dark stitch at the spot at ({x}, {y})"
+        );
+    }
+    check_appliques(&project);
 }

@@ -141,6 +141,25 @@ fn the_teddy_gets_safety_eyes_placed_by_round_and_an_embroidered_nose() {
         "the eyes go in before the head is stuffed"
     );
     assert!(text.contains("Embroider the nose in black yarn (or embroidery floss) on the muzzle"));
+    // The beige inner ears are appliqués sewn onto the ears.
+    for ear in ["left ear", "right ear"] {
+        let name = format!("{ear} appliqué 1");
+        let a = project
+            .patches
+            .iter()
+            .find(|p| p.name == name)
+            .expect(&name);
+        assert!(
+            a.rounds
+                .iter()
+                .flat_map(|r| &r.stitches)
+                .all(|s| project.palette[s.colour as usize].name == "beige")
+        );
+        assert!(
+            text.contains(&format!("Sew the {name} flat onto the {ear} over")),
+            "{name}"
+        );
+    }
     // The eyes' and nose's paint costs no colour change: the head and muzzle are one colour.
     for name in ["head", "muzzle"] {
         let p = project.patches.iter().find(|p| p.name == name).unwrap();

@@ -56,7 +56,8 @@ fn names(project: &Project) -> Vec<&str> {
 #[test]
 fn teddy() {
     let p = generate("patterns/teddy.obj", Some("patterns/teddy.seams.ron"));
-    assert_eq!(p.patches.len(), 9, "{:?}", names(&p));
+    // Nine pieces and the two inner ears, appliqués sewn onto the ears.
+    assert_eq!(p.patches.len(), 11, "{:?}", names(&p));
 }
 
 #[test]

@@ -92,10 +92,12 @@ pub fn find_face(
     };
     let middle = (features[a].centre + features[b].centre) / 2.0;
     let spacing = features[a].centre.distance(features[b].centre);
+    // A pair is bought as one size: the one nearest their mean painted diameter.
+    let size_mm = eye_size((features[a].diameter() + features[b].diameter()) / 2.0);
     for k in [a, b] {
         let f = &features[k];
         let p = &patterns[f.piece];
-        if let Some(eye) = safety_eye(p, f) {
+        if let Some(eye) = safety_eye(p, f, size_mm) {
             found.face.eyes.push(eye);
             hide(&mut found.hidden[f.piece], p, f, stitch_mm);
         }
@@ -421,9 +423,22 @@ fn nearest_in(
     best
 }
 
-/// Where a safety eye goes: between the two rounds it lies between, above the nearest stitch
-/// of the lower one. `None` on a piece of one round.
-fn safety_eye(p: &PatchPattern, f: &Feature) -> Option<SafetyEye> {
+/// The standard eye size nearest a painted diameter (mm).
+pub fn eye_size(painted_mm: f64) -> u32 {
+    EYE_SIZES_MM
+        .iter()
+        .copied()
+        .min_by(|a, b| {
+            (*a as f64 - painted_mm)
+                .abs()
+                .total_cmp(&(*b as f64 - painted_mm).abs())
+        })
+        .unwrap_or(EYE_SIZES_MM[0])
+}
+
+/// Where a safety eye of `size_mm` goes: between the two rounds it lies between, above the
+/// nearest stitch of the lower one. `None` on a piece of one round.
+fn safety_eye(p: &PatchPattern, f: &Feature, size_mm: u32) -> Option<SafetyEye> {
     let n = p.rounds.len();
     if n < 2 {
         return None;
@@ -440,22 +455,12 @@ fn safety_eye(p: &PatchPattern, f: &Feature) -> Option<SafetyEye> {
         if above <= below { r } else { r - 1 }
     };
     let (_, s, _) = nearest_in(p, at, lower..lower + 1)?;
-    let painted = f.diameter();
-    let size_mm = EYE_SIZES_MM
-        .iter()
-        .copied()
-        .min_by(|a, b| {
-            (*a as f64 - painted)
-                .abs()
-                .total_cmp(&(*b as f64 - painted).abs())
-        })
-        .unwrap_or(EYE_SIZES_MM[0]);
     Some(SafetyEye {
         patch: p.name.clone(),
         round: lower + 1,
         stitch: s + 1,
         size_mm,
-        painted_mm: painted as f32,
+        painted_mm: f.diameter() as f32,
         pos: at.to_array(),
     })
 }
@@ -513,6 +518,15 @@ fn hide(hidden: &mut [bool], p: &PatchPattern, f: &Feature, stitch_mm: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn eye_sizes_are_the_nearest_sold() {
+        assert_eq!(eye_size(3.0), 6);
+        assert_eq!(eye_size(6.4), 6);
+        assert_eq!(eye_size(8.6), 9);
+        assert_eq!(eye_size(11.2), 12);
+        assert_eq!(eye_size(80.0), 30);
+    }
 
     #[test]
     fn nine_samples_inside_the_triangle() {

@@ -10,9 +10,11 @@
 //!   least three stitches, borders on round starts, nothing spent under pieces sewn on top.
 //! * [`face`] finds the face: small dark painted features become safety eyes and
 //!   embroidery ([`crate::project::Face`]); the stitches under them are hidden from the plan.
+//! * [`applique`] makes the small flat pieces the plan sews on for islands of colour.
 //! * [`changes`] lists where the yarn changes in a pattern, in working order.
 //! * [`parse_colour`] reads a seam file's `"#rrggbb"` or colour name; [`name_of`] names an RGB.
 
+pub mod applique;
 mod changes;
 pub mod face;
 mod names;

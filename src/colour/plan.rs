@@ -1,5 +1,5 @@
 //! The colour plan: the colour work a crocheter would do, made from the painted stitches of a
-//! piece after stitching.
+//! piece after stitching (and the appliqué pieces it adds).
 //!
 //! Entry point: [`plan`]. For every piece, in this order:
 //!
@@ -11,13 +11,21 @@
 //! 3. **Islands.** Stitches not in their round's main colour form islands (connected areas of one
 //!    colour). An island that is only the fringe of a band (it touches a round whose main colour
 //!    is its own and spans at most [`FRINGE_ROUNDS`] rounds) is a wandering border: it takes
-//!    the round's main colour, so the border falls on a round start. Other islands are kept or
-//!    dropped by the [`ColourWork`]:
-//!    * `rounds`: every island is dropped: colour changes only at round starts;
+//!    the round's main colour, so the border falls on a round start. So does, except in
+//!    tapestry, an island along a border between two bands in a colour between theirs (the
+//!    blend of the paint's border, fewer than [`BLEND_ROUNDS`] rounds tall). Other islands are
+//!    worked as the [`ColourWork`] says:
+//!    * `rounds`: every island is dropped (takes its round's main colour): colour changes only
+//!      at round starts;
 //!    * `tapestry`: every island is kept (the unused yarn is carried inside the piece);
+//!    * `applique`: every island of at least [`MIN_APPLIQUE`] stitches becomes a small flat
+//!      piece of its own ([`super::applique`]) sewn on over it; the stitches under it take
+//!      the round's main colour;
 //!    * `auto` (the default): islands of at least [`MIN_ISLAND`] stitches and on average at
-//!      least [`MIN_ISLAND_WIDTH`] stitches wide along their rounds are kept (they show), the
-//!      rest dropped (they would cost two changes a round for a sliver of paint).
+//!      least [`MIN_ISLAND_WIDTH`] stitches wide along their rounds are worked in tapestry
+//!      (a big spot keeps its own outline for two changes a round); smaller or narrower ones
+//!      (which tapestry would turn into slivers of two changes a round) become appliqué, and
+//!      those under [`MIN_APPLIQUE`] stitches are dropped.
 //! 4. **Runs.** No run of fewer than [`MIN_RUN`] stitches of a colour is left, in working order:
 //!    a short run takes the colour of the runs either side when they agree, else its round's
 //!    main colour when a neighbour has it, else the longer neighbour's.
@@ -26,6 +34,8 @@ use std::collections::BTreeMap;
 
 use glam::Vec3;
 
+use super::applique::MIN_APPLIQUE;
+use super::palette::{Lab3, d2, lab_of};
 use super::specks::neighbours;
 use crate::pattern::PatchPattern;
 use crate::project::{Seam, Yarn};
@@ -52,16 +62,20 @@ pub const FRINGE_ROUNDS: usize = 2;
 /// uses from `palette` (renumbering the stitches; the order is kept). `seams` are the
 /// project's, in the same units as the stitches (millimetres). `hidden[i]`: stitches of
 /// pattern `i` under the face (safety eyes, embroidery: see [`super::face`]), hidden like
-/// covered ones; may be shorter than `patterns`. Returns how many stitches changed colour.
+/// covered ones; may be shorter than `patterns`. The islands worked as appliqué are appended
+/// to `patterns` as pieces of their own, each with the seam that sews it on appended to
+/// `seams`. Returns how many stitches changed colour.
 pub fn plan(
-    patterns: &mut [PatchPattern],
+    patterns: &mut Vec<PatchPattern>,
     palette: &mut Vec<Yarn>,
-    seams: &[Seam],
+    seams: &mut Vec<Seam>,
     hidden: &[Vec<bool>],
     settings: &Settings,
 ) -> usize {
     let reach = (settings.stitch_width_mm.max(settings.row_height_mm) * 1.5) as f32;
     let mut changed = 0;
+    let mut pieces: Vec<(PatchPattern, Seam)> = Vec::new();
+    let labs: Vec<Lab3> = palette.iter().map(|y| lab_of(y.rgb)).collect();
     for (i, p) in patterns.iter_mut().enumerate() {
         let mut covered = covered_stitches(p, seams, reach);
         if let Some(h) = hidden.get(i) {
@@ -70,11 +84,31 @@ pub fn plan(
             }
         }
         let before: Vec<u16> = colours(p);
-        let after = plan_piece(p, &covered, settings.colour_work);
-        changed += before.iter().zip(&after).filter(|(a, b)| a != b).count();
-        for (st, c) in p.rounds.iter_mut().flat_map(|r| &mut r.stitches).zip(after) {
+        let PiecePlan { colours, applique } = plan_piece(p, &covered, &labs, settings.colour_work);
+        changed += before.iter().zip(&colours).filter(|(a, b)| a != b).count();
+        for (k, (colour, island)) in applique.iter().enumerate() {
+            let name = format!("{} appliqué {}", p.name, k + 1);
+            pieces.extend(super::applique::applique(
+                p,
+                island,
+                *colour,
+                &name,
+                settings.stitch_width_mm as f32,
+                settings.row_height_mm as f32,
+            ));
+        }
+        for (st, c) in p
+            .rounds
+            .iter_mut()
+            .flat_map(|r| &mut r.stitches)
+            .zip(colours)
+        {
             st.colour = c;
         }
+    }
+    for (piece, seam) in pieces {
+        patterns.push(piece);
+        seams.push(seam);
     }
     drop_unused(patterns, palette);
     changed
@@ -123,12 +157,29 @@ fn colours(p: &PatchPattern) -> Vec<u16> {
         .collect()
 }
 
-/// The plan of one piece: every stitch's colour, in working order.
-pub fn plan_piece(p: &PatchPattern, covered: &[bool], work: ColourWork) -> Vec<u16> {
+/// The plan of one piece.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PiecePlan {
+    /// Every stitch's colour, in working order.
+    pub colours: Vec<u16>,
+    /// The islands to work as appliqué: their colour and stitches (flat indices in working
+    /// order; in `colours` they have the colour around them).
+    pub applique: Vec<(u16, Vec<usize>)>,
+}
+
+/// The plan of one piece (see the module doc).
+///
+/// `labs`: the palette's colours in CIELAB, by yarn index (to tell a blend between two bands).
+pub fn plan_piece(
+    p: &PatchPattern,
+    covered: &[bool],
+    labs: &[Lab3],
+    work: ColourWork,
+) -> PiecePlan {
     let mut colour = colours(p);
     let n = colour.len();
     if n == 0 {
-        return colour;
+        return PiecePlan::default();
     }
     let round_of: Vec<usize> = p
         .rounds
@@ -138,10 +189,23 @@ pub fn plan_piece(p: &PatchPattern, covered: &[bool], work: ColourWork) -> Vec<u
         .collect();
     let main = main_colours(p, &colour, covered);
     let graph = neighbours(p);
-    settle_islands(&mut colour, covered, &round_of, &main, &graph, work);
+    let applique = settle_islands(
+        &mut colour,
+        covered,
+        &Rounds {
+            of: &round_of,
+            main: &main,
+        },
+        &graph,
+        labs,
+        work,
+    );
     fill_covered(&mut colour, covered);
     merge_short_runs(&mut colour, &round_of, &main, MIN_RUN);
-    colour
+    PiecePlan {
+        colours: colour,
+        applique,
+    }
 }
 
 /// Each round's main colour: the one most of its visible stitches have (ties: the previous
@@ -193,15 +257,18 @@ fn majority(values: impl Iterator<Item = u16>) -> Option<u16> {
         .map(|(c, _)| *c)
 }
 
-/// Step 3 of the module doc: islands kept, dropped or moved onto the round start.
+/// Step 3 of the module doc: islands kept, dropped, moved onto the round start or given to
+/// appliqué (returned: colour and stitches).
 fn settle_islands(
     colour: &mut [u16],
     covered: &[bool],
-    round_of: &[usize],
-    main: &[u16],
+    rounds: &Rounds,
     graph: &[Vec<usize>],
+    labs: &[Lab3],
     work: ColourWork,
-) {
+) -> Vec<(u16, Vec<usize>)> {
+    let (round_of, main) = (rounds.of, rounds.main);
+    let mut applique = Vec::new();
     let n = colour.len();
     let off = |i: usize, colour: &[u16]| !covered[i] && colour[i] != main[round_of[i]];
     let mut seen = vec![false; n];
@@ -234,21 +301,73 @@ fn settle_islands(
             (lo.min(round_of[s]), hi.max(round_of[s]))
         });
         let wandering_border = fringe && hi - lo < FRINGE_ROUNDS;
-        let keep = !wandering_border
-            && match work {
-                ColourWork::Rounds => false,
-                ColourWork::Tapestry => true,
-                ColourWork::Auto => {
-                    island.len() >= MIN_ISLAND && island.len() >= MIN_ISLAND_WIDTH * (hi - lo + 1)
-                }
-            };
-        if !keep {
-            drop.extend(island);
+        let shows = island.len() >= MIN_ISLAND && island.len() >= MIN_ISLAND_WIDTH * (hi - lo + 1);
+        let sewn = island.len() >= MIN_APPLIQUE;
+        let blend = hi - lo < BLEND_ROUNDS && is_blend(c, lo, hi, main, labs);
+
+        let how = match work {
+            _ if wandering_border => Work::Drop,
+            ColourWork::Auto | ColourWork::Applique if blend => Work::Drop,
+            ColourWork::Rounds => Work::Drop,
+            ColourWork::Tapestry => Work::Tapestry,
+            ColourWork::Applique if sewn => Work::Applique,
+            ColourWork::Auto if shows => Work::Tapestry,
+            ColourWork::Auto if sewn => Work::Applique,
+            ColourWork::Applique | ColourWork::Auto => Work::Drop,
+        };
+        match how {
+            Work::Tapestry => {}
+            Work::Drop => drop.extend(island),
+            Work::Applique => {
+                drop.extend(island.iter().copied());
+                applique.push((c, island));
+            }
         }
     }
     for s in drop {
         colour[s] = main[round_of[s]];
     }
+    applique
+}
+
+/// Which round each stitch is in, and each round's main colour.
+struct Rounds<'a> {
+    of: &'a [usize],
+    main: &'a [u16],
+}
+
+/// An island spanning fewer rounds than this along a border between two bands, in a colour
+/// between theirs, is the blend of the paint's border (a grey ring between a grey hoof and a
+/// cream leg), not a patch of colour.
+pub const BLEND_ROUNDS: usize = 3;
+
+/// Whether colour `c`, on rounds `lo..=hi`, lies between the main colours either side of a
+/// change of main colour at or next to those rounds: ΔE(a, c) + ΔE(c, b) at most 1.25 ΔE(a, b).
+fn is_blend(c: u16, lo: usize, hi: usize, main: &[u16], labs: &[Lab3]) -> bool {
+    let lab = |k: u16| labs.get(k as usize).copied();
+    let de = |x: Lab3, y: Lab3| d2(x, y).sqrt();
+    let Some(cl) = lab(c) else {
+        return false;
+    };
+    (lo.saturating_sub(1)..=hi).any(|r| {
+        let (Some(&a), Some(&b)) = (main.get(r), main.get(r + 1)) else {
+            return false;
+        };
+        match (lab(a), lab(b)) {
+            (Some(al), Some(bl)) if a != b && a != c && b != c => {
+                de(al, cl) + de(cl, bl) <= 1.25 * de(al, bl)
+            }
+            _ => false,
+        }
+    })
+}
+
+/// How one island is worked.
+enum Work {
+    Tapestry,
+    Applique,
+    /// It takes its round's main colour.
+    Drop,
 }
 
 /// Covered stitches take the colour of the visible stitch worked before them (at the start of

@@ -158,8 +158,10 @@ fn worked_out(project: &Project, p: &PatchPattern) -> PieceFinish {
     let widest = counts.iter().rposition(|&c| c == max).unwrap_or(0);
     let last = counts.len().saturating_sub(1);
     let last_count = counts.last().copied().unwrap_or(0);
+    // (An appliqué sewn onto this piece does not make its edge a seam.)
     let sewn_at_edge = project.seams.iter().any(|s| {
         s.patches.contains(&p.name)
+            && !(s.applique && s.patches[0] == p.name)
             && seam_span(p, &s.curve, reach).is_some_and(|sp| sp.along_last_round)
     });
     let closing = last_count * 10 < max * 8;
@@ -241,6 +243,18 @@ pub fn assembly_steps(project: &Project) -> Vec<String> {
             continue;
         };
         let sa = seam_span(a, &seam.curve, reach);
+        if seam.applique {
+            let on = match &sa {
+                Some(span) => span_words(a, span),
+                None => display_name(&a.name).to_lowercase(),
+            };
+            steps.push(format!(
+                "Sew the {} flat onto the {on}, where its colour is on the model: pin it, then whip stitch all the way round its last round (Rnd {}).",
+                display_name(&b.name).to_lowercase(),
+                b.rounds.len()
+            ));
+            continue;
+        }
         let sb = seam_span(b, &seam.curve, reach);
         steps.push(assembly_step(a, sa.as_ref(), b, sb.as_ref()));
     }

@@ -9,9 +9,25 @@ use crate::segment::Topology;
 
 pub fn report(project: &Project, rows: &[PatchRow]) -> String {
     let mut out = String::new();
+    let name_width = rows
+        .iter()
+        .map(|r| r.name.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(16);
+    let topology_width = if rows.iter().any(|r| r.applique_on.is_some()) {
+        rows.iter()
+            .filter_map(|r| r.applique_on.as_ref())
+            .map(|on| on.chars().count() + 12)
+            .max()
+            .unwrap_or(0)
+            .max(20)
+    } else {
+        20
+    };
     let _ = writeln!(
         out,
-        "{:<16} {:>6} {:>9} {:>5}  {:<20} {:>6} {:>8} {:>7} {:>5} {:>5}",
+        "{:<name_width$} {:>6} {:>9} {:>5}  {:<topology_width$} {:>6} {:>8} {:>7} {:>5} {:>5}",
         "patch",
         "faces",
         "area cm²",
@@ -25,6 +41,9 @@ pub fn report(project: &Project, rows: &[PatchRow]) -> String {
     );
     for row in rows {
         let topology = match (&row.branch_of, row.topology) {
+            _ if row.applique_on.is_some() => {
+                format!("appliqué on {}", row.applique_on.as_deref().unwrap_or(""))
+            }
             (Some(parent), _) => format!("branch of {parent}"),
             (None, _) if row.limb_of.is_some() => {
                 format!("cut off {}", row.limb_of.as_deref().unwrap_or(""))
@@ -38,7 +57,7 @@ pub fn report(project: &Project, rows: &[PatchRow]) -> String {
         };
         let _ = write!(
             out,
-            "{:<16} {:>6} {:>9.1} {:>5}  {:<20}",
+            "{:<name_width$} {:>6} {:>9.1} {:>5}  {:<topology_width$}",
             row.name, row.faces, row.area_cm2, row.boundaries, topology
         );
         match &row.knitted {
