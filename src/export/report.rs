@@ -182,18 +182,23 @@ pub fn yarn_summary(estimate: &crate::yarn::YarnEstimate) -> String {
         RateSource::Swatch => "from your swatch",
         RateSource::StitchSize => "from the stitch size",
     };
+    // Per piece only where a piece changes colour: "0 colour changes", never "0 colour changes ()".
+    let per_piece = estimate
+        .patches
+        .iter()
+        .filter(|p| p.colour_changes > 0)
+        .map(|p| format!("{} {}", p.name, p.colour_changes))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let per_piece = if per_piece.is_empty() {
+        String::new()
+    } else {
+        format!(" ({per_piece})")
+    };
     let _ = writeln!(
         out,
-        "{:.2} cm of yarn per stitch ({source}), {} colour changes ({})",
-        estimate.cm_per_stitch,
-        t.colour_changes,
-        estimate
-            .patches
-            .iter()
-            .filter(|p| p.colour_changes > 0)
-            .map(|p| format!("{} {}", p.name, p.colour_changes))
-            .collect::<Vec<_>>()
-            .join(", ")
+        "{:.2} cm of yarn per stitch ({source}), {} colour changes{per_piece}",
+        estimate.cm_per_stitch, t.colour_changes,
     );
     out.push_str(&time_summary(estimate));
     out
