@@ -1,7 +1,7 @@
 //! Small geometry the stages share, written once: the nearest point of a segment, distances
-//! along a mesh's edges.
+//! along a mesh's edges, the dominant eigenvector of a symmetric 3×3 matrix.
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 /// Where along the segment `a`–`b` the point nearest to `p` lies: `t` in 0..=1 (the point is
 /// `a + (b − a) t`); 0 for a segment of no length.
@@ -65,6 +65,22 @@ pub fn edge_distances<'a>(
         }
     }
     dist
+}
+
+/// The dominant eigenvector of a symmetric 3×3 matrix `m` and its eigenvalue, by power iteration
+/// from `start` (`iterations` steps; a zero or NaN product stops with an eigenvalue of 0).
+/// Written by hand: three dimensions need no linear-algebra crate beyond glam.
+pub fn dominant_eigen(m: DMat3, start: DVec3, iterations: usize) -> (DVec3, f64) {
+    let mut v = start.normalize();
+    for _ in 0..iterations {
+        let next = m * v;
+        let len = next.length();
+        if len.is_nan() || len <= 1e-300 {
+            return (v, 0.0);
+        }
+        v = next / len;
+    }
+    (v, v.dot(m * v))
 }
 
 #[cfg(test)]

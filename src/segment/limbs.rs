@@ -896,18 +896,7 @@ fn plane_fit(points: &[DVec3]) -> Option<(DVec3, DVec3)> {
         let d = *p - mean;
         cov += DMat3::from_cols(d * d.x, d * d.y, d * d.z);
     }
-    let power = |m: DMat3, start: DVec3| {
-        let mut v = start.normalize();
-        for _ in 0..100 {
-            let next = m * v;
-            let len = next.length();
-            if len.is_nan() || len <= 1e-300 {
-                return (v, 0.0);
-            }
-            v = next / len;
-        }
-        (v, v.dot(m * v))
-    };
+    let power = |m: DMat3, start: DVec3| crate::geom::dominant_eigen(m, start, 100);
     let (e1, l1) = power(cov, DVec3::new(0.31, 0.57, 0.73));
     let deflated = cov - DMat3::from_cols(e1 * e1.x, e1 * e1.y, e1 * e1.z) * l1;
     let (e2, _) = power(deflated, e1.any_orthonormal_vector());

@@ -78,18 +78,7 @@ fn axis_end(s: &Surface) -> u32 {
 /// The dominant eigenvector of a symmetric 3×3 matrix and how much larger its eigenvalue is
 /// than the next one (power iteration, then again on the deflated matrix).
 fn principal(m: DMat3) -> (DVec3, f64) {
-    let power = |m: DMat3, start: DVec3| {
-        let mut v = start.normalize();
-        for _ in 0..200 {
-            let next = m * v;
-            let len = next.length();
-            if len.is_nan() || len <= 1e-300 {
-                return (v, 0.0);
-            }
-            v = next / len;
-        }
-        (v, v.dot(m * v))
-    };
+    let power = |m: DMat3, start: DVec3| crate::geom::dominant_eigen(m, start, 200);
     let (e1, l1) = power(m, DVec3::new(0.31, 0.57, 0.73));
     let deflated = m - DMat3::from_cols(e1 * e1.x, e1 * e1.y, e1 * e1.z) * l1;
     let (_, l2) = power(deflated, e1.any_orthonormal_vector() + 0.1 * e1);
