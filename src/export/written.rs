@@ -178,6 +178,20 @@ fn piece_heading(patterns: &[&PatchPattern]) -> String {
         return format!("{} (make 1)", names[0]);
     }
     let lower: Vec<String> = names.iter().map(|n| n.to_lowercase()).collect();
+    // Copies numbered from one name (`wings 1`, `wings 2`, as an imported "Wings (make 2)"
+    // is kept): the name once, as the pattern wrote it.
+    let base = |n: &str| {
+        n.rsplit_once(' ')
+            .filter(|(_, k)| k.parse::<usize>().is_ok())
+            .map(|(b, _)| b.to_string())
+    };
+    if let Some(first) = base(&names[0])
+        && names
+            .iter()
+            .all(|n| base(n).as_deref() == Some(first.as_str()))
+    {
+        return format!("{first} (make {})", names.len());
+    }
     let words: Vec<Vec<&str>> = lower
         .iter()
         .map(|n| n.split_whitespace().collect())
