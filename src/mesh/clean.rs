@@ -301,36 +301,7 @@ type Pairing = (Vec<(u32, u32)>, Vec<u32>);
 /// The faces around each undirected edge: `(face, k)` where edge `k` of a face runs from its
 /// corner `k` to corner `k + 1`. Sorted by edge, so each edge is one run.
 fn edge_runs(triangles: &[[u32; 3]]) -> Vec<EdgeFace> {
-    // A counting sort on the smaller vertex, then a sort of each vertex's few edges: the same
-    // order as sorting the whole list, in linear time.
-    let vertices = triangles
-        .iter()
-        .flatten()
-        .max()
-        .map_or(0, |&v| v as usize + 1);
-    let mut start = vec![0u32; vertices + 1];
-    for t in triangles {
-        for k in 0..3 {
-            start[t[k].min(t[(k + 1) % 3]) as usize + 1] += 1;
-        }
-    }
-    for v in 0..vertices {
-        start[v + 1] += start[v];
-    }
-    let mut fill = start.clone();
-    let mut edges: Vec<EdgeFace> = vec![((0, 0), 0, 0); 3 * triangles.len()];
-    for (f, t) in triangles.iter().enumerate() {
-        for k in 0..3u8 {
-            let (a, b) = (t[k as usize], t[(k as usize + 1) % 3]);
-            let slot = &mut fill[a.min(b) as usize];
-            edges[*slot as usize] = ((a.min(b), a.max(b)), f as u32, k);
-            *slot += 1;
-        }
-    }
-    for v in 0..vertices {
-        edges[start[v] as usize..start[v + 1] as usize].sort_unstable();
-    }
-    edges
+    super::edge_sort::by_edge(triangles, |a, b, f, k| ((a.min(b), a.max(b)), f, k))
 }
 
 fn runs<T, K: PartialEq>(v: &[T], key: impl Fn(&T) -> K) -> impl Iterator<Item = &[T]> {

@@ -6,6 +6,7 @@
 
 mod clean;
 pub mod closest;
+pub(crate) mod edge_sort;
 mod load;
 mod scan;
 mod write;

@@ -31,34 +31,7 @@ pub(crate) struct EdgeMap {
 
 impl EdgeMap {
     pub(crate) fn new(triangles: &[[u32; 3]]) -> EdgeMap {
-        // A counting sort on the edge's smaller vertex, then a sort of each vertex's few
-        // edges: the order of sorting the whole list, in linear time.
-        let vertices = triangles
-            .iter()
-            .flatten()
-            .max()
-            .map_or(0, |&v| v as usize + 1);
-        let mut start = vec![0u32; vertices + 1];
-        for tri in triangles {
-            for i in 0..3 {
-                start[tri[i].min(tri[(i + 1) % 3]) as usize + 1] += 1;
-            }
-        }
-        for v in 0..vertices {
-            start[v + 1] += start[v];
-        }
-        let mut fill = start.clone();
-        let mut pairs = vec![(0u64, 0u32); triangles.len() * 3];
-        for (t, tri) in triangles.iter().enumerate() {
-            for i in 0..3 {
-                let slot = &mut fill[tri[i].min(tri[(i + 1) % 3]) as usize];
-                pairs[*slot as usize] = (key(tri[i], tri[(i + 1) % 3]), t as u32);
-                *slot += 1;
-            }
-        }
-        for v in 0..vertices {
-            pairs[start[v] as usize..start[v + 1] as usize].sort_unstable();
-        }
+        let pairs = crate::mesh::edge_sort::by_edge(triangles, |a, b, t, _| (key(a, b), t));
         EdgeMap { pairs }
     }
 

@@ -1,0 +1,59 @@
+//! Every (edge, face) of a triangle list in the order of its undirected edge, built in linear
+//! time: a counting sort on the edge's smaller vertex, then a sort of each vertex's few entries.
+//! Mesh cleaning and segmentation both need it (written once here).
+
+/// One entry per side of every triangle, made by `entry(a, b, face, side)` (side `k` runs from
+/// corner `k` to corner `k + 1`), sorted — the same order as sorting the whole list, provided
+/// an entry orders first by its edge's smaller vertex.
+pub(crate) fn by_edge<T: Ord + Copy + Default>(
+    triangles: &[[u32; 3]],
+    entry: impl Fn(u32, u32, u32, u8) -> T,
+) -> Vec<T> {
+    let vertices = triangles
+        .iter()
+        .flatten()
+        .max()
+        .map_or(0, |&v| v as usize + 1);
+    let mut start = vec![0u32; vertices + 1];
+    for t in triangles {
+        for k in 0..3 {
+            start[t[k].min(t[(k + 1) % 3]) as usize + 1] += 1;
+        }
+    }
+    for v in 0..vertices {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut entries = vec![T::default(); 3 * triangles.len()];
+    for (f, t) in triangles.iter().enumerate() {
+        for k in 0..3u8 {
+            let (a, b) = (t[k as usize], t[(k as usize + 1) % 3]);
+            let slot = &mut fill[a.min(b) as usize];
+            entries[*slot as usize] = entry(a, b, f as u32, k);
+            *slot += 1;
+        }
+    }
+    for v in 0..vertices {
+        entries[start[v] as usize..start[v + 1] as usize].sort_unstable();
+    }
+    entries
+}
+
+#[cfg(test)]
+mod tests {
+    use super::by_edge;
+
+    #[test]
+    fn the_order_is_that_of_a_full_sort() {
+        let tris = [[0, 1, 2], [2, 1, 3], [3, 4, 2], [4, 0, 2], [5, 3, 1]];
+        let entry = |a: u32, b: u32, f: u32, k: u8| ((a.min(b), a.max(b)), f, k);
+        let mut all = Vec::new();
+        for (f, t) in tris.iter().enumerate() {
+            for k in 0..3u8 {
+                all.push(entry(t[k as usize], t[(k as usize + 1) % 3], f as u32, k));
+            }
+        }
+        all.sort_unstable();
+        assert_eq!(by_edge(&tris, entry), all);
+    }
+}
