@@ -480,6 +480,38 @@ impl Tmux {
             .expect("tmux runs")
     }
 
+    /// `knit3d open ball.knit.ron` of `dir` in a 100×30 session `k` on a private server, once
+    /// its chart is drawn; None (with a visible skip line) when tmux is not installed.
+    fn follow_ball(server: &str, dir: &Path, test: &str) -> Option<Tmux> {
+        if Command::new("tmux").arg("-V").output().is_err() {
+            eprintln!("skipped: tmux is not installed, so the {test} test cannot run");
+            return None;
+        }
+        let t = Tmux(format!("{server}-{}", std::process::id()));
+        let command = format!(
+            "'{BIN}' open '{}'; echo EXIT $?; sleep 60",
+            dir.join("ball.knit.ron").display()
+        );
+        let out = t.cmd(&[
+            "new-session",
+            "-d",
+            "-s",
+            "k",
+            "-x",
+            "100",
+            "-y",
+            "30",
+            &command,
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        t.wait_for("the chart", |s| s.contains("Round 1/"));
+        Some(t)
+    }
+
     fn wait_for(&self, what: &str, ok: impl Fn(&str) -> bool) -> String {
         let start = Instant::now();
         loop {
@@ -505,33 +537,10 @@ impl Drop for Tmux {
 
 #[test]
 fn a_second_follower_is_refused_and_a_signal_restores_the_terminal() {
-    if Command::new("tmux").arg("-V").output().is_err() {
-        eprintln!("skipped: tmux is not installed, so the two-followers test cannot run");
-        return;
-    }
     let dir = workdir("followers");
-    let t = Tmux(format!("knit3d-harden-{}", std::process::id()));
-    let command = format!(
-        "'{BIN}' open '{}'; echo EXIT $?; sleep 60",
-        dir.join("ball.knit.ron").display()
-    );
-    let out = t.cmd(&[
-        "new-session",
-        "-d",
-        "-s",
-        "k",
-        "-x",
-        "100",
-        "-y",
-        "30",
-        &command,
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    t.wait_for("the chart", |s| s.contains("Round 1/"));
+    let Some(t) = Tmux::follow_ball("knit3d-harden", &dir, "two-followers") else {
+        return;
+    };
     t.cmd(&["send-keys", "-t", "k", "Space", "Space"]);
     t.wait_for("two stitches made", |s| s.contains("Stitch 3 of"));
 
@@ -582,33 +591,10 @@ fn a_second_follower_is_refused_and_a_signal_restores_the_terminal() {
 
 #[test]
 fn quitting_after_a_failed_save_asks_first() {
-    if Command::new("tmux").arg("-V").output().is_err() {
-        eprintln!("skipped: tmux is not installed, so the failed-save test cannot run");
-        return;
-    }
     let dir = workdir("failedsave");
-    let t = Tmux(format!("knit3d-harden-save-{}", std::process::id()));
-    let command = format!(
-        "'{BIN}' open '{}'; echo EXIT $?; sleep 60",
-        dir.join("ball.knit.ron").display()
-    );
-    let out = t.cmd(&[
-        "new-session",
-        "-d",
-        "-s",
-        "k",
-        "-x",
-        "100",
-        "-y",
-        "30",
-        &command,
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    t.wait_for("the chart", |s| s.contains("Round 1/"));
+    let Some(t) = Tmux::follow_ball("knit3d-harden-save", &dir, "failed-save") else {
+        return;
+    };
     // The progress file can no longer be written (a directory stands in its way, as a full
     // disk would: even root cannot replace it).
     let progress = dir.join("ball.knit.progress.ron");
