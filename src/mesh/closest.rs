@@ -142,7 +142,25 @@ impl SurfaceIndex {
 
     /// The nearest surface point to `p`, or `None` for an empty mesh or a non-finite `p`.
     pub fn closest(&self, p: DVec3) -> Option<Hit> {
-        if self.corners.is_empty() || !p.is_finite() {
+        self.closest_within(p, f64::INFINITY)
+    }
+
+    /// The nearest surface point to `p` if it lies within `reach` of `p` (the same point as
+    /// [`closest`](Self::closest) then), else `None`. Searches only the cells within `reach`,
+    /// so asking whether a far point is near the surface costs little.
+    pub fn closest_within(&self, p: DVec3, reach: f64) -> Option<Hit> {
+        if self.corners.is_empty() || !p.is_finite() || reach.is_nan() || reach < 0.0 {
+            return None;
+        }
+        let grid_hi = self.origin
+            + DVec3::new(
+                self.dims[0] as f64,
+                self.dims[1] as f64,
+                self.dims[2] as f64,
+            ) * self.cell;
+        // Every triangle lies inside the grid's box: a point farther from it is near none.
+        let outside = (self.origin - p).max(p - grid_hi).max(DVec3::ZERO);
+        if outside.length() > reach {
             return None;
         }
         let centre = self.cell_of(p);
@@ -178,28 +196,27 @@ impl SurfaceIndex {
                     }
                 }
             }
-            // Everything not yet searched lies outside the searched block of cells.
-            if let Some(b) = best {
-                let block_lo =
-                    self.origin + DVec3::new(lo[0] as f64, lo[1] as f64, lo[2] as f64) * self.cell;
-                let block_hi = self.origin
-                    + DVec3::new(hi[0] as f64 + 1.0, hi[1] as f64 + 1.0, hi[2] as f64 + 1.0)
-                        * self.cell;
-                let mut margin = f64::INFINITY;
-                for a in 0..3 {
-                    if lo[a] > 0 {
-                        margin = margin.min(p[a] - block_lo[a]);
-                    }
-                    if hi[a] < self.dims[a] - 1 {
-                        margin = margin.min(block_hi[a] - p[a]);
-                    }
+            // Everything not yet searched lies outside the searched block of cells, at least
+            // `margin` away: stop when the best so far (or the reach) is no farther.
+            let block_lo =
+                self.origin + DVec3::new(lo[0] as f64, lo[1] as f64, lo[2] as f64) * self.cell;
+            let block_hi = self.origin
+                + DVec3::new(hi[0] as f64 + 1.0, hi[1] as f64 + 1.0, hi[2] as f64 + 1.0)
+                    * self.cell;
+            let mut margin = f64::INFINITY;
+            for a in 0..3 {
+                if lo[a] > 0 {
+                    margin = margin.min(p[a] - block_lo[a]);
                 }
-                if b.distance <= margin {
-                    break;
+                if hi[a] < self.dims[a] - 1 {
+                    margin = margin.min(block_hi[a] - p[a]);
                 }
             }
+            if best.map_or(reach, |b| b.distance.min(reach)) <= margin {
+                break;
+            }
         }
-        best
+        best.filter(|b| b.distance <= reach)
     }
 }
 
@@ -340,6 +357,27 @@ mod tests {
             let [a, b, c] = tris[hit.triangle as usize].map(|v| pos[v as usize]);
             let from_bary = a * hit.bary[0] + b * hit.bary[1] + c * hit.bary[2];
             assert!(from_bary.distance(hit.point) < 1e-12);
+        }
+    }
+
+    #[test]
+    fn within_a_reach_is_the_nearest_point_or_none() {
+        let (pos, tris) = sphere(3);
+        let index = SurfaceIndex::new(&pos, &tris);
+        for i in 0..200 {
+            let t = i as f64 * 0.731;
+            let dir = DVec3::new(t.sin() * (2.0 * t).cos(), t.cos(), (3.0 * t).sin()).normalize();
+            let p = dir * [0.0, 0.3, 0.9, 0.97, 1.0, 1.1, 1.4, 5.0][i % 8];
+            let nearest = brute(p, &pos, &tris);
+            for reach in [0.0, 0.01, 0.05, 0.2, 0.5, 1.0, 10.0] {
+                match index.closest_within(p, reach) {
+                    Some(hit) => {
+                        assert!(hit.distance <= reach, "query {p} reach {reach}");
+                        assert!((hit.distance - nearest).abs() < 1e-12, "query {p}");
+                    }
+                    None => assert!(nearest > reach, "query {p} reach {reach}"),
+                }
+            }
         }
     }
 

@@ -373,11 +373,7 @@ fn touching_joins(patches: &mut [Patch]) -> Vec<SeamJoin> {
                 });
                 let near = points
                     .iter()
-                    .filter(|&&x| {
-                        surface
-                            .closest(x)
-                            .is_some_and(|h| h.point.distance(x) <= reach)
-                    })
+                    .filter(|&&x| surface.closest_within(x, reach).is_some())
                     .count();
                 let share = near as f64 / points.len().max(1) as f64;
                 if share >= TOUCH_SHARE && best.is_none_or(|b| share > b.0) {
@@ -416,11 +412,7 @@ fn touching_joins(patches: &mut [Patch]) -> Vec<SeamJoin> {
                 .positions
                 .iter()
                 .copied()
-                .filter(|&x| {
-                    surface
-                        .closest(x)
-                        .is_some_and(|h| h.point.distance(x) <= reach)
-                })
+                .filter(|&x| surface.closest_within(x, reach).is_some())
                 .collect();
             if contact.len() >= 3 {
                 made.push((p, q));
