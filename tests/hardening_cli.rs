@@ -3,10 +3,13 @@
 //! control characters. Every one is one line on stderr and exit status 2 (bad input) or 1
 //! (anything else); never a panic, never a hang, never an input replaced.
 
+mod support;
+
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
+use support::tmux::Tmux;
 
 const BIN: &str = env!("CARGO_BIN_EXE_knit3d");
 
@@ -468,81 +471,29 @@ fn the_limits_of_a_seam_file_name_themselves() {
     );
 }
 
-/// tmux on a private socket, for the tests that need a real terminal; killed on drop.
-struct Tmux(String);
-
-impl Tmux {
-    fn cmd(&self, args: &[&str]) -> Output {
-        Command::new("tmux")
-            .args(["-L", &self.0, "-f", "/dev/null"])
-            .args(args)
-            .output()
-            .expect("tmux runs")
-    }
-
-    /// `knit3d open ball.knit.ron` of `dir` in a 100×30 session `k` on a private server, once
-    /// its chart is drawn; None (with a visible skip line) when tmux is not installed.
-    fn follow_ball(server: &str, dir: &Path, test: &str) -> Option<Tmux> {
-        if Command::new("tmux").arg("-V").output().is_err() {
-            eprintln!("skipped: tmux is not installed, so the {test} test cannot run");
-            return None;
-        }
-        let t = Tmux(format!("{server}-{}", std::process::id()));
-        let command = format!(
+/// `knit3d open ball.knit.ron` of `dir` in a 100×30 session on a private tmux server, once its
+/// chart is drawn; None (with a visible skip line) when tmux is not installed.
+fn follow_ball(server: &str, dir: &Path, test: &str) -> Option<Tmux> {
+    let t = Tmux::new(server, test)?;
+    t.start(
+        (100, 30),
+        &format!(
             "'{BIN}' open '{}'; echo EXIT $?; sleep 60",
             dir.join("ball.knit.ron").display()
-        );
-        let out = t.cmd(&[
-            "new-session",
-            "-d",
-            "-s",
-            "k",
-            "-x",
-            "100",
-            "-y",
-            "30",
-            &command,
-        ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        t.wait_for("the chart", |s| s.contains("Round 1/"));
-        Some(t)
-    }
-
-    fn wait_for(&self, what: &str, ok: impl Fn(&str) -> bool) -> String {
-        let start = Instant::now();
-        loop {
-            let out = self.cmd(&["capture-pane", "-p", "-t", "k"]);
-            let screen = String::from_utf8_lossy(&out.stdout).into_owned();
-            if ok(&screen) {
-                return screen;
-            }
-            assert!(
-                start.elapsed() < Duration::from_secs(20),
-                "never saw {what}:\n{screen}"
-            );
-            std::thread::sleep(Duration::from_millis(50));
-        }
-    }
-}
-
-impl Drop for Tmux {
-    fn drop(&mut self) {
-        let _ = self.cmd(&["kill-server"]);
-    }
+        ),
+    );
+    t.wait_for("Round 1/");
+    Some(t)
 }
 
 #[test]
 fn a_second_follower_is_refused_and_a_signal_restores_the_terminal() {
     let dir = workdir("followers");
-    let Some(t) = Tmux::follow_ball("knit3d-harden", &dir, "two-followers") else {
+    let Some(t) = follow_ball("knit3d-harden", &dir, "two-followers") else {
         return;
     };
-    t.cmd(&["send-keys", "-t", "k", "Space", "Space"]);
-    t.wait_for("two stitches made", |s| s.contains("Stitch 3 of"));
+    t.keys(&["Space", "Space"]);
+    t.wait_for("Stitch 3 of");
 
     // B: refused at once, before it touches the terminal or the progress.
     let out = run(&dir, &["open", "ball.knit.ron"]);
@@ -574,7 +525,7 @@ fn a_second_follower_is_refused_and_a_signal_restores_the_terminal() {
             .unwrap()
             .success()
     );
-    t.wait_for("the exit status", |s| s.contains("EXIT 143"));
+    t.wait_for("EXIT 143");
     let flags = t.cmd(&[
         "display-message",
         "-p",
@@ -592,7 +543,7 @@ fn a_second_follower_is_refused_and_a_signal_restores_the_terminal() {
 #[test]
 fn quitting_after_a_failed_save_asks_first() {
     let dir = workdir("failedsave");
-    let Some(t) = Tmux::follow_ball("knit3d-harden-save", &dir, "failed-save") else {
+    let Some(t) = follow_ball("knit3d-harden-save", &dir, "failed-save") else {
         return;
     };
     // The progress file can no longer be written (a directory stands in its way, as a full
@@ -600,14 +551,12 @@ fn quitting_after_a_failed_save_asks_first() {
     let progress = dir.join("ball.knit.progress.ron");
     std::fs::remove_file(&progress).unwrap();
     std::fs::create_dir(&progress).unwrap();
-    t.cmd(&["send-keys", "-t", "k", "Space"]);
-    t.wait_for("the failed save", |s| {
-        s.contains("could not save your progress")
-    });
-    t.cmd(&["send-keys", "-t", "k", "q"]);
-    t.wait_for("the question", |s| {
+    t.keys(&["Space"]);
+    t.wait_for("could not save your progress");
+    t.keys(&["q"]);
+    t.wait_until("the question", |s| {
         s.contains("NOT saved") && s.contains("q again")
     });
-    t.cmd(&["send-keys", "-t", "k", "q"]);
-    t.wait_for("the exit", |s| s.contains("EXIT 0"));
+    t.keys(&["q"]);
+    t.wait_for("EXIT 0");
 }

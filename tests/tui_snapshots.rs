@@ -30,6 +30,15 @@ fn screen(app: &App) -> String {
     format!("{:?}", terminal.backend().buffer())
 }
 
+/// The index of the patch called `name`.
+fn patch(app: &App, name: &str) -> usize {
+    app.project
+        .patches
+        .iter()
+        .position(|p| p.name == name)
+        .unwrap_or_else(|| panic!("no patch {name:?}"))
+}
+
 /// Round 1 and half of round 2 made: made stitches filled, the cursor on round 2.
 fn working(app: &mut App) {
     for _ in 0..9 {
@@ -70,12 +79,7 @@ fn teddy_80x24() {
 #[test]
 fn teddy_120x40_body() {
     let mut a = app(teddy(), Colours::True, (120, 40));
-    let body = a
-        .project
-        .patches
-        .iter()
-        .position(|p| p.name == "body")
-        .unwrap();
+    let body = patch(&a, "body");
     while a.patch != body {
         a.update(Action::NextPatch);
     }
@@ -208,12 +212,7 @@ fn aligned_chart_teddy_80x24() {
 fn aligned_chart_body_scrolls_with_the_cursor_100x30() {
     let mut a = app(teddy(), Colours::None, (100, 30));
     a.update(Action::ToggleChart);
-    let body = a
-        .project
-        .patches
-        .iter()
-        .position(|p| p.name == "body")
-        .unwrap();
+    let body = patch(&a, "body");
     a.update(Action::ShowTab(body));
     for _ in 0..12 {
         a.update(Action::Up);
@@ -249,4 +248,34 @@ fn assembly_checklist_100x30() {
     a.update(Action::Made);
     a.update(Action::Made);
     insta::assert_snapshot!(text(&a));
+}
+
+/// A twin piece at 80 columns: the status line (`left arm 1 of 2 … · light brown · V inc …`) is
+/// longer than the screen, so it breaks between its parts onto a second line, never cut off;
+/// so does a message longer than the hint line (marking a stitch out of order).
+#[test]
+fn twin_piece_status_line_wraps_at_80x24() {
+    let mut a = app(teddy(), Colours::None, (80, 24));
+    let arm = patch(&a, "left arm");
+    a.update(Action::ShowTab(arm));
+    a.update(Action::Up);
+    a.update(Action::Right);
+    a.update(Action::Made);
+    let screen = text(&a);
+    let lines: Vec<&str> = screen.lines().collect();
+    let status = lines
+        .iter()
+        .position(|l| l.contains("left arm 1 of 2  Round 2/"))
+        .expect("the status line");
+    assert!(
+        lines[status + 1].starts_with(" light brown · V inc"),
+        "{screen}"
+    );
+    assert!(lines[status + 1].contains("% · toy "), "{screen}");
+    assert!(
+        lines[status + 2].contains("not made yet") && lines[status + 3].contains("there"),
+        "{screen}"
+    );
+    assert!(lines.len() <= 24);
+    insta::assert_snapshot!(screen);
 }

@@ -43,12 +43,14 @@ pub fn layout_at(app: &App, area: Rect) -> Areas {
             .div_ceil(usize::from(area.width.max(1)))
             .min(2) as u16
     });
+    let status_lines = status_rows(app, area.width).len() as u16;
+    let hint_lines = hint_rows(app, area.width).len() as u16;
     let [tabs, middle, ahead, status, hints] = Layout::vertical([
         Constraint::Length(1),
         Constraint::Min(0),
         Constraint::Length(ahead_lines),
-        Constraint::Length(1),
-        Constraint::Length(1),
+        Constraint::Length(status_lines),
+        Constraint::Length(hint_lines),
     ])
     .areas(area);
     let mut a = Areas {
@@ -205,7 +207,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
                 rounds
             )
         } else {
-            format!(" {rounds} rounds ")
+            format!(" {rounds} round{} ", if rounds == 1 { "" } else { "s" })
         };
         Block::bordered()
             .title(title)
@@ -263,8 +265,14 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             )
             .render(a.panel, buf);
     }
-    status_line(app).render(a.status, buf);
-    hint_line(app).render(a.hints, buf);
+    for (rows, area) in [
+        (status_rows(app, a.status.width), a.status),
+        (hint_rows(app, a.hints.width), a.hints),
+    ] {
+        for (line, y) in rows.into_iter().zip(area.top()..area.bottom()) {
+            line.render(Rect::new(area.x, y, area.width, 1), buf);
+        }
+    }
     // Over the chart and panel, never over the tabs, status line or hints.
     let middle = Rect::new(
         area.x,
@@ -387,10 +395,64 @@ pub fn status_line(app: &App) -> Line<'static> {
     Line::from(spans).reversed()
 }
 
-fn hint_line(app: &App) -> Line<'static> {
-    if let Some(m) = &app.message {
-        return Line::from(format!(" {m}")).bold();
+/// The status line as it fits `width`: one line when it can, else broken between its parts
+/// (`left arm 1 of 2  Round 4/5  Stitch 1 of (18)` · yarn and stitch · done) so that nothing is
+/// cut off at 80 columns.
+pub fn status_rows(app: &App, width: u16) -> Vec<Line<'static>> {
+    let line = status_line(app);
+    if line.width() <= usize::from(width) || line.spans.len() < 3 {
+        return pack(line.spans, line.style, width);
     }
+    // Where you are on the first line, what the stitch needs on the second.
+    let mut spans = line.spans;
+    let mut what = spans.split_off(2);
+    let first = what[0].content.trim_start_matches([' ', '·']).to_string();
+    what[0].content = format!(" {first}").into();
+    let mut rows = pack(spans, line.style, width);
+    rows.extend(pack(what, line.style, width));
+    rows
+}
+
+/// Spans packed greedily into lines of `width` columns, breaking only between spans (a span
+/// wider than the screen gets a line of its own, wrapped by the terminal's width at render).
+fn pack(spans: Vec<Span<'static>>, style: Style, width: u16) -> Vec<Line<'static>> {
+    let width = usize::from(width.max(1));
+    let mut lines: Vec<Vec<Span<'static>>> = vec![Vec::new()];
+    let mut used = 0;
+    for span in spans {
+        let w = span.width();
+        if used > 0 && used + w > width {
+            lines.push(Vec::new());
+            used = 0;
+        }
+        used += w;
+        lines.last_mut().expect("one line at least").push(span);
+    }
+    lines
+        .into_iter()
+        .map(|spans| Line::from(spans).style(style))
+        .collect()
+}
+
+/// The key hints, or a message in their place (wrapped by words when it is longer than the
+/// screen is wide: at most three lines).
+fn hint_rows(app: &App, width: u16) -> Vec<Line<'static>> {
+    let Some(m) = &app.message else {
+        return pack(hint_line(app).spans, Style::new(), width)
+            .into_iter()
+            .take(1)
+            .collect();
+    };
+    let words: Vec<Span<'static>> = format!(" {m}")
+        .split_inclusive(' ')
+        .map(|w| Span::raw(w.to_string()))
+        .collect();
+    let mut lines = pack(words, Style::new().add_modifier(Modifier::BOLD), width);
+    lines.truncate(3);
+    lines
+}
+
+fn hint_line(app: &App) -> Line<'static> {
     let mut spans = Vec::new();
     for (key, what) in keymap::hints(app.context()) {
         spans.push(Span::raw(format!(" {key}")).bold());

@@ -6,10 +6,13 @@
 //! `skipped: Spot not found; set KNIT3D_MODELS` on stderr and passes, unless
 //! `KNIT3D_REQUIRE_MODELS=1` (set by `.ci/run`), which makes a missing model a failure.
 //!
+//! [`tmux`] is the one helper for the tests that run the binary in a real terminal.
+//!
 //! Include it with `mod support;` (benches with `#[path = "../tests/support/mod.rs"]`).
 #![allow(dead_code)]
 
 pub mod coverage;
+pub mod tmux;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
