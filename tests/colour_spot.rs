@@ -291,13 +291,7 @@ fn the_teddy_is_brown_with_beige_paws_muzzle_and_ears() {
 fn check_plan(project: &knit3d::project::Project, most: usize) {
     let mut changes = 0;
     for p in &project.patches {
-        let colours: Vec<u16> = p
-            .rounds
-            .iter()
-            .flat_map(|r| &r.stitches)
-            .map(|s| s.colour)
-            .collect();
-        let runs = knit3d::colour::plan::runs(&colours);
+        let runs = knit3d::colour::plan::runs(&support::colours(p));
         if runs.len() > 1 {
             assert!(
                 runs.iter().all(|r| r.2 >= 3),

@@ -79,6 +79,15 @@ pub fn fixture(name: &str) -> PathBuf {
     repo("tests/fixtures").join(name)
 }
 
+/// The yarn of every stitch of a piece, in working order (round 1 first).
+pub fn colours(p: &knit3d::pattern::PatchPattern) -> Vec<u16> {
+    p.rounds
+        .iter()
+        .flat_map(|r| &r.stitches)
+        .map(|s| s.colour)
+        .collect()
+}
+
 /// Distance from `p` to the closed polyline `l` (its last point joined to its first).
 pub fn distance_to_loop(p: glam::DVec3, l: &[glam::DVec3]) -> f64 {
     (0..l.len())
