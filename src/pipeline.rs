@@ -315,7 +315,8 @@ pub fn generate(
     }
     // Mirror pieces (a left and a right ear) are worked stitch for stitch the same.
     let clock = Instant::now();
-    for (_, b) in pattern::make_twins(&mut patterns, input.settings.stitch_width_mm) {
+    let twins = pattern::make_twins(&mut patterns, input.settings.stitch_width_mm);
+    for &(_, b) in &twins {
         if let Some(row) = rows.iter_mut().find(|r| r.name == patterns[b].name) {
             row.knitted = Some(PatchCounts::of(&patterns[b]));
         }
@@ -359,6 +360,7 @@ pub fn generate(
         &mut palette,
         &mut seams,
         &hidden,
+        &twins,
         &input.settings,
     );
     for (p, seam) in patterns[pieces..]

@@ -141,9 +141,18 @@ fn the_teddy_gets_safety_eyes_placed_by_round_and_an_embroidered_nose() {
         "the eyes go in before the head is stuffed"
     );
     assert!(text.contains("Embroider the nose in black yarn (or embroidery floss) on the muzzle"));
-    // The beige inner ears are appliqués sewn onto the ears.
+    // The beige inner ears are appliqués sewn onto the ears, twins like the ears: one heading.
+    assert!(text.contains("Ear appliqués (make 2: left ear appliqué, right ear appliqué)"));
+    let kinds = |name: &str| {
+        let p = project.patches.iter().find(|p| p.name == name).expect(name);
+        p.rounds
+            .iter()
+            .map(|r| r.stitches.iter().map(|s| s.kind).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(kinds("left ear appliqué"), kinds("right ear appliqué"));
     for ear in ["left ear", "right ear"] {
-        let name = format!("{ear} appliqué 1");
+        let name = format!("{ear} appliqué");
         let a = project
             .patches
             .iter()

@@ -21,8 +21,8 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
     (
         "patterns/teddy.obj",
         "patterns/teddy.seams.ron",
-        1519,
-        "eadb9906ddba3468",
+        1517,
+        "1d0874f2b21297f6",
     ),
     (
         "patterns/ball.obj",
@@ -40,7 +40,7 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
         "spot/spot_textured.obj",
         "tests/fixtures/spot.seams.ron",
         1913,
-        "10cc0bc9de53a2fc",
+        "6afed059a6c0a2b9",
     ),
     (
         "stanford-bunny/stanford-bunny.obj",

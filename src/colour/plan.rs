@@ -62,32 +62,52 @@ pub const FRINGE_ROUNDS: usize = 2;
 /// uses from `palette` (renumbering the stitches; the order is kept). `seams` are the
 /// project's, in the same units as the stitches (millimetres). `hidden[i]`: stitches of
 /// pattern `i` under the face (safety eyes, embroidery: see [`super::face`]), hidden like
-/// covered ones; may be shorter than `patterns`. The islands worked as appliqué are appended
-/// to `patterns` as pieces of their own, each with the seam that sews it on appended to
+/// covered ones; may be shorter than `patterns`. `twins`: the mirror twins `(first, second)`
+/// (see [`crate::pattern::make_twins`]): a second whose plan comes out nearly the first's
+/// (the paint of a symmetric toy, sampled a little differently) takes the first's plan
+/// stitch for stitch, appliqués included, so "make 2" stays true in colour. The islands
+/// worked as appliqué are appended to `patterns` as pieces of their own (`left ear appliqué`,
+/// numbered when a piece has several), each with the seam that sews it on appended to
 /// `seams`. Returns how many stitches changed colour.
 pub fn plan(
     patterns: &mut Vec<PatchPattern>,
     palette: &mut Vec<Yarn>,
     seams: &mut Vec<Seam>,
     hidden: &[Vec<bool>],
+    twins: &[(usize, usize)],
     settings: &Settings,
 ) -> usize {
     let reach = (settings.stitch_width_mm.max(settings.row_height_mm) * 1.5) as f32;
+    let labs: Vec<Lab3> = palette.iter().map(|y| lab_of(y.rgb)).collect();
+    let mut plans: Vec<PiecePlan> = patterns
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let mut covered = covered_stitches(p, seams, reach);
+            if let Some(h) = hidden.get(i) {
+                for (c, h) in covered.iter_mut().zip(h) {
+                    *c |= *h;
+                }
+            }
+            plan_piece(p, &covered, &labs, settings.colour_work)
+        })
+        .collect();
+    for &(a, b) in twins {
+        if a < plans.len() && b < plans.len() && nearly_alike(&plans[a], &plans[b]) {
+            plans[b] = plans[a].clone();
+        }
+    }
     let mut changed = 0;
     let mut pieces: Vec<(PatchPattern, Seam)> = Vec::new();
-    let labs: Vec<Lab3> = palette.iter().map(|y| lab_of(y.rgb)).collect();
-    for (i, p) in patterns.iter_mut().enumerate() {
-        let mut covered = covered_stitches(p, seams, reach);
-        if let Some(h) = hidden.get(i) {
-            for (c, h) in covered.iter_mut().zip(h) {
-                *c |= *h;
-            }
-        }
-        let before: Vec<u16> = colours(p);
-        let PiecePlan { colours, applique } = plan_piece(p, &covered, &labs, settings.colour_work);
+    for (p, PiecePlan { colours, applique }) in patterns.iter_mut().zip(plans) {
+        let before: Vec<u16> = self::colours(p);
         changed += before.iter().zip(&colours).filter(|(a, b)| a != b).count();
         for (k, (colour, island)) in applique.iter().enumerate() {
-            let name = format!("{} appliqué {}", p.name, k + 1);
+            let name = if applique.len() == 1 {
+                format!("{} appliqué", p.name)
+            } else {
+                format!("{} appliqué {}", p.name, k + 1)
+            };
             pieces.extend(super::applique::applique(
                 p,
                 island,
@@ -112,6 +132,25 @@ pub fn plan(
     }
     drop_unused(patterns, palette);
     changed
+}
+
+/// A twin's plan that differs from its first's in at most this fraction of the stitches is
+/// the same colour work, sampled a little differently.
+const TWIN_COLOUR_DIFFERENCE: f64 = 0.1;
+
+/// Whether two twins' plans are the same colour work: as many stitches, as many appliqués of
+/// the same colours, and at most [`TWIN_COLOUR_DIFFERENCE`] of the stitches differing.
+fn nearly_alike(a: &PiecePlan, b: &PiecePlan) -> bool {
+    let differ = a
+        .colours
+        .iter()
+        .zip(&b.colours)
+        .filter(|(x, y)| x != y)
+        .count();
+    a.colours.len() == b.colours.len()
+        && a.applique.len() == b.applique.len()
+        && a.applique.iter().zip(&b.applique).all(|(x, y)| x.0 == y.0)
+        && differ as f64 <= TWIN_COLOUR_DIFFERENCE * a.colours.len() as f64
 }
 
 /// Removes the yarns no stitch uses (keeping at least one) and renumbers the stitches.

@@ -171,8 +171,11 @@ fn first_colour_of(piece: &Piece) -> Option<u16> {
 }
 
 /// The heading of a piece: `Head (make 1)`; for twins and copies, what they have in common,
-/// then their names: `Ears (make 2: left ear, right ear)`.
-fn piece_heading(patterns: &[&PatchPattern]) -> String {
+/// then their names: `Ears (make 2: left ear, right ear)`. `all`: every piece's name in the
+/// project (copies numbered from one name are headed by that name alone only when they are
+/// all the pieces of that name: `Wings (make 2)`, but `Body appliqués (make 2: body appliqué
+/// 1, body appliqué 2)` when other body appliqués are worked differently).
+fn piece_heading(patterns: &[&PatchPattern], all: &[&str]) -> String {
     let names: Vec<String> = patterns.iter().map(|p| display_name(&p.name)).collect();
     if names.len() == 1 {
         return format!("{} (make 1)", names[0]);
@@ -189,6 +192,11 @@ fn piece_heading(patterns: &[&PatchPattern]) -> String {
         && names
             .iter()
             .all(|n| base(n).as_deref() == Some(first.as_str()))
+        && all
+            .iter()
+            .filter(|n| base(&display_name(n)).as_deref() == Some(first.as_str()))
+            .count()
+            == names.len()
     {
         return format!("{first} (make {})", names.len());
     }
@@ -684,7 +692,13 @@ fn time_notes(doc: &mut Doc, ctx: &Context) {
 /// (where to start stuffing, or the written pattern's own lines), and how to finish it.
 fn piece_section(doc: &mut Doc, ctx: &Context, piece: &Piece) {
     let p = piece.patterns[0];
-    doc.heading(&piece_heading(&piece.patterns));
+    let all: Vec<&str> = ctx
+        .project
+        .patches
+        .iter()
+        .map(|p| p.name.as_str())
+        .collect();
+    doc.heading(&piece_heading(&piece.patterns, &all));
     piece_opening(doc, ctx, p);
     let finish = super::finishing::piece_finish(ctx.project, p);
     let face = super::finishing::face_steps(ctx.project, p);
