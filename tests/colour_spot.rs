@@ -386,6 +386,14 @@ fn light_grey_near(project: &knit3d::project::Project, p: DVec3) -> bool {
 
 /// Every appliqué is a workable flat piece of one yarn, sewn on by an appliqué seam, and the
 /// assembly says where.
+/// A piece's name as a heading starts it: capitalised.
+fn display(name: &str) -> String {
+    let mut c = name.chars();
+    c.next()
+        .map(|f| f.to_uppercase().chain(c).collect())
+        .unwrap_or_default()
+}
+
 fn check_appliques(project: &knit3d::project::Project) {
     let steps = knit3d::export::finishing::assembly_steps(project);
     let appliques: Vec<&PatchPattern> = project
@@ -394,6 +402,24 @@ fn check_appliques(project: &knit3d::project::Project) {
         .filter(|p| p.name.contains("appliqué"))
         .collect();
     assert!(!appliques.is_empty());
+    // The printed pattern names every appliqué the assembly sews on, under headings of their
+    // own: no two pieces' headings are the same.
+    let text = knit3d::export::written_pattern(
+        project,
+        knit3d::pattern::written::Terms::Us,
+        knit3d::export::TextFormat::Text,
+    );
+    let headings: Vec<&str> = text.lines().filter(|l| l.contains("(make ")).collect();
+    let mut unique = headings.clone();
+    unique.sort();
+    unique.dedup();
+    assert_eq!(unique.len(), headings.len(), "{headings:#?}");
+    for a in &appliques {
+        let named = headings
+            .iter()
+            .any(|h| h.to_lowercase().contains(&a.name) || h.starts_with(&display(&a.name)));
+        assert!(named, "{} is in no heading: {headings:#?}", a.name);
+    }
     for a in appliques {
         knit3d::pattern::check_workable(a).unwrap();
         let colours: Vec<u16> = a
