@@ -84,11 +84,14 @@ fn the_teddys_ears_arms_and_legs_are_twins() {
             ("left ear", "right ear"),
             ("left arm", "right arm"),
             ("left leg", "right leg"),
+            // The ears' beige insides, twins like the ears.
+            ("left ear appliqué", "right ear appliqué"),
         ],
         &[
             "Ears (make 2: left ear, right ear)",
             "Arms (make 2: left arm, right arm)",
             "Legs (make 2: left leg, right leg)",
+            "Ear appliqués (make 2: left ear appliqué, right ear appliqué)",
         ],
     );
 }
