@@ -4,6 +4,8 @@
 //! The crocheter's progress is *not* in this file: it lives beside it (see
 //! [`crate::tui`]), so regenerating a pattern never throws progress away.
 
+mod stitches;
+
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -165,30 +167,43 @@ pub struct Yarn {
 
 impl Project {
     /// Parses a project file's text, refusing other formats and newer versions.
+    ///
+    /// The text is parsed once (a 58k-stitch project is 5 MB; its stitch lists are read by
+    /// [`stitches::read`], the rest by `ron`); only when that fails is its header read on its
+    /// own, so that a newer file or another format says so rather than "damaged".
     pub fn from_ron(text: &str, path: &Path) -> Result<Project> {
-        // Read the header first so a newer file says "newer" rather than "malformed".
         #[derive(Deserialize)]
         struct Header {
             format: String,
             version: u32,
         }
-        let header: Header = ron::from_str(text).map_err(|e| ron_error(path, &e))?;
-        if header.format != FORMAT {
-            return Err(Error::input(
-                path,
-                format!("not a knit3d project (format is {:?})", header.format),
-            ));
-        }
-        if header.version > VERSION {
-            return Err(Error::input(
-                path,
-                format!(
-                    "project version {} is newer than this knit3d reads ({VERSION}): update knit3d",
-                    header.version
-                ),
-            ));
-        }
-        let project: Project = ron::from_str(text).map_err(|e| ron_error(path, &e))?;
+        let header_ok = |format: &str, version: u32| {
+            if format != FORMAT {
+                return Err(Error::input(
+                    path,
+                    format!("not a knit3d project (format is {format:?})"),
+                ));
+            }
+            if version > VERSION {
+                return Err(Error::input(
+                    path,
+                    format!(
+                        "project version {version} is newer than this knit3d reads ({VERSION}): update knit3d"
+                    ),
+                ));
+            }
+            Ok(())
+        };
+        let read = stitches::read(text).map_or_else(|| ron::from_str(text), Ok);
+        let project: Project = match read {
+            Ok(project) => project,
+            Err(e) => {
+                let header: Header = ron::from_str(text).map_err(|e| ron_error(path, &e))?;
+                header_ok(&header.format, header.version)?;
+                return Err(ron_error(path, &e));
+            }
+        };
+        header_ok(&project.format, project.version)?;
         project
             .check()
             .map_err(|problem| Error::input(path, format!("damaged project file: {problem}")))?;

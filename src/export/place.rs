@@ -30,22 +30,14 @@ pub struct SeamSpan {
 /// Curve points farther than `reach` from every stitch are ignored (they are off this piece).
 /// Returns `None` when no curve point is near the piece.
 pub fn seam_span(pattern: &PatchPattern, curve: &[[f32; 3]], reach: f32) -> Option<SeamSpan> {
-    let nearest = |q: [f32; 3]| -> Option<(usize, usize, f32)> {
-        let mut best: Option<(usize, usize, f32)> = None;
-        for (r, round) in pattern.rounds.iter().enumerate() {
-            for (s, st) in round.stitches.iter().enumerate() {
-                let d = dist2(st.pos, q);
-                if best.is_none_or(|b| d < b.2) {
-                    best = Some((r, s, d));
-                }
-            }
-        }
-        best
-    };
-    let hits: Vec<(usize, usize)> = curve
+    let stitches = Stitches::new(pattern);
+    // Every curve point's nearest stitch, once (each is a search over the whole piece).
+    let nearest: Vec<Option<(usize, usize, f32)>> =
+        curve.iter().map(|&q| stitches.nearest(q)).collect();
+    let within = |h: &Option<(usize, usize, f32)>| h.filter(|h| h.2.sqrt() <= reach);
+    let hits: Vec<(usize, usize)> = nearest
         .iter()
-        .filter_map(|&q| nearest(q))
-        .filter(|h| h.2.sqrt() <= reach)
+        .filter_map(within)
         .map(|h| (h.0, h.1))
         .collect();
     if hits.is_empty() {
@@ -56,8 +48,9 @@ pub fn seam_span(pattern: &PatchPattern, curve: &[[f32; 3]], reach: f32) -> Opti
     // The seam's middle: the hit nearest the centroid of the near curve points.
     let near: Vec<[f32; 3]> = curve
         .iter()
-        .copied()
-        .filter(|&q| nearest(q).is_some_and(|h| h.2.sqrt() <= reach))
+        .zip(&nearest)
+        .filter(|(_, h)| within(h).is_some())
+        .map(|(&q, _)| q)
         .collect();
     let mut c = [0.0f32; 3];
     for q in &near {
@@ -65,7 +58,7 @@ pub fn seam_span(pattern: &PatchPattern, curve: &[[f32; 3]], reach: f32) -> Opti
             c[k] += q[k] / near.len() as f32;
         }
     }
-    let (cr, cs, _) = nearest(c)?;
+    let (cr, cs, _) = stitches.nearest(c)?;
     // Round spread: ignore the outermost tenth on each side so one stray point does not widen it.
     let mut rounds: Vec<usize> = hits.iter().map(|h| h.0).collect();
     rounds.sort_unstable();
@@ -78,6 +71,125 @@ pub fn seam_span(pattern: &PatchPattern, curve: &[[f32; 3]], reach: f32) -> Opti
     })
 }
 
+/// A piece's stitches in working order, in runs of [`Stitches::RUN`] with their bounding
+/// boxes, for nearest-stitch searches that skip the runs too far away (a seam of a
+/// 58k-stitch toy has hundreds of points, its pieces tens of thousands of stitches).
+struct Stitches {
+    /// (round, stitch, position) of every stitch, in working order.
+    all: Vec<(usize, usize, [f32; 3])>,
+    /// Lowest and highest corner of each run's box.
+    boxes: Vec<([f32; 3], [f32; 3])>,
+}
+
+impl Stitches {
+    const RUN: usize = 16;
+
+    fn new(pattern: &PatchPattern) -> Stitches {
+        let all: Vec<(usize, usize, [f32; 3])> = pattern
+            .rounds
+            .iter()
+            .enumerate()
+            .flat_map(|(r, round)| {
+                round
+                    .stitches
+                    .iter()
+                    .enumerate()
+                    .map(move |(s, st)| (r, s, st.pos))
+            })
+            .collect();
+        let boxes = all
+            .chunks(Self::RUN)
+            .map(|run| {
+                run.iter().fold(
+                    ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]),
+                    |(lo, hi), (_, _, p)| {
+                        (
+                            [0, 1, 2].map(|k| lo[k].min(p[k])),
+                            [0, 1, 2].map(|k| hi[k].max(p[k])),
+                        )
+                    },
+                )
+            })
+            .collect();
+        Stitches { all, boxes }
+    }
+
+    /// The stitch nearest `q` with its squared distance: the first in working order of the
+    /// equally near ones (what a scan of every stitch in order finds).
+    fn nearest(&self, q: [f32; 3]) -> Option<(usize, usize, f32)> {
+        let box_d2 = |(lo, hi): &([f32; 3], [f32; 3])| {
+            (0..3)
+                .map(|k| (lo[k] - q[k]).max(q[k] - hi[k]).max(0.0).powi(2))
+                .sum::<f32>()
+        };
+        let boxes: Vec<f32> = self.boxes.iter().map(box_d2).collect();
+        let mut best: Option<(f32, usize)> = None;
+        let scan = |run: usize, best: &mut Option<(f32, usize)>| {
+            let first = run * Self::RUN;
+            for (i, (_, _, p)) in self.all[first..].iter().take(Self::RUN).enumerate() {
+                let d = dist2(*p, q);
+                if best.is_none_or(|(bd, bi)| d < bd || (d == bd && first + i < bi)) {
+                    *best = Some((d, first + i));
+                }
+            }
+        };
+        // The run whose box is nearest first, for a near best to start from; then every run
+        // whose box is not farther than the best so far (with a margin for rounding, so that
+        // an equally near earlier stitch is never skipped).
+        let start = (0..boxes.len()).min_by(|&a, &b| boxes[a].total_cmp(&boxes[b]))?;
+        scan(start, &mut best);
+        for (run, &d_box) in boxes.iter().enumerate() {
+            if run != start
+                && best.is_none_or(|(d, _)| d_box <= d * (1.0 + 1e-4) + f32::MIN_POSITIVE)
+            {
+                scan(run, &mut best);
+            }
+        }
+        best.map(|(d, i)| (self.all[i].0, self.all[i].1, d))
+    }
+}
+
 fn dist2(a: [f32; 3], b: [f32; 3]) -> f32 {
     (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::samples;
+
+    #[test]
+    fn the_nearest_stitch_is_what_a_scan_in_order_finds() {
+        let project = samples::ball();
+        let pattern = &project.patches[0];
+        let stitches = Stitches::new(pattern);
+        let scan = |q: [f32; 3]| {
+            let mut best: Option<(usize, usize, f32)> = None;
+            for (r, round) in pattern.rounds.iter().enumerate() {
+                for (s, st) in round.stitches.iter().enumerate() {
+                    let d = dist2(st.pos, q);
+                    if best.is_none_or(|b| d < b.2) {
+                        best = Some((r, s, d));
+                    }
+                }
+            }
+            best
+        };
+        // Points all round the ball and beyond it, and every stitch's own place (ties).
+        let points = (0..400).map(|k| {
+            let k = k as f32;
+            [
+                (k * 0.37).sin() * 40.0,
+                (k * 0.91).cos() * 30.0,
+                (k * 0.13).sin() * 60.0,
+            ]
+        });
+        let own = pattern
+            .rounds
+            .iter()
+            .flat_map(|r| r.stitches.iter().map(|s| s.pos));
+        for q in points.chain(own) {
+            assert_eq!(stitches.nearest(q), scan(q), "{q:?}");
+        }
+    }
 }

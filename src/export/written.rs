@@ -113,13 +113,52 @@ struct Piece<'a> {
     patterns: Vec<&'a PatchPattern>,
     /// Their indices in the project's patches.
     indices: Vec<usize>,
-    lines: Vec<RoundLine>,
+    /// The first pattern's written rounds, written when first asked for: grouping only needs
+    /// them for pieces of the same shape (the follower groups a 58k-stitch toy's pieces
+    /// without writing its every round).
+    lines: std::cell::OnceCell<Vec<RoundLine>>,
+    terms: Terms,
+    names: &'a [String],
 }
 
-fn pieces<'a>(project: &'a Project, terms: Terms, names: &[String]) -> Vec<Piece<'a>> {
+impl Piece<'_> {
+    fn lines(&self) -> &[RoundLine] {
+        self.lines
+            .get_or_init(|| round_lines(self.patterns[0], self.terms, self.names))
+    }
+}
+
+fn pieces<'a>(project: &'a Project, terms: Terms, names: &'a [String]) -> Vec<Piece<'a>> {
     let mut out: Vec<Piece<'a>> = Vec::new();
+    // Rounds of as many stitches each: patterns whose written rounds are the same have them.
+    let shape = |p: &PatchPattern| {
+        p.rounds
+            .iter()
+            .map(|r| r.stitches.len())
+            .collect::<Vec<_>>()
+    };
+    // The same stitches in the same colours (a twin's): the same written rounds, unwritten.
+    let worked_alike = |a: &PatchPattern, b: &PatchPattern| {
+        let stitches = |p: &PatchPattern| {
+            p.rounds
+                .iter()
+                .flat_map(|r| {
+                    r.stitches
+                        .iter()
+                        .map(|s| (s.kind, s.into, s.makes, s.colour))
+                })
+                .collect::<Vec<_>>()
+        };
+        stitches(a) == stitches(b)
+    };
     for (i, p) in project.patches.iter().enumerate() {
-        let lines = round_lines(p, terms, names);
+        let new = Piece {
+            patterns: vec![p],
+            indices: vec![i],
+            lines: std::cell::OnceCell::new(),
+            terms,
+            names,
+        };
         let first_colour = first_colour(p);
         // A piece with a face (eyes, embroidery) is worked on its own.
         let has_face = |p: &PatchPattern| {
@@ -130,19 +169,16 @@ fn pieces<'a>(project: &'a Project, terms: Terms, names: &[String]) -> Vec<Piece
         match out.iter_mut().find(|piece| {
             !has_face(p)
                 && !has_face(piece.patterns[0])
-                && piece.lines == lines
                 && first_colour == first_colour_of(piece)
                 && same_start(&piece.patterns[0].start, &p.start)
+                && shape(piece.patterns[0]) == shape(p)
+                && (worked_alike(piece.patterns[0], p) || piece.lines() == new.lines())
         }) {
             Some(piece) => {
                 piece.patterns.push(p);
                 piece.indices.push(i);
             }
-            None => out.push(Piece {
-                patterns: vec![p],
-                indices: vec![i],
-                lines,
-            }),
+            None => out.push(new),
         }
     }
     out
@@ -710,7 +746,7 @@ fn piece_section(doc: &mut Doc, ctx: &Context, piece: &Piece) {
         doc.step(None, &text);
     }
     let last = p.rounds.len();
-    for line in split_where_said(&piece.lines, |r| {
+    for line in split_where_said(piece.lines(), |r| {
         r + 1 < last && (!finish.after_round(r).is_empty() || eyes_after(r).next().is_some())
     }) {
         doc.step(Some(&line.label()), &line.text);

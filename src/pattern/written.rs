@@ -151,6 +151,14 @@ pub fn fold(kinds: &[StitchKind]) -> Vec<Item> {
         }
     }
 
+    // divisors[len]: the divisors of len from 2 to len / 2, ascending (a sieve: about n log n).
+    let mut divisors: Vec<Vec<u32>> = vec![Vec::new(); n + 1];
+    for p in 2..=max_p {
+        for len in (2 * p..=n).step_by(p) {
+            divisors[len].push(p as u32);
+        }
+    }
+
     const SEP: usize = 2; // ", "
     // Crocheters read `[sc 2, inc]` more easily than its rotations: a unit that begins and
     // ends with the same stitch splits a run across repeats (`[sc, inc, sc] x5`), and one that
@@ -190,9 +198,11 @@ pub fn fold(kinds: &[StitchKind]) -> Vec<Item> {
             if same_kind[j] as usize >= len {
                 consider(j, Item::Run(kinds[j], len as u32), &mut choice);
             }
-            // A repeat of period p, at least twice.
-            for p in 2..=len / 2 {
-                if len % p != 0 || same[p][j] as usize + p < len {
+            // A repeat of period p, at least twice: p divides len (ascending, as a count
+            // from 2 to len / 2 would find them).
+            for &p in &divisors[len] {
+                let p = p as usize;
+                if same[p][j] as usize + p < len {
                     continue;
                 }
                 let unit = runs(&kinds[j..j + p]);

@@ -1,0 +1,198 @@
+//! The stitch lists of a project file, read without `ron`: they are nearly all of the file (a
+//! 58k-stitch toy's project is 5 MB of lines like
+//! `(kind: sc, into: 1, makes: 1, colour: 0, pos: (1.7, -31.7, 76.2)),`) and `ron` reads them
+//! at about 30 MB/s, too slow for the follower to open a big toy at once. Every list in the
+//! form [`Project::to_ron`](super::Project::to_ron) writes is read here and emptied in the
+//! text, and `ron` reads the rest; a list in any other form (comments, other field orders,
+//! hexadecimal numbers, `NaN`) leaves the whole text to `ron`, so what is read never differs.
+
+use serde::Deserialize;
+use serde::de::IntoDeserializer;
+
+use super::Project;
+use crate::pattern::{Stitch, StitchKind};
+
+/// How every round's list begins in the written text.
+const KEY: &str = "stitches: [";
+
+/// The project in `text`, when every round's stitches are in the written form and the rest
+/// reads; `None` leaves the text to `ron` (which then says what is wrong, and where).
+pub(super) fn read(text: &str) -> Option<Project> {
+    let mut rest = text;
+    let mut emptied = String::with_capacity(text.len() / 16);
+    let mut lists: Vec<Vec<Stitch>> = Vec::new();
+    while let Some(at) = rest.find(KEY) {
+        let body = at + KEY.len();
+        emptied.push_str(&rest[..body]);
+        let mut cursor = Cursor {
+            s: &rest.as_bytes()[body..],
+            at: 0,
+        };
+        lists.push(cursor.list()?);
+        emptied.push(']');
+        rest = &rest[body + cursor.at..];
+    }
+    emptied.push_str(rest);
+    let mut project: Project = ron::from_str(&emptied).ok()?;
+    let rounds = || project.patches.iter().flat_map(|p| &p.rounds);
+    // A list that is not a round's (in a string, say) leaves one too many: not ours to read.
+    if rounds().count() != lists.len() || rounds().any(|r| !r.stitches.is_empty()) {
+        return None;
+    }
+    let rounds = project.patches.iter_mut().flat_map(|p| &mut p.rounds);
+    for (round, list) in rounds.zip(lists) {
+        round.stitches = list;
+    }
+    Some(project)
+}
+
+/// A place in the text after a list's `[`.
+struct Cursor<'a> {
+    s: &'a [u8],
+    at: usize,
+}
+
+impl Cursor<'_> {
+    fn space(&mut self) {
+        while self.s.get(self.at).is_some_and(|c| b" \t\r\n".contains(c)) {
+            self.at += 1;
+        }
+    }
+
+    /// Skips white space, then `token`.
+    fn expect(&mut self, token: &[u8]) -> Option<()> {
+        self.space();
+        self.s[self.at..]
+            .starts_with(token)
+            .then(|| self.at += token.len())
+    }
+
+    /// White space, then the longest run of bytes that `part` accepts (at least one).
+    fn word(&mut self, part: impl Fn(u8) -> bool) -> Option<&str> {
+        self.space();
+        let from = self.at;
+        while self.s.get(self.at).is_some_and(|&c| part(c)) {
+            self.at += 1;
+        }
+        let word = std::str::from_utf8(&self.s[from..self.at]).ok()?;
+        (!word.is_empty()).then_some(word)
+    }
+
+    fn number<T: std::str::FromStr>(&mut self) -> Option<T> {
+        self.word(|c| c.is_ascii_digit())?.parse().ok()
+    }
+
+    /// A float as `ron` reads one: the text's own digits through `FromStr`.
+    fn float(&mut self) -> Option<f32> {
+        self.word(|c| c.is_ascii_digit() || b"+-.eE".contains(&c))?
+            .parse()
+            .ok()
+    }
+
+    /// `name: ` of a field.
+    fn field(&mut self, name: &[u8]) -> Option<()> {
+        self.expect(name)?;
+        self.expect(b":")
+    }
+
+    /// The stitches up to and past the list's `]`, each followed by a comma but perhaps the
+    /// last.
+    fn list(&mut self) -> Option<Vec<Stitch>> {
+        let mut stitches = Vec::new();
+        loop {
+            if self.expect(b"]").is_some() {
+                return Some(stitches);
+            }
+            stitches.push(self.stitch()?);
+            if self.expect(b",").is_none() {
+                self.expect(b"]")?;
+                return Some(stitches);
+            }
+        }
+    }
+
+    fn stitch(&mut self) -> Option<Stitch> {
+        self.expect(b"(")?;
+        self.field(b"kind")?;
+        let name = self.word(|c| c.is_ascii_lowercase() || c == b'_')?;
+        let kind = StitchKind::deserialize(
+            IntoDeserializer::<serde::de::value::Error>::into_deserializer(name),
+        )
+        .ok()?;
+        self.expect(b",")?;
+        self.field(b"into")?;
+        let into = self.number()?;
+        self.expect(b",")?;
+        self.field(b"makes")?;
+        let makes = self.number()?;
+        self.expect(b",")?;
+        self.field(b"colour")?;
+        let colour = self.number()?;
+        self.expect(b",")?;
+        self.field(b"pos")?;
+        self.expect(b"(")?;
+        let mut pos = [0.0f32; 3];
+        for (k, p) in pos.iter_mut().enumerate() {
+            if k > 0 {
+                self.expect(b",")?;
+            }
+            *p = self.float()?;
+        }
+        let _ = self.expect(b",");
+        self.expect(b")")?;
+        let _ = self.expect(b",");
+        self.expect(b")")?;
+        Some(Stitch {
+            kind,
+            into,
+            makes,
+            colour,
+            pos,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::samples;
+
+    fn by_ron(text: &str) -> Project {
+        ron::from_str(text).expect("ron reads it")
+    }
+
+    #[test]
+    fn reads_what_ron_reads() {
+        for project in [samples::ball(), samples::large_project(500)] {
+            let text = project.to_ron();
+            let fast = read(&text).expect("the written form is read");
+            assert_eq!(fast, by_ron(&text));
+            assert_eq!(fast, project);
+        }
+    }
+
+    #[test]
+    fn other_forms_are_left_to_ron() {
+        let text = samples::ball().to_ron();
+        let first = text.find("(kind:").unwrap();
+        // Each of these is still a project ron reads (or refuses) as it is.
+        for (from, to) in [
+            ("(kind:", "(/* a comment */ kind:"),
+            ("into: ", "into: 0x"),
+            ("into: ", "into: +"),
+            ("pos: (", "pos: (NaN, "),
+            ("colour: 0", "colour: 0, extra: 1"),
+        ] {
+            let at = first + text[first..].find(from).unwrap();
+            let changed = format!("{}{to}{}", &text[..at], &text[at + from.len()..]);
+            assert!(read(&changed).is_none(), "{to}");
+        }
+        // One stitch list too many (in a note's text): not read here.
+        let mut noted = samples::ball();
+        noted.warnings.push(crate::Warning::new("stitches: []"));
+        assert!(read(&noted.to_ron()).is_none());
+        // A stitch list written on one line, with spaces elsewhere, is read alike.
+        let squeezed = text.replace(",\n", ",").replace("(\n", "(");
+        assert_eq!(read(&squeezed), Some(by_ron(&squeezed)));
+    }
+}
