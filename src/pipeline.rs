@@ -394,6 +394,7 @@ pub fn generate(
             vertices: mesh.positions.len(),
             faces: mesh.triangles.len(),
             seams: input.seams.map(|p| p.display().to_string()),
+            title: None,
         },
         model_unit_mm,
         patches: patterns,

@@ -142,6 +142,10 @@ pub struct ModelInfo {
     pub faces: usize,
     /// The seam file used, if any.
     pub seams: Option<String>,
+    /// The toy's own title, when its source has one (a written pattern's title line, from
+    /// `knit3d import`); without it the written pattern names the toy after the file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub title: Option<String>,
 }
 
 /// Two patches sewn together along a curve.
@@ -383,6 +387,7 @@ impl Project {
         for (what, text) in [
             ("model.path", Some(&self.model.path)),
             ("model.seams", self.model.seams.as_ref()),
+            ("model.title", self.model.title.as_ref()),
         ] {
             if let Some(text) = text
                 && text.chars().any(char::is_control)

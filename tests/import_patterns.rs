@@ -493,3 +493,45 @@ fn the_companion_follows_an_imported_pattern_with_its_prompts_twins_and_assembly
     let ahead = app.ahead().expect("the change is announced");
     assert!(ahead.starts_with("next stitch: change to red"), "{ahead}");
 }
+
+/// The title a project prints: the first line of `print`.
+fn printed_title(project: &Project) -> String {
+    written_pattern(project, Terms::Us, TextFormat::Text)
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .to_string()
+}
+
+/// A pattern keeps its own title through import, whatever the file is called: our printed
+/// teddy read back from `pattern.txt` is still the teddy, in text and in Markdown; a published
+/// pattern's title line (`Bear head`) is its title; without one, the file name is.
+#[test]
+fn an_imported_pattern_keeps_its_own_title() {
+    let mut teddy = samples::ball_project();
+    teddy.model.path = "patterns/teddy.obj".into();
+    assert_eq!(printed_title(&teddy), "Teddy — amigurumi crochet pattern");
+    for format in [TextFormat::Text, TextFormat::Markdown] {
+        let again = reimport(&teddy, Terms::Us, format);
+        assert_eq!(again.model.title.as_deref(), Some("Teddy"), "{format:?}");
+        assert_eq!(printed_title(&again), printed_title(&teddy), "{format:?}");
+        // And once more: import → print → import is stable.
+        let third = reimport(&again, Terms::Uk, format);
+        assert_eq!(printed_title(&third), printed_title(&teddy), "{format:?}");
+    }
+    let head = import_fixture("head.txt");
+    assert_eq!(
+        printed_title(&head),
+        "Bear head — amigurumi crochet pattern"
+    );
+    let untitled = import_text(
+        "Make a magic ring.\nRnd 1: 6 sc in MR (6)\nRnd 2: inc x6 (12)\n",
+        &Options::default(),
+    )
+    .unwrap();
+    assert_eq!(untitled.model.title, None);
+    assert_eq!(
+        printed_title(&untitled),
+        "Pattern — amigurumi crochet pattern"
+    );
+}

@@ -90,6 +90,7 @@ fn project_of(pattern: PatchPattern) -> Project {
             vertices: 0,
             faces: 0,
             seams: None,
+            title: None,
         },
         model_unit_mm: 1.0,
         patches: vec![pattern],

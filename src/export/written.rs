@@ -384,18 +384,19 @@ struct Context<'a> {
     sc: &'static str,
 }
 
-/// Step 1: the title (from the model's file name) and a paragraph of size, pieces and time.
+/// Step 1: the title (the toy's own, else from the model's file name) and a paragraph of size,
+/// pieces and time.
 fn title_and_intro(doc: &mut Doc, ctx: &Context) {
     let project = ctx.project;
     let sc = ctx.sc;
-    let stem = std::path::Path::new(&project.model.path)
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "toy".into());
-    doc.title(&format!(
-        "{} — amigurumi crochet pattern",
+    let name = project.model.title.clone().unwrap_or_else(|| {
+        let stem = std::path::Path::new(&project.model.path)
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "toy".into());
         display_name(&stem)
-    ));
+    });
+    doc.title(&format!("{name}{}", crate::pattern::written::TITLE_SUFFIX));
 
     // Finished size: the bounding box of the stitches (they lie on the model's surface).
     let mut lo = [f32::INFINITY; 3];

@@ -130,7 +130,25 @@ pub fn read_pieces(text: &str, terms: Terms) -> Result<Vec<ParsedPiece>, ImportE
         .collect()
 }
 
-/// Imports a written pattern. `source` names it (the file, for the project's title).
+/// The toy's name from a pattern's title line: `Teddy — amigurumi crochet pattern` (our own
+/// printed title) gives `Teddy`, `Bear head` stays; a line that reads as a sentence or an
+/// instruction (`Make a magic ring.`), or holds control characters, is no title.
+fn own_title(line: &str) -> Option<String> {
+    let name = line
+        .trim()
+        .strip_suffix(crate::pattern::written::TITLE_SUFFIX.trim_start())
+        .map_or(line.trim(), |s| s.trim_end_matches([' ', '—', '-']))
+        .trim();
+    let sentence = name.ends_with(['.', ':', ';', '!']);
+    let ok = !name.is_empty()
+        && !sentence
+        && name.chars().count() <= 100
+        && !name.chars().any(char::is_control);
+    ok.then(|| name.to_string())
+}
+
+/// Imports a written pattern. `source` names it (the file, whose name is the project's title
+/// when the pattern has no title line of its own).
 pub fn import(text: &str, source: &str, options: &Options) -> Result<Imported, ImportError> {
     let pattern = parse::parse_pattern(text, options.terms, options.lenient)?;
     let mut warnings = Vec::new();
@@ -252,6 +270,7 @@ pub fn import(text: &str, source: &str, options: &Options) -> Result<Imported, I
             vertices: 0,
             faces: 0,
             seams: None,
+            title: pattern.title.as_deref().and_then(own_title),
         },
         model_unit_mm: 1.0,
         patches,

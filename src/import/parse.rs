@@ -149,12 +149,12 @@ pub fn parse_pattern(
         let underlined = lines
             .get(i + 1)
             .is_some_and(|next| is_underline(next.trim()));
-        if reader.out.title.is_none() && reader.out.pieces.is_empty() {
-            reader.out.title = Some(line.clone());
-        }
         if let Some((first, last, body)) = round_label(&line) {
             reader.round(number, first, last, body, lenient)?;
             continue;
+        }
+        if reader.out.title.is_none() && reader.out.pieces.is_empty() {
+            reader.out.title = Some(line.clone());
         }
         let lower = line.to_lowercase();
         // `With pink` and `Change to white` look like headings but name the yarn.
@@ -712,14 +712,24 @@ fn colour_words(s: &str) -> Option<String> {
     (!words.is_empty() && words.len() <= 3).then(|| words.join(" "))
 }
 
-/// `US` unless the pattern says UK terms or uses UK words (dc, dc2tog) and no US ones.
+/// `US` unless the pattern says UK terms or uses UK words (dc, dc2tog) and no US ones. What the
+/// text says about its terms comes before what its title says (a title `Ball (UK terms)`
+/// printed "in US crochet terms" is in US terms); when neither decides, the words do.
 pub fn detect_terms(text: &str) -> Terms {
     let lower = text.to_lowercase();
-    if lower.contains("uk terms") || lower.contains("uk crochet terms") {
-        return Terms::Uk;
-    }
-    if lower.contains("us terms") || lower.contains("us crochet terms") {
-        return Terms::Us;
+    let trimmed = lower.trim_start();
+    let (title, rest) = trimmed.split_once('\n').unwrap_or((trimmed, ""));
+    let says = |t: &str| {
+        let uk = t.contains("uk terms") || t.contains("uk crochet terms");
+        let us = t.contains("us terms") || t.contains("us crochet terms");
+        match (uk, us) {
+            (true, false) => Some(Terms::Uk),
+            (false, true) => Some(Terms::Us),
+            _ => None,
+        }
+    };
+    if let Some(terms) = says(rest).or_else(|| says(title)) {
+        return terms;
     }
     let (mut us, mut uk) = (0, 0);
     for line in lower.lines() {

@@ -11,6 +11,10 @@
 
 use super::{Round, StitchKind};
 
+/// What follows the toy's name in a written pattern's title line (`Teddy — amigurumi crochet
+/// pattern`); `import` reads the name back off it.
+pub const TITLE_SUFFIX: &str = " — amigurumi crochet pattern";
+
 /// Which crochet terms to write.
 #[derive(
     Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
