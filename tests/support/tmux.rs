@@ -48,15 +48,21 @@ impl Tmux {
             .expect("tmux runs")
     }
 
-    /// Starts the session `k` of `width`×`height` running the shell command `command`.
+    /// Starts the session `k` of `width`×`height` running the shell command `command`. A
+    /// server that fails to start on a loaded machine is tried twice more.
     pub fn start(&self, (width, height): (u16, u16), command: &str) {
         let (w, h) = (width.to_string(), height.to_string());
-        let out = self.cmd(&["new-session", "-d", "-s", "k", "-x", &w, "-y", &h, command]);
-        assert!(
-            out.status.success(),
-            "tmux new-session: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let mut errors = Vec::new();
+        for _ in 0..3 {
+            let out = self.cmd(&["new-session", "-d", "-s", "k", "-x", &w, "-y", &h, command]);
+            if out.status.success() {
+                return;
+            }
+            errors.push(String::from_utf8_lossy(&out.stderr).trim().to_string());
+            let _ = self.cmd(&["kill-server"]);
+            std::thread::sleep(Duration::from_millis(300));
+        }
+        panic!("tmux new-session failed three times: {errors:?}");
     }
 
     /// The screen's text now.
