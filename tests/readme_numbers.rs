@@ -43,6 +43,7 @@ fn generators() -> BTreeMap<&'static str, Make> {
     let list: &[(&str, Make)] = &[
         ("teddy-generate", teddy_generate),
         ("teddy-print-head", teddy_print_head),
+        ("teddy-simulate", teddy_simulate),
         ("teddy-colour-changes", || {
             Some(estimate(teddy()).totals.colour_changes.to_string())
         }),
@@ -200,6 +201,32 @@ fn teddy_generate() -> Option<String> {
             lines.push("wrote teddy.knit.ron".into());
             continue;
         }
+        lines.push(line.trim_end().to_string());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    Some(fenced(&lines.join("\n")))
+}
+
+/// `knit3d simulate` of the committed teddy as it prints, its milliseconds left out.
+fn teddy_simulate() -> Option<String> {
+    let dir = scratch("simulate");
+    let project = dir.join("teddy.knit.ron");
+    std::fs::copy(repo("patterns/teddy.knit.ron"), &project).unwrap();
+    // From the checkout, where the project's model (`patterns/teddy.obj`) is.
+    let run = Command::new(env!("CARGO_BIN_EXE_knit3d"))
+        .current_dir(repo(""))
+        .arg("simulate")
+        .arg(&project)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{run:?}");
+    let text = String::from_utf8(run.stdout).unwrap();
+    let mut lines = vec!["$ knit3d simulate patterns/teddy.knit.ron".to_string()];
+    for line in text.lines() {
+        let line = match line.split_once(" steps, ") {
+            Some((steps, _ms)) if line.starts_with("stuffed in ") => format!("{steps} steps"),
+            _ => line.replace(&project.display().to_string(), "patterns/teddy.knit.ron"),
+        };
         lines.push(line.trim_end().to_string());
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -126,20 +126,28 @@ pub fn fidelity_report(project: &Project, seconds: f64) -> String {
     let Some(f) = &stuffed.fidelity else {
         return out;
     };
-    let _ = writeln!(
-        out,
-        "{:<16} {:>9} {:>9} {:>8} {:>8}",
-        "distance to model", "mean mm", "95% mm", "mean %", "95% %"
-    );
-    let rows = f
+    let rows: Vec<(&str, _)> = f
         .patches
         .iter()
         .map(|(n, d)| (n.as_str(), d))
-        .chain(std::iter::once(("overall", &f.overall)));
+        .chain(std::iter::once(("overall", &f.overall)))
+        .collect();
+    // As wide as the longest name (`left ear appliqué 1`), so the columns line up.
+    let width = rows
+        .iter()
+        .map(|(n, _)| n.chars().count())
+        .chain(std::iter::once("distance to model".len()))
+        .max()
+        .unwrap_or(16);
+    let _ = writeln!(
+        out,
+        "{:<width$} {:>9} {:>9} {:>8} {:>8}",
+        "distance to model", "mean mm", "95% mm", "mean %", "95% %"
+    );
     for (name, d) in rows {
         let _ = writeln!(
             out,
-            "{name:<16} {:>9.2} {:>9.2} {:>8.2} {:>8.2}",
+            "{name:<width$} {:>9.2} {:>9.2} {:>8.2} {:>8.2}",
             d.mean_mm, d.p95_mm, d.mean_percent, d.p95_percent
         );
     }
