@@ -1,11 +1,9 @@
 //! From a cut mesh to patches: connected pieces across uncut edges, their boundary loops,
 //! Euler characteristic and topology, hole filling, and the seams between them.
 
-use std::collections::HashMap;
-
 use glam::DVec3;
 
-use super::cut::{CutMesh, EdgeMap, NON_MANIFOLD, UnionFind, key};
+use super::cut::{CutMesh, EdgeMap, FastMap, NON_MANIFOLD, UnionFind, key};
 use super::{Boundary, Patch, SeamJoin, Topology};
 
 /// A patch before it is named.
@@ -61,7 +59,7 @@ pub(crate) fn pieces(mesh: &CutMesh) -> (Vec<Piece>, Vec<usize>) {
         }
     }
     // Pieces in order of their first triangle.
-    let mut piece_of_root: HashMap<u32, usize> = HashMap::new();
+    let mut piece_of_root: FastMap<u32, usize> = FastMap::default();
     let mut piece_of = vec![0usize; nt];
     let mut members: Vec<Vec<u32>> = Vec::new();
     for t in 0..nt as u32 {
@@ -133,7 +131,7 @@ fn build_piece(
         triangles.push(local);
     }
     // Boundary half-edges: local start -> (local end, mesh edge, the piece across).
-    let mut next: HashMap<u32, (u32, Option<usize>)> = HashMap::new();
+    let mut next: FastMap<u32, (u32, Option<usize>)> = FastMap::default();
     let mut starts: Vec<u32> = Vec::new();
     let mut interior_edges = 0usize;
     for (k, &t) in members.iter().enumerate() {
@@ -155,7 +153,7 @@ fn build_piece(
     let faces = members.len();
     let euler = positions.len() as i64 - (interior_edges / 2 + next.len()) as i64 + faces as i64;
     // Chain the half-edges into loops.
-    let mut used: HashMap<u32, bool> = HashMap::new();
+    let mut used: FastMap<u32, bool> = FastMap::default();
     let mut boundaries = Vec::new();
     let mut edge_neighbours = Vec::new();
     for &s in &starts {

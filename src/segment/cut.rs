@@ -16,6 +16,11 @@ use crate::mesh::closest::closest_on_triangle;
 /// instead: no sliver triangles, and cuts that meet share vertices.
 const SNAP: f64 = 0.05;
 
+/// A hash map and set with a fast fixed hasher (the keys are our own vertex and edge numbers,
+/// not an attacker's; SipHash was a fifth of segmentation's time).
+pub(crate) type FastMap<K, V> = HashMap<K, V, foldhash::fast::FixedState>;
+pub(crate) type FastSet<K> = HashSet<K, foldhash::fast::FixedState>;
+
 /// Key of the undirected edge `(a, b)`.
 pub(crate) fn key(a: u32, b: u32) -> u64 {
     let (lo, hi) = if a < b { (a, b) } else { (b, a) };
@@ -32,6 +37,21 @@ pub(crate) struct EdgeMap {
 impl EdgeMap {
     pub(crate) fn new(triangles: &[[u32; 3]]) -> EdgeMap {
         let pairs = crate::mesh::edge_sort::by_edge(triangles, |a, b, t, _| (key(a, b), t));
+        EdgeMap { pairs }
+    }
+
+    /// The map of the sides of some triangles only (`subset`, in increasing order; every
+    /// triangle on an edge asked about must be among them): the same answers as the whole
+    /// map for those edges, built in time for the subset.
+    pub(crate) fn of_some(triangles: &[[u32; 3]], subset: &[u32]) -> EdgeMap {
+        let mut pairs: Vec<(u64, u32)> = subset
+            .iter()
+            .flat_map(|&t| {
+                let tri = triangles[t as usize];
+                (0..3).map(move |i| (key(tri[i], tri[(i + 1) % 3]), t))
+            })
+            .collect();
+        pairs.sort_unstable();
         EdgeMap { pairs }
     }
 
@@ -116,7 +136,7 @@ pub(crate) struct CutMesh {
     /// For every triangle, the input mesh triangle it was cut from.
     pub origin: Vec<u32>,
     /// Undirected edges (see [`key`]) that are cut.
-    pub cut: HashSet<u64>,
+    pub cut: FastSet<u64>,
     /// Vertices that must not move: on a cut already, or an inserted line point.
     pub pinned: Vec<bool>,
 }
@@ -160,7 +180,7 @@ impl CutMesh {
             origin: (0..triangles.len() as u32).collect(),
             positions,
             triangles,
-            cut: HashSet::new(),
+            cut: FastSet::default(),
             pinned: vec![false; n],
         }
     }
@@ -227,7 +247,7 @@ impl CutMesh {
         };
 
         // The zero set as a graph: vertex nodes (ids < nv) and edge-crossing nodes (nv + k).
-        let mut crossing: HashMap<u64, u32> = HashMap::new();
+        let mut crossing: FastMap<u64, u32> = FastMap::default();
         let mut crossing_edge: Vec<(u32, u32)> = Vec::new();
         let mut segments: Vec<Segment> = Vec::new();
         let mut node_of_crossing = |u: u32, v: u32, crossing_edge: &mut Vec<(u32, u32)>| {
@@ -260,19 +280,27 @@ impl CutMesh {
                 });
             }
         }
-        // Existing edges on the zero set that separate the two sides (the edge map is built
-        // only when there are such edges: it is the costliest step of a cut).
-        let mut edges: Option<EdgeMap> = None;
-        for tri in &self.triangles {
+        // Existing edges on the zero set that separate the two sides. Both triangles of such
+        // an edge have two corners on the zero set: only those are looked at, and the edge
+        // map is of their sides only (a map of the whole mesh was the costliest step of a cut).
+        let on_zero: Vec<u32> = (0..self.triangles.len() as u32)
+            .filter(|&t| {
+                self.triangles[t as usize]
+                    .iter()
+                    .filter(|&&v| sign(v) == 0)
+                    .count()
+                    >= 2
+            })
+            .collect();
+        let edges = EdgeMap::of_some(&self.triangles, &on_zero);
+        for &t in &on_zero {
+            let tri = self.triangles[t as usize];
             for i in 0..3 {
                 let (u, v) = (tri[i], tri[(i + 1) % 3]);
                 if u < v
                     && sign(u) == 0
                     && sign(v) == 0
-                    && let Some([t1, t2]) = edges
-                        .get_or_insert_with(|| EdgeMap::new(&self.triangles))
-                        .faces(u, v)
-                        .pair()
+                    && let Some([t1, t2]) = edges.faces(u, v).pair()
                     && label[t1 as usize] != label[t2 as usize]
                 {
                     segments.push(Segment {
@@ -307,7 +335,7 @@ impl CutMesh {
                     uf.union(s.nodes[0], s.nodes[1]);
                 }
                 // Per piece (root): nearest and farthest node distance.
-                let mut piece: HashMap<u32, (f64, f64)> = HashMap::new();
+                let mut piece: FastMap<u32, (f64, f64)> = FastMap::default();
                 let mut order: Vec<u32> = Vec::new();
                 for s in &segments {
                     for &n in &s.nodes {
@@ -347,8 +375,8 @@ impl CutMesh {
             }
         }
         // Create the crossing vertices.
-        let mut vertex_of: HashMap<u32, u32> = HashMap::new();
-        let mut split_of: HashMap<u32, usize> = HashMap::new();
+        let mut vertex_of: FastMap<u32, u32> = FastMap::default();
+        let mut split_of: FastMap<u32, usize> = FastMap::default();
         for &i in &chosen {
             let s = &segments[i];
             for &n in &s.nodes {
@@ -500,7 +528,7 @@ fn shortest_path(
     to: u32,
     node_pos: &dyn Fn(u32) -> DVec3,
 ) -> Option<Vec<usize>> {
-    let mut adj: HashMap<u32, Vec<(u32, usize)>> = HashMap::new();
+    let mut adj: FastMap<u32, Vec<(u32, usize)>> = FastMap::default();
     for (i, s) in segments.iter().enumerate() {
         adj.entry(s.nodes[0]).or_default().push((s.nodes[1], i));
         adj.entry(s.nodes[1]).or_default().push((s.nodes[0], i));
@@ -518,8 +546,8 @@ fn shortest_path(
             o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
         }
     }
-    let mut dist: HashMap<u32, f64> = HashMap::new();
-    let mut prev: HashMap<u32, (u32, usize)> = HashMap::new();
+    let mut dist: FastMap<u32, f64> = FastMap::default();
+    let mut prev: FastMap<u32, (u32, usize)> = FastMap::default();
     let mut heap = BinaryHeap::new();
     dist.insert(from, 0.0);
     heap.push(Item(0.0, from));

@@ -350,6 +350,21 @@ fn touching_joins(patches: &mut [Patch]) -> Vec<SeamJoin> {
     }
     // The surfaces as cut (not their hole-filling fans), built when first needed.
     let mut index: Vec<Option<SurfaceIndex>> = (0..patches.len()).map(|_| None).collect();
+    // A point farther than the reach from a patch's box is near none of it: a patch too few
+    // points come near needs no index at all.
+    let boxes: Vec<(DVec3, DVec3)> = patches
+        .iter()
+        .map(|p| {
+            p.positions.iter().fold(
+                (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+                |(lo, hi), &x| (lo.min(x), hi.max(x)),
+            )
+        })
+        .collect();
+    let near_box = |x: DVec3, q: usize| {
+        let (lo, hi) = boxes[q];
+        (lo - x).max(x - hi).max(DVec3::ZERO).length() <= reach
+    };
     let mut out: Vec<SeamJoin> = Vec::new();
     // (edge's patch, the patch it lies on) of every join made.
     let mut made: Vec<(usize, usize)> = Vec::new();
@@ -366,6 +381,10 @@ fn touching_joins(patches: &mut [Patch]) -> Vec<SeamJoin> {
             let mut best: Option<(f64, usize)> = None;
             for (q, other) in patches.iter().enumerate() {
                 if q == p {
+                    continue;
+                }
+                let could = points.iter().filter(|&&x| near_box(x, q)).count();
+                if (could as f64 / points.len().max(1) as f64) < TOUCH_SHARE {
                     continue;
                 }
                 let surface = index[q].get_or_insert_with(|| {
@@ -401,7 +420,15 @@ fn touching_joins(patches: &mut [Patch]) -> Vec<SeamJoin> {
         // A closed patch against another (two balls, two boxes): sewn where they touch. The
         // curve is the closed patch's vertices on the other's surface (not in order).
         for q in 0..patches.len() {
-            if q == p || made.contains(&(q, p)) {
+            if q == p
+                || made.contains(&(q, p))
+                || patches[p]
+                    .positions
+                    .iter()
+                    .filter(|&&x| near_box(x, q))
+                    .count()
+                    < 3
+            {
                 continue;
             }
             let other = &patches[q];
