@@ -245,6 +245,8 @@ impl App {
             Context::Window
         } else if self.prompt.is_some() {
             Context::Prompt
+        } else if self.on_assembly {
+            Context::Assembly
         } else {
             Context::Chart
         }

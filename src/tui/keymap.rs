@@ -76,6 +76,8 @@ pub enum Context {
     Window,
     /// A reminder waits for Enter.
     Prompt,
+    /// The assembly checklist: its own keys first, then the chart's (moving, tabs, quitting).
+    Assembly,
     Everywhere,
 }
 
@@ -130,7 +132,7 @@ const fn b(
 }
 
 use Action as A;
-use Context::{Chart, Everywhere, Prompt, Window};
+use Context::{Assembly, Chart, Everywhere, Prompt, Window};
 use KeyCode as K;
 
 pub const BINDINGS: &[Binding] = &[
@@ -334,6 +336,20 @@ pub const BINDINGS: &[Binding] = &[
         "quit (your place is saved after every key)",
         Some("quit"),
     ),
+    b(
+        &[k(K::Char(' ')), k(K::Enter)],
+        A::Made,
+        Assembly,
+        "on the assembly checklist: tick the step under the cursor",
+        Some("done"),
+    ),
+    b(
+        &[c('u'), k(K::Backspace)],
+        A::Undo,
+        Assembly,
+        "on the assembly checklist: untick the last step ticked",
+        Some("undo"),
+    ),
     b(&[ctrl('c')], A::Quit, Window, "quit", None),
 ];
 
@@ -346,11 +362,17 @@ pub fn action_for(event: &KeyEvent, context: Context) -> Option<Action> {
     if event.modifiers.contains(KeyModifiers::ALT) {
         return None;
     }
-    BINDINGS
-        .iter()
-        .filter(|b| b.context == context || b.context == Everywhere)
-        .find(|b| b.keys.contains(&key))
-        .map(|b| b.action)
+    let find = |context: Context| {
+        BINDINGS
+            .iter()
+            .filter(|b| b.context == context || b.context == Everywhere)
+            .find(|b| b.keys.contains(&key))
+            .map(|b| b.action)
+    };
+    match context {
+        Assembly => find(Assembly).or_else(|| find(Chart)),
+        other => find(other),
+    }
 }
 
 /// How a key is written in help: `Space`, `←`, `Ctrl-C`, `g`.
@@ -397,9 +419,24 @@ pub fn help_lines() -> Vec<(String, &'static str)> {
 
 /// The hint bar in `context`: the first key of each hinted binding with its short label.
 pub fn hints(context: Context) -> Vec<(String, &'static str)> {
-    BINDINGS
-        .iter()
-        .filter(|b| b.context == context || b.context == Everywhere)
+    let own = |b: &&Binding| b.context == context || b.context == Everywhere;
+    let shown: Vec<&Binding> = match context {
+        // The checklist's own keys, then the chart's that still mean something there (not
+        // the how-to of a stitch: there is none under the cursor).
+        Assembly => {
+            let mine: Vec<&Binding> = BINDINGS.iter().filter(|b| b.context == Assembly).collect();
+            let rest = BINDINGS.iter().filter(|b| {
+                b.context == Everywhere
+                    || (b.context == Chart
+                        && b.action != A::HowTo
+                        && !mine.iter().any(|m| m.action == b.action))
+            });
+            mine.iter().copied().chain(rest).collect()
+        }
+        _ => BINDINGS.iter().filter(own).collect(),
+    };
+    shown
+        .into_iter()
         .filter_map(|b| b.hint.map(|h| (label(&b.keys[0]), h)))
         .collect()
 }
@@ -453,7 +490,7 @@ mod tests {
 
     #[test]
     fn no_key_means_two_things_in_one_context() {
-        for ctx in [Chart, Window, Prompt] {
+        for ctx in [Chart, Window, Prompt, Assembly] {
             let mut seen: Vec<Key> = Vec::new();
             for b in BINDINGS
                 .iter()
@@ -465,6 +502,33 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// On the checklist Space ticks a step and the hints say so; the chart's keys still move
+    /// and change tabs, and no stitch how-to is offered.
+    #[test]
+    fn the_assembly_checklist_has_its_own_keys_and_hints() {
+        let on = |code| action_for(&press(code, KeyModifiers::NONE), Assembly);
+        assert_eq!(on(K::Char(' ')), Some(A::Made));
+        assert_eq!(on(K::Char('u')), Some(A::Undo));
+        assert_eq!(on(K::Down), Some(A::Down));
+        assert_eq!(on(K::Tab), Some(A::NextPatch));
+        assert_eq!(on(K::Char('q')), Some(A::Quit));
+        let shown: Vec<&str> = hints(Assembly).into_iter().map(|(_, h)| h).collect();
+        assert_eq!(shown.first(), Some(&"done"));
+        assert!(
+            shown.contains(&"patch") && shown.contains(&"quit"),
+            "{shown:?}"
+        );
+        assert!(
+            !shown.contains(&"made it") && !shown.contains(&"how-to"),
+            "{shown:?}"
+        );
+        assert_eq!(
+            shown.iter().filter(|h| **h == "undo").count(),
+            1,
+            "{shown:?}"
+        );
     }
 
     #[test]
