@@ -87,6 +87,7 @@ fn generators() -> BTreeMap<&'static str, Make> {
             ))
         }),
         ("closed-ball", closed_ball),
+        ("torus-seam", torus_seam),
         ("coverage-seams", coverage_seams),
         ("fidelity", fidelity_table),
         ("auto-spot", || auto_cut("spot/spot.obj")),
@@ -305,6 +306,42 @@ fn closed_ball() -> Option<String> {
         rounds.len(),
         rounds.last().map_or(0, |r| r.count())
     ))
+}
+
+/// The seam line `generate` offers for a torus (a ring of radius 1 round a tube of 0.4, at
+/// 20 mm a unit), as `tests/whole_shapes.rs` makes it.
+fn torus_seam() -> Option<String> {
+    let sdf = |p: glam::DVec3| {
+        let q = glam::DVec2::new(glam::DVec2::new(p.x, p.z).length() - 1.0, p.y);
+        q.length() - 0.4
+    };
+    let corner = glam::DVec3::new(1.5, 0.5, 1.5);
+    let mesh = knit3d::examples::implicit(&sdf, (-corner, corner), 0.05);
+    let dir = scratch("torus");
+    let path = dir.join("torus.obj");
+    std::fs::write(&path, knit3d::mesh::obj_string(&mesh, "torus")).unwrap();
+    let settings = Settings {
+        scale: Scale::UnitMm(20.0),
+        ..Settings::default()
+    };
+    let p = generate(&path, None, settings);
+    let _ = std::fs::remove_dir_all(&dir);
+    let plane = p
+        .warnings
+        .iter()
+        .find_map(|w| w.message.find("Plane(").map(|i| w.message[i..].to_string()))
+        .expect("the torus's note names a plane");
+    // Up to the parenthesis that closes `Plane(` (its point and normal have their own).
+    let mut depth = 0;
+    let end = plane
+        .char_indices()
+        .find(|&(_, c)| {
+            depth += i32::from(c == '(') - i32::from(c == ')');
+            c == ')' && depth == 0
+        })
+        .map(|(j, _)| j)
+        .expect("the plane's parentheses close");
+    Some(format!("`{}`", &plane[..=end]))
 }
 
 /// The share of a model's surface within one stitch width of a stitch, in per cent.
