@@ -204,8 +204,21 @@ fn time_lines(app: &App, totals: &Totals) -> Vec<Line<'static>> {
 /// The whole panel's text.
 pub fn lines(app: &App, totals: &Totals) -> Vec<Line<'static>> {
     let heading = |s: &str| Line::from(s.to_string()).bold().underlined();
-    let mut out = vec![heading("This round")];
-    out.extend(written_lines(app));
+    let mut out = Vec::new();
+    if app.on_assembly {
+        // The checklist is beside it: how far the toy is, not a piece's round.
+        let done = app.assembly_done.iter().filter(|&&d| d).count();
+        let (made, all) = app.toy_done();
+        out.push(heading("Assembly"));
+        out.push(Line::from(format!(
+            "{done} of {} steps done",
+            app.assembly.len()
+        )));
+        out.push(Line::from(format!("{made} of {all} stitches made")).dim());
+    } else {
+        out.push(heading("This round"));
+        out.extend(written_lines(app));
+    }
     out.push(Line::default());
     out.push(heading("Yarn            in all     left"));
     for (i, y) in app.yarn.colours.iter().enumerate() {
