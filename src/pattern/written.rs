@@ -154,7 +154,6 @@ pub fn fold(kinds: &[StitchKind]) -> Vec<Item> {
             same_kind[j] = same_kind[j + 1] + 1;
         }
     }
-
     // divisors[len]: the divisors of len from 2 to len / 2, ascending (a sieve: about n log n).
     let mut divisors: Vec<Vec<u32>> = vec![Vec::new(); n + 1];
     for p in 2..=max_p {
@@ -163,44 +162,35 @@ pub fn fold(kinds: &[StitchKind]) -> Vec<Item> {
         }
     }
 
-    const SEP: usize = 2; // ", "
-    // Crocheters read `[sc 2, inc]` more easily than its rotations: a unit that begins and
-    // ends with the same stitch splits a run across repeats (`[sc, inc, sc] x5`), and one that
-    // begins with the shaping stitch is less usual, so both cost a little more than their text.
-    let item_cost = |item: &Item| {
-        let text = item.write(Terms::Us).len() + SEP;
-        match item {
-            Item::Repeat(unit, _) => {
-                let first = unit[0].0;
-                let last = unit[unit.len() - 1].0;
-                text + if first == last { 8 } else { 0 }
-                    + if first != StitchKind::Sc { 1 } else { 0 }
-            }
-            Item::Run(..) => text,
-        }
-    };
-    // best[i]: (cost, items, back-pointer start, item) for the prefix kinds[..i].
-    let mut best: Vec<Option<(usize, usize, usize, Item)>> = vec![None; n + 1];
-    let mut cost_at = vec![(0usize, 0usize); n + 1];
+    // The candidates' costs ([`item_cost`]) without writing them each time: a run's by its
+    // kind and length, a repeat's by where its unit starts and its period (the unit is the
+    // same) — written once, with two repeats, and the count's other digits added.
+    type Costs =
+        std::collections::HashMap<(usize, usize), Option<usize>, foldhash::fast::FixedState>;
+    let mut run_costs: Costs = Costs::default();
+    let mut unit_costs: Costs = Costs::default();
+    let digits = |t: usize| t.to_string().len();
+    // best[i]: (cost, items, start, period) for the prefix kinds[..i]: the last item covers
+    // kinds[start..i], a run (period 0) or a repeat of the unit kinds[start..start+period].
+    let mut best: Vec<(usize, usize, usize, usize)> = vec![(0, 0, 0, 0); n + 1];
     for i in 1..=n {
-        let mut choice: Option<(usize, usize, usize, Item)> = None;
-        let consider = |j: usize, item: Item, choice: &mut Option<(usize, usize, usize, Item)>| {
-            let (c0, k0) = cost_at[j];
-            let c = c0 + item_cost(&item);
-            let k = k0 + 1;
-            let better = match choice {
-                None => true,
-                Some((bc, bk, _, _)) => (c, k) < (*bc, *bk),
-            };
-            if better {
-                *choice = Some((c, k, j, item));
+        let mut choice: Option<(usize, usize, usize, usize)> = None;
+        let mut consider = |j: usize, period: usize, item: usize| {
+            let (c0, k0, _, _) = best[j];
+            let (c, k) = (c0 + item, k0 + 1);
+            if choice.is_none_or(|(bc, bk, _, _)| (c, k) < (bc, bk)) {
+                choice = Some((c, k, j, period));
             }
         };
         for j in (0..i).rev() {
             let len = i - j;
             // A run of one kind.
             if same_kind[j] as usize >= len {
-                consider(j, Item::Run(kinds[j], len as u32), &mut choice);
+                let cost = run_costs
+                    .entry((kinds[j] as usize, len))
+                    .or_insert_with(|| Some(item_cost(&Item::Run(kinds[j], len as u32))))
+                    .expect("a run always has a cost");
+                consider(j, 0, cost);
             }
             // A repeat of period p, at least twice: p divides len (ascending, as a count
             // from 2 to len / 2 would find them).
@@ -209,28 +199,52 @@ pub fn fold(kinds: &[StitchKind]) -> Vec<Item> {
                 if same[p][j] as usize + p < len {
                     continue;
                 }
-                let unit = runs(&kinds[j..j + p]);
-                if unit.len() < 2 {
+                // None: a unit of one run is a run, not a repeat.
+                let twice = unit_costs.entry((j, p)).or_insert_with(|| {
+                    let unit = runs(&kinds[j..j + p]);
+                    (unit.len() >= 2).then(|| item_cost(&Item::Repeat(unit, 2)))
+                });
+                let Some(twice) = *twice else {
                     continue;
-                }
-                consider(j, Item::Repeat(unit, (len / p) as u32), &mut choice);
+                };
+                consider(j, p, twice + digits(len / p) - 1);
             }
         }
-        let (c, k, _, _) = choice
-            .as_ref()
-            .expect("a run of length 1 is always possible");
-        cost_at[i] = (*c, *k);
-        best[i] = choice;
+        let (c, k, j, period) = choice.expect("a run of length 1 is always possible");
+        best[i] = (c, k, j, period);
     }
     let mut items = Vec::new();
     let mut i = n;
     while i > 0 {
-        let (_, _, j, item) = best[i].take().expect("every prefix has a best form");
-        items.push(item);
+        let (_, _, j, period) = best[i];
+        items.push(if period == 0 {
+            Item::Run(kinds[j], (i - j) as u32)
+        } else {
+            Item::Repeat(runs(&kinds[j..j + period]), ((i - j) / period) as u32)
+        });
         i = j;
     }
     items.reverse();
     items
+}
+
+const SEP: usize = 2; // ", "
+
+/// What an item costs in [`fold`]: its written length (US terms) and a separator, and for a
+/// repeat a little more when it reads awkwardly. Crocheters read `[sc 2, inc]` more easily
+/// than its rotations: a unit that begins and ends with the same stitch splits a run across
+/// repeats (`[sc, inc, sc] x5`), and one that begins with the shaping stitch is less usual,
+/// so both cost a little more than their text.
+fn item_cost(item: &Item) -> usize {
+    let text = item.write(Terms::Us).len() + SEP;
+    match item {
+        Item::Repeat(unit, _) => {
+            let first = unit[0].0;
+            let last = unit[unit.len() - 1].0;
+            text + if first == last { 8 } else { 0 } + if first != StitchKind::Sc { 1 } else { 0 }
+        }
+        Item::Run(..) => text,
+    }
 }
 
 /// True when the round is worked into a magic ring (every stitch has `into` 0).
@@ -314,7 +328,8 @@ fn body_text(kinds: &[StitchKind], magic_ring: bool, whole_round: bool, terms: T
     join(&body_parts(kinds, 0, magic_ring, whole_round, terms))
 }
 
-fn join(parts: &[Part]) -> String {
+/// The parts' texts, comma separated (as [`round_instructions_coloured`] joins them).
+pub fn join(parts: &[Part]) -> String {
     parts
         .iter()
         .map(|p| p.text.as_str())
@@ -414,6 +429,80 @@ pub fn colour_name(names: &[String], i: u16) -> String {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+
+    /// [`fold`] as first written: every candidate written out to be costed, every period
+    /// tried. The fast one must choose exactly as it does.
+    fn fold_by_writing(kinds: &[StitchKind]) -> Vec<Item> {
+        let n = kinds.len();
+        let mut best: Vec<Option<(usize, usize, usize, Item)>> = vec![None; n + 1];
+        let mut cost_at = vec![(0usize, 0usize); n + 1];
+        for i in 1..=n {
+            let mut choice: Option<(usize, usize, usize, Item)> = None;
+            let mut consider = |j: usize, item: Item| {
+                let (c, k) = (cost_at[j].0 + item_cost(&item), cost_at[j].1 + 1);
+                if choice
+                    .as_ref()
+                    .is_none_or(|(bc, bk, _, _)| (c, k) < (*bc, *bk))
+                {
+                    choice = Some((c, k, j, item));
+                }
+            };
+            for j in (0..i).rev() {
+                let len = i - j;
+                if kinds[j..i].iter().all(|&k| k == kinds[j]) {
+                    consider(j, Item::Run(kinds[j], len as u32));
+                }
+                for p in 2..=len / 2 {
+                    if len % p != 0 || (j..i - p).any(|k| kinds[k] != kinds[k + p]) {
+                        continue;
+                    }
+                    let unit = runs(&kinds[j..j + p]);
+                    if unit.len() >= 2 {
+                        consider(j, Item::Repeat(unit, (len / p) as u32));
+                    }
+                }
+            }
+            let choice = choice.unwrap();
+            cost_at[i] = (choice.0, choice.1);
+            best[i] = Some(choice);
+        }
+        let mut items = Vec::new();
+        let mut i = n;
+        while i > 0 {
+            let (_, _, j, item) = best[i].take().unwrap();
+            items.push(item);
+            i = j;
+        }
+        items.reverse();
+        items
+    }
+
+    #[test]
+    fn fold_chooses_as_writing_out_every_candidate_does() {
+        use StitchKind::{Dec, Inc, Sc};
+        let mut seed = 12345u64;
+        let mut next = |m: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % m
+        };
+        for case in 0..300 {
+            // Periodic rounds with a few stitches changed, and random ones; up to 130
+            // stitches (repeat counts of two and three digits).
+            let period = 1 + next(12) as usize;
+            let len = 1 + next(if case % 10 == 0 { 130 } else { 60 }) as usize;
+            let unit: Vec<StitchKind> = (0..period)
+                .map(|_| [Sc, Sc, Inc, Dec][next(4) as usize])
+                .collect();
+            let mut kinds: Vec<StitchKind> = (0..len).map(|k| unit[k % period]).collect();
+            for _ in 0..next(3) {
+                let at = next(len as u64) as usize;
+                kinds[at] = [Sc, Inc, Dec][next(3) as usize];
+            }
+            assert_eq!(fold(&kinds), fold_by_writing(&kinds), "{kinds:?}");
+        }
+    }
     use crate::pattern::Stitch;
     use StitchKind::{Dec, Inc, Sc};
 

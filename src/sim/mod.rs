@@ -20,6 +20,7 @@ mod skin;
 
 use glam::DVec3;
 
+pub use coarse::coarser;
 pub use skin::{Skin, skin};
 
 use crate::mesh::closest::SurfaceIndex;

@@ -7,6 +7,7 @@ use super::progress::{self, Mark, PatchProgress, Progress};
 use super::style::Look;
 use crate::export::finishing::{self, FaceStep, FaceStepKind, PieceFinish};
 use crate::pattern::Stitch;
+use crate::pattern::written::{Part, round_parts};
 use crate::project::Project;
 
 /// Marks further apart than this (seconds) are a pause, not crochet time.
@@ -96,7 +97,12 @@ pub struct App {
     pub session_s: f64,
     /// A stitch beyond unmade ones was asked to be marked: (patch, flat); a second Space marks it.
     pub confirm: Option<(usize, usize)>,
+    /// Rounds written out ([`App::round_parts`]), by (patch, round, terms): a frame writes
+    /// the cursor's round and the next, and writing a round of a big toy's takes milliseconds.
+    written: std::cell::RefCell<WrittenRounds>,
 }
+
+type WrittenRounds = std::collections::HashMap<(usize, usize, Terms), Vec<Part>>;
 
 impl App {
     /// The app for `project`, resuming `progress` (already reconciled with the project).
@@ -202,7 +208,49 @@ impl App {
             message: None,
             look,
             quit: false,
+            written: Default::default(),
         }
+    }
+
+    /// Round `r` of the shown patch as written parts ([`round_parts`], with the colour the
+    /// rounds before it end in), written once and kept.
+    pub fn round_parts(&self, r: usize) -> Vec<Part> {
+        let Some(round) = self
+            .project
+            .patches
+            .get(self.patch)
+            .and_then(|p| p.rounds.get(r))
+        else {
+            return Vec::new();
+        };
+        let key = (self.patch, r, self.terms);
+        let mut written = self.written.borrow_mut();
+        if written.len() > 64 {
+            written.clear();
+        }
+        written
+            .entry(key)
+            .or_insert_with(|| {
+                let names: Vec<String> = self
+                    .project
+                    .palette
+                    .iter()
+                    .map(|y| y.name.clone())
+                    .collect();
+                let before = self.colour_before(r);
+                round_parts(round, self.terms, &names, before)
+            })
+            .clone()
+    }
+
+    /// The colour the rounds of the shown patch before `r` end in (`None` before round 1).
+    pub fn colour_before(&self, r: usize) -> Option<u16> {
+        let pattern = self.project.patches.get(self.patch)?;
+        pattern.rounds[..r.min(pattern.rounds.len())]
+            .iter()
+            .rev()
+            .find_map(|round| round.stitches.last())
+            .map(|s| s.colour)
     }
 
     /// The progress to save: exactly what reopening needs.

@@ -7,7 +7,7 @@ use ratatui::text::{Line, Span};
 
 use super::App;
 use crate::pattern::PatchPattern;
-use crate::pattern::written::{colour_name, round_instructions_coloured, round_parts};
+use crate::pattern::written::{colour_name, join};
 
 /// Yarn and time, for the whole toy and for what is left.
 #[derive(Clone, Debug, PartialEq)]
@@ -91,15 +91,6 @@ pub fn written_lines(app: &App) -> Vec<Line<'static>> {
     lines
 }
 
-/// The colour the rounds before `r` end in (`None` before round 1).
-fn colour_before(pattern: &PatchPattern, r: usize) -> Option<u16> {
-    pattern.rounds[..r]
-        .iter()
-        .rev()
-        .find_map(|round| round.stitches.last())
-        .map(|s| s.colour)
-}
-
 /// The cursor's round, its parts as spans, the one holding the cursor highlighted.
 pub fn current_round(app: &App) -> Line<'static> {
     let Some(pattern) = app.project.patches.get(app.patch) else {
@@ -110,7 +101,7 @@ pub fn current_round(app: &App) -> Line<'static> {
         return Line::default();
     };
     let names: Vec<String> = app.project.palette.iter().map(|y| y.name.clone()).collect();
-    let before = colour_before(pattern, r);
+    let before = app.colour_before(r);
     let mut spans = vec![Span::styled(
         format!("Rnd {}: ", r + 1),
         Style::new().add_modifier(Modifier::BOLD),
@@ -123,7 +114,7 @@ pub fn current_round(app: &App) -> Line<'static> {
             colour_name(&names, first.colour)
         )));
     }
-    let parts = round_parts(round, app.terms, &names, before);
+    let parts = app.round_parts(r);
     let mut repeat = None;
     for (i, part) in parts.iter().enumerate() {
         if i > 0 {
@@ -155,8 +146,9 @@ pub fn current_round(app: &App) -> Line<'static> {
 fn written(app: &App, pattern: &PatchPattern, r: usize) -> String {
     let names: Vec<String> = app.project.palette.iter().map(|y| y.name.clone()).collect();
     let round = &pattern.rounds[r];
-    let before = colour_before(pattern, r);
-    let text = round_instructions_coloured(round, app.terms, &names, before);
+    let before = app.colour_before(r);
+    // What round_instructions_coloured writes, from the parts the app keeps.
+    let text = format!("{} ({})", join(&app.round_parts(r)), round.count());
     match (before, round.stitches.first()) {
         (None, Some(first)) if names.len() > 1 => {
             format!("with {}: {text}", colour_name(&names, first.colour))

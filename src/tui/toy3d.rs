@@ -14,19 +14,36 @@ use crate::tui::style::Colours;
 
 /// The stuffed toy, simulated once when the view is first opened.
 pub struct Toy3d {
-    skin: Skin,
-    positions: Vec<DVec3>,
-    colours: Vec<[u8; 3]>,
-    /// Per patch, per round: the skin vertex of the round's first stitch.
-    round_first: Vec<Vec<usize>>,
+    /// The toy, then (for a big toy) coarser versions of it, every other round with its
+    /// stitches in pairs as the simulation's coarse levels: a terminal view has a few thousand
+    /// pixels, and drawing a 58k-stitch toy's every triangle into them took 12 ms a frame.
+    levels: Vec<Level>,
     /// The pieces lie apart (an imported pattern: nothing says where they are sewn), so the
     /// view shows the cursor's piece on its own, as big as the view.
     apart: bool,
 }
 
-impl Toy3d {
-    pub fn new(project: &Project) -> Toy3d {
-        let (skin, positions, _) = sim::settle(project, &SimSettings::default());
+/// The toy at one level of detail.
+struct Level {
+    skin: Skin,
+    positions: Vec<DVec3>,
+    colours: Vec<[u8; 3]>,
+    /// Per patch, per round: the skin vertex of the round's first stitch.
+    round_first: Vec<Vec<usize>>,
+    /// Per patch, per round of the project: the round of this level that stands for it.
+    round_of: Vec<Vec<usize>>,
+}
+
+/// Levels of more stitches than this get a coarser one.
+const DETAIL_ABOVE: usize = 4000;
+
+impl Level {
+    fn new(
+        project: &Project,
+        skin: Skin,
+        positions: Vec<DVec3>,
+        round_of: Vec<Vec<usize>>,
+    ) -> Level {
         let fallback = [200, 200, 200];
         let mut colours = Vec::with_capacity(skin.positions.len());
         let mut round_first = Vec::new();
@@ -53,11 +70,71 @@ impl Toy3d {
                 .and_then(|s| project.palette.get(s.colour as usize));
             colours.push(first.map_or(fallback, |y| y.rgb));
         }
-        Toy3d {
+        Level {
             skin,
             positions,
             colours,
             round_first,
+            round_of,
+        }
+    }
+
+    /// The next coarser level ([`sim::coarser`]: every other round, the last kept, stitches
+    /// in pairs), each stitch where the first of its pair is, or `None` if there is none.
+    fn coarser(&self, project: &Project) -> Option<(Project, Level)> {
+        let coarse = sim::coarser(project)?;
+        let skin = sim::skin(&coarse);
+        let helpers = &self.positions[self.skin.stitches..];
+        if skin.positions.len() - skin.stitches != helpers.len() {
+            return None;
+        }
+        let mut positions = Vec::with_capacity(skin.positions.len());
+        let mut round_of = Vec::new();
+        let mut first = 0;
+        for (p, patch) in project.patches.iter().enumerate() {
+            let last = patch.rounds.len().saturating_sub(1);
+            for (k, round) in patch.rounds.iter().enumerate() {
+                if (last - k) % 2 == 0 {
+                    positions.extend(
+                        self.positions[first..first + round.stitches.len()]
+                            .iter()
+                            .step_by(2),
+                    );
+                }
+                first += round.stitches.len();
+            }
+            // A round left out is stood for by the kept one after it.
+            let kept = |k: usize| (k + (last - k) % 2 - last % 2) / 2;
+            round_of.push(self.round_of[p].iter().map(|&k| kept(k)).collect());
+        }
+        if positions.len() != skin.stitches {
+            return None;
+        }
+        positions.extend_from_slice(helpers);
+        let level = Level::new(&coarse, skin, positions, round_of);
+        Some((coarse, level))
+    }
+}
+
+impl Toy3d {
+    pub fn new(project: &Project) -> Toy3d {
+        let (skin, positions, _) = sim::settle(project, &SimSettings::default());
+        let round_of = project
+            .patches
+            .iter()
+            .map(|p| (0..p.rounds.len()).collect())
+            .collect();
+        let mut levels = vec![Level::new(project, skin, positions, round_of)];
+        let mut finer: Option<Project> = None;
+        while let Some(level) = levels.last().filter(|l| l.skin.stitches > DETAIL_ABOVE) {
+            let Some((coarse, next)) = level.coarser(finer.as_ref().unwrap_or(project)) else {
+                break;
+            };
+            levels.push(next);
+            finer = Some(coarse);
+        }
+        Toy3d {
+            levels,
             apart: project.is_imported() && project.seams.is_empty() && project.patches.len() > 1,
         }
     }
@@ -71,23 +148,37 @@ impl Toy3d {
         highlight: (usize, usize),
         colours: Colours,
     ) {
-        let mut marked = vec![false; self.positions.len()];
-        let firsts = self.round_first.get(highlight.0);
-        if let Some(&start) = firsts.and_then(|f| f.get(highlight.1)) {
-            let end = firsts
-                .and_then(|f| f.get(highlight.1 + 1))
+        // A terminal cell is about twice as tall as it is wide: two pixels per cell are square.
+        let (w, h) = (area.width as usize, area.height as usize * 2);
+        // The coarsest level with a stitch for every two pixels (the toy itself if none has).
+        let level = self
+            .levels
+            .iter()
+            .rev()
+            .find(|l| l.skin.stitches >= w * h / 2)
+            .unwrap_or(&self.levels[0]);
+        let mut marked = vec![false; level.positions.len()];
+        let round = level
+            .round_of
+            .get(highlight.0)
+            .and_then(|r| r.get(highlight.1));
+        let firsts = level.round_first.get(highlight.0);
+        if let Some(&start) = round.and_then(|&r| firsts.and_then(|f| f.get(r))) {
+            let end = round
+                .and_then(|&r| firsts.and_then(|f| f.get(r + 1)))
                 .or_else(|| {
-                    self.round_first
+                    level
+                        .round_first
                         .get(highlight.0 + 1)
                         .and_then(|f| f.first())
                 })
                 .copied()
-                .unwrap_or(self.skin.stitches);
+                .unwrap_or(level.skin.stitches);
             marked[start..end].iter_mut().for_each(|m| *m = true);
         }
         let piece;
         let scene = if self.apart {
-            piece = self.piece(highlight.0 as u32, &marked);
+            piece = level.piece(highlight.0 as u32, &marked);
             Scene {
                 positions: &piece.0,
                 triangles: &piece.1,
@@ -96,14 +187,12 @@ impl Toy3d {
             }
         } else {
             Scene {
-                positions: &self.positions,
-                triangles: &self.skin.triangles,
-                colours: &self.colours,
+                positions: &level.positions,
+                triangles: &level.skin.triangles,
+                colours: &level.colours,
                 highlight: &marked,
             }
         };
-        // A terminal cell is about twice as tall as it is wide: two pixels per cell are square.
-        let (w, h) = (area.width as usize, area.height as usize * 2);
         let px = preview::render(&scene, view, w, h);
         for y in 0..area.height {
             for x in 0..area.width {
@@ -143,7 +232,7 @@ impl Toy3d {
     }
 }
 
-impl Toy3d {
+impl Level {
     /// The vertices, triangles, colours and highlight of patch `patch` alone.
     #[allow(clippy::type_complexity)]
     fn piece(
@@ -215,5 +304,61 @@ mod tests {
             Colours::True,
         );
         assert_ne!(plain, lit, "highlighting a round changes the picture");
+    }
+
+    #[test]
+    fn a_big_toy_is_drawn_from_a_coarser_level_that_looks_the_same() {
+        let mut project = samples::large_project(12_000);
+        project.model.faces = 12;
+        let mut toy = Toy3d::new(&project);
+        assert!(toy.levels.len() > 1, "a coarser level for 12k stitches");
+        assert!(
+            toy.levels
+                .iter()
+                .skip(1)
+                .all(|l| l.skin.stitches < project.stitch_count() / 3)
+        );
+        let area = Rect::new(0, 0, 40, 20);
+        let round = (0, project.patches[0].rounds.len() / 2);
+        let draw = |toy: &Toy3d| {
+            let mut buf = Buffer::empty(area);
+            toy.draw(&mut buf, area, View::default(), round, Colours::True);
+            buf
+        };
+        let coarse = draw(&toy);
+        let coarse_level = toy.levels.remove(1);
+        toy.levels.truncate(1);
+        let fine = draw(&toy);
+        let cells = |buf: &Buffer| -> Vec<bool> {
+            let on = |c: Color| c != Color::Rgb(24, 24, 28);
+            buf.content.iter().map(|c| on(c.fg) || on(c.bg)).collect()
+        };
+        let (coarse_cells, fine_cells) = (cells(&coarse), cells(&fine));
+        let same = coarse_cells
+            .iter()
+            .zip(&fine_cells)
+            .filter(|(a, b)| a == b)
+            .count();
+        assert!(
+            same * 100 >= 97 * fine_cells.len(),
+            "silhouettes: {same} of {} cells agree",
+            fine_cells.len()
+        );
+        // Every round of the pattern is lit where it is: the coarse round standing for it lies
+        // within a row of it on the stuffed toy.
+        let (fine, coarse) = (&toy.levels[0], &coarse_level);
+        let mean = |l: &Level, r: usize| {
+            let (a, b) = (l.round_first[0][r], l.round_first[0].get(r + 1).copied());
+            let pts = &l.positions[a..b.unwrap_or(l.skin.stitches)];
+            pts.iter().sum::<DVec3>() / pts.len() as f64
+        };
+        for r in 0..project.patches[0].rounds.len() {
+            let d = mean(fine, r).distance(mean(coarse, coarse.round_of[0][r]));
+            assert!(
+                d <= 1.5 * project.settings.row_height_mm,
+                "round {}: {d} mm",
+                r + 1
+            );
+        }
     }
 }
