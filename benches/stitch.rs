@@ -45,6 +45,7 @@ fn bench(c: &mut Criterion) {
             stitch::stitch(
                 std::hint::black_box(&hemisphere),
                 settings.stitch_width_mm,
+                settings.row_height_mm,
                 settings.seed,
             )
         })
@@ -54,11 +55,17 @@ fn bench(c: &mut Criterion) {
             stitch::stitch(
                 std::hint::black_box(&open_sphere),
                 settings.stitch_width_mm,
+                settings.row_height_mm,
                 settings.seed,
             )
         })
     });
-    let mesh = stitch::stitch(&open_sphere, settings.stitch_width_mm, settings.seed);
+    let mesh = stitch::stitch(
+        &open_sphere,
+        settings.stitch_width_mm,
+        settings.row_height_mm,
+        settings.seed,
+    );
     c.bench_function("pattern::build sphere 150 mm", |b| {
         b.iter(|| pattern::build(std::hint::black_box(&mesh), "sphere"))
     });

@@ -279,6 +279,7 @@ pub fn generate(
             let stitch_mesh = stitch::stitch(
                 contours,
                 input.settings.stitch_width_mm,
+                input.settings.row_height_mm,
                 input.settings.seed,
             );
             // The stitch stage does not know which patch it is working on.

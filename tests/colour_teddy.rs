@@ -27,7 +27,12 @@ fn teddy_patterns(settings: &Settings) -> (knit3d::mesh::Mesh, Vec<PatchPattern>
         .map(|p| {
             let contours = wrap::wrap(p, settings.row_height_mm, settings.stitch_width_mm);
             pattern::build(
-                &stitch::stitch(&contours, settings.stitch_width_mm, settings.seed),
+                &stitch::stitch(
+                    &contours,
+                    settings.stitch_width_mm,
+                    settings.row_height_mm,
+                    settings.seed,
+                ),
                 &p.name,
             )
         })

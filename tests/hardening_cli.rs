@@ -334,7 +334,7 @@ fn an_edited_project_is_refused_with_the_place_and_what_is_wrong() {
             "name: \"ba\\u{1b}[2Jll\"",
             "control characters",
         ),
-        ("pos: (3.3143559", "pos: (1e300", "not finite"),
+        ("pos: (2.485767", "pos: (1e300", "not finite"),
         (
             "start: MagicRing",
             "start: Chain(base: 4294967295, path: [])",

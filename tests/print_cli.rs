@@ -46,19 +46,20 @@ fn print_writes_the_pattern_in_us_and_uk_terms() {
 
 /// The generator's notes ("the contour wants 21 stitches but is worked with 16") are for the
 /// person generating: `generate` writes them on stderr, and neither its report on stdout nor
-/// `print` carries them (issue #11, item 8). Spot's body needs such notes on today's counts.
+/// `print` carries them (issue #11, item 8). The Bunny's head needs such notes (its rounds
+/// jump between its ears); Spot no longer does.
 #[test]
 fn generator_notes_go_to_stderr_not_into_the_pattern() {
-    let Some(spot) = support::model("spot/spot.obj") else {
+    let Some(bunny) = support::model("stanford-bunny/stanford-bunny.obj") else {
         return;
     };
     let dir = std::env::temp_dir().join(format!("knit3d-notes-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("spot.knit.ron");
-    let seams = support::fixture("spot.seams.ron");
+    let path = dir.join("bunny.knit.ron");
+    let seams = support::fixture("bunny.seams.ron");
     let (code, out, err) = run(&[
         "generate",
-        spot.to_str().unwrap(),
+        bunny.to_str().unwrap(),
         "--seams",
         seams.to_str().unwrap(),
         "-o",

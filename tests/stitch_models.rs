@@ -28,7 +28,12 @@ fn patterns(
         .filter(|p| p.topology.is_workable())
         .map(|p| {
             let contours = wrap::wrap(p, settings.row_height_mm, settings.stitch_width_mm);
-            let mesh = stitch::stitch(&contours, settings.stitch_width_mm, settings.seed);
+            let mesh = stitch::stitch(
+                &contours,
+                settings.stitch_width_mm,
+                settings.row_height_mm,
+                settings.seed,
+            );
             let pattern = pattern::build(&mesh, &p.name);
             (mesh, pattern)
         })

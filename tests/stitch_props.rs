@@ -85,7 +85,7 @@ proptest! {
         };
         let contours = Contours { loops, centre, warnings: Vec::new() };
         let settings = Settings { stitch_width_mm: width, seed, ..Settings::default() };
-        let mesh = stitch::stitch(&contours, settings.stitch_width_mm, settings.seed);
+        let mesh = stitch::stitch(&contours, settings.stitch_width_mm, settings.row_height_mm, settings.seed);
         let p = pattern::build(&mesh, "random");
         prop_assert!(check_workable(&p).is_ok(), "{:?}", check_workable(&p));
         // Every stitch sits at a finite place, and the stitch mesh agrees with the pattern.

@@ -4,14 +4,14 @@
 //! The paper links every point to its nearest point on the next contour and takes the union;
 //! that can cross and can make cells no stitch expresses. Here the nearest-point links only
 //! give a *density*: a monotone correspondence between the two rounds says how many stitches
-//! of one round lie over each stitch of the other. The exact number of increases (or
-//! decreases), `|m − n|`, is then spread along the round following that density, smoothed and
-//! with a floor so they come out evenly spaced, by error diffusion whose phase changes from
-//! round to round so they are staggered rather than stacked.
+//! of one round lie over each stitch of the other. Exactly `|m − n|` increases (or decreases)
+//! are then placed by that density ([`place`](super::place)), and never an inc/dec pair: a
+//! round that needs no shaping has none.
 
 use glam::DVec3;
 
 use super::StitchKind;
+use super::place;
 
 /// A monotone map from the `m` points of a round to fractional indices of the `n` points of
 /// the round below: `t[0] = 0`, `t[m] = n`, non-decreasing. `raw[j]` is the fractional index
@@ -163,93 +163,6 @@ pub(crate) fn isotonic(v: &mut [f64]) {
     }
 }
 
-/// Chooses exactly `d` of `excess.len()` slots (d ≤ len) for shaping stitches: more where
-/// `excess` is larger, evenly spaced where it is flat. `phase` in `[0, 1)` shifts them along
-/// the round.
-#[cfg(test)]
-pub(crate) fn spread(excess: &[f64], d: usize, phase: f64) -> Vec<bool> {
-    diffuse(&amounts(excess, d), d, phase)
-}
-
-/// How much of a shaping stitch each slot should get (each at most 1, adding up to `d`).
-fn amounts(excess: &[f64], d: usize) -> Vec<f64> {
-    let len = excess.len();
-    if d == 0 || len == 0 {
-        return vec![0.0; len];
-    }
-    if d >= len {
-        return vec![1.0; len];
-    }
-    // Smooth over about half the spacing between shaping stitches so noise in the contours
-    // does not move them about, keeping the large-scale variation (an oval's ends).
-    let half_width = (len / (2 * d)).clamp(1, 6).min(len / 2);
-    let e: Vec<f64> = excess.iter().map(|x| x.max(0.0)).collect();
-    let mean_e = e.iter().sum::<f64>() / len as f64;
-    let floor = if mean_e > 0.0 { 0.5 * mean_e } else { 1.0 };
-    let mut w = vec![0.0; len];
-    for (i, wi) in w.iter_mut().enumerate() {
-        let mut s = 0.0;
-        for k in 0..=2 * half_width {
-            s += e[(i + len + k - half_width) % len];
-        }
-        *wi = s / (2 * half_width + 1) as f64 + floor;
-    }
-    // Scale so that the amounts, each at most one stitch, add up to d.
-    let min_w = w.iter().copied().fold(f64::INFINITY, f64::min);
-    let total = |c: f64| w.iter().map(|x| (c * x).min(1.0)).sum::<f64>();
-    let (mut lo, mut hi) = (0.0, d as f64 / min_w);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if total(mid) < d as f64 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    w.iter().map(|x| (hi * x).min(1.0)).collect()
-}
-
-/// Error diffusion of `a` (from [`amounts`]) into exactly `d` chosen slots.
-fn diffuse(a: &[f64], d: usize, phase: f64) -> Vec<bool> {
-    let len = a.len();
-    let mut chosen = vec![false; len];
-    if d == 0 || len == 0 {
-        return chosen;
-    }
-    if d >= len {
-        return vec![true; len];
-    }
-    let sum: f64 = a.iter().sum::<f64>().max(1e-300);
-    // Error diffusion.
-    let mut acc = phase.rem_euclid(1.0);
-    let mut prev_floor = acc.floor();
-    let mut carry = 0.0f64;
-    let mut placed = 0;
-    for i in 0..len {
-        acc += a[i] * d as f64 / sum;
-        let f = acc.floor();
-        carry += f - prev_floor;
-        prev_floor = f;
-        if carry >= 1.0 && placed < d {
-            chosen[i] = true;
-            carry -= 1.0;
-            placed += 1;
-        }
-    }
-    // Rounding can leave one out: put it where the amount is largest.
-    while placed < d {
-        let Some(i) = (0..len)
-            .filter(|&i| !chosen[i])
-            .max_by(|&x, &y| a[x].total_cmp(&a[y]))
-        else {
-            break;
-        };
-        chosen[i] = true;
-        placed += 1;
-    }
-    chosen
-}
-
 /// One cell between a round and the round below: a stitch worked into `below` (and the next,
 /// for a dec) that makes `top` (and the next, for an inc).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -261,16 +174,19 @@ pub(crate) struct Cell {
 
 /// Links a round of `m` points to the round below of `n` points (n/2 ≤ m ≤ 2n), given the
 /// correspondence `t` from [`correspondence`]. Every point of both rounds belongs to exactly
-/// one cell, in order.
-///
-/// First a plan with only the `|m − n|` increases (or decreases) the counts need, spread by
-/// [`amounts`] and [`diffuse`]; then [`refine`] may add inc/dec pairs where the plan would slant the stitches
-/// by more than about a stitch and a half (a bent tube: incs on the outside of the bend, decs
-/// on the inside), keeping to the plan everywhere else.
-pub(crate) fn link(t: &[f64], n: usize, phase: f64, shaped_below: &[bool]) -> Vec<Cell> {
+/// one cell, in order. Only the `|m − n|` increases (or decreases) the counts need are made,
+/// placed by [`place::place`]: evenly all round where the correspondence is even, else where
+/// it asks for them, and away from the stitches of the round below that `marks` flags (those
+/// standing over the last shaping round's shaping stitches). `regular`: false where the
+/// shaping must follow the geometry alone, side by side if need be (round 1 round a chain:
+/// the incs go at its ends, as in `3 sc in the last ch`).
+pub(crate) fn link(t: &[f64], n: usize, marks: &[u8], regular: bool) -> Vec<Cell> {
     let m = t.len() - 1;
     let x = invert(t, n);
-    let away = distance_to_shaped(shaped_below, n);
+    let bit = |b: u8| -> Vec<bool> { marks.iter().map(|m| m & b != 0).collect() };
+    let (last, before) = (bit(1), bit(2));
+    let away = distance_to_shaped(&last, n);
+    let away2 = distance_to_shaped(&before, n);
     // Over below-stitch i lie x[i + 1] − x[i] stitches of this round; under stitch j lie
     // t[j + 1] − t[j] stitches of the round below.
     let (excess, d): (Vec<f64>, usize) = if m >= n {
@@ -278,41 +194,181 @@ pub(crate) fn link(t: &[f64], n: usize, phase: f64, shaped_below: &[bool]) -> Ve
     } else {
         ((0..m).map(|j| t[j + 1] - t[j] - 1.0).collect(), n - m)
     };
-    // Where on the round below a shaping slot sits.
-    let below_of = |slot: usize| -> f64 { if m >= n { slot as f64 } else { t[slot] + 0.5 } };
-    // Stagger: of a few evenly spread plans (phases a fraction of the spacing apart), take the
-    // one whose shaping stitches sit furthest from those of the round below, so they do not
-    // stack into ridges (math_crochet's staggered increases).
-    let cap = (n as f64 / (2 * d.max(1)) as f64).max(1.0);
-    let mut best: Option<(f64, Vec<bool>)> = None;
-    let a = amounts(&excess, d);
-    for c in 0..PHASES {
-        let plan = diffuse(&a, d, phase + c as f64 / PHASES as f64);
-        let score: f64 = plan
-            .iter()
-            .enumerate()
-            .filter(|(_, on)| **on)
-            .map(|(slot, _)| {
-                let b = below_of(slot).rem_euclid(n as f64);
-                let k = (b.round() as usize) % n;
-                away[k].min(cap)
-            })
-            .sum();
-        if best.as_ref().is_none_or(|(s, _)| score > *s + 1e-9) {
-            best = Some((score, plan));
-        }
-    }
-    let plan = best.map(|(_, p)| p).unwrap_or_default();
+    // How far a shaping slot is from the marked stitches of the round below.
+    let away_of = |slot: usize| -> (f64, f64) {
+        let b = if m >= n { slot as f64 } else { t[slot] + 0.5 };
+        let k = (b.round() as usize) % n.max(1);
+        (away[k], away2[k])
+    };
+    let even = regular && place::is_even(&x, m);
+    let plan = place::place(&excess, d, even, regular, &away_of);
     let (plan_inc, plan_dec) = if m >= n {
         (plan, vec![false; m])
     } else {
         (vec![false; n], plan)
     };
-    refine(&x, m, &plan_inc, &plan_dec).unwrap_or_else(|| follow(n, m, &plan_inc, &plan_dec))
+    // Round 1 round a chain follows the geometry alone (its incs at the chain's ends).
+    if regular && let Some(cells) = refine(&x, m, &plan_inc, &plan_dec, &last) {
+        return cells;
+    }
+    follow(n, m, &plan_inc, &plan_dec)
+}
+/// The most any cell of `cells` leans: how far (in stitches) its top is from where the
+/// correspondence `t` (to a round below of `n`) maps its bottom.
+pub(crate) fn slant_of(t: &[f64], n: usize, cells: &[Cell]) -> f64 {
+    let x = invert(t, n);
+    cells
+        .iter()
+        .map(|c| (x[c.below] - c.top as f64).abs())
+        .fold(0.0, f64::max)
 }
 
-/// Phases tried for the stagger.
-const PHASES: usize = 6;
+/// Slant (in stitches) a cell may have at no cost: a regular round's cells lean by up to half
+/// a stitch either way.
+const FREE_SLANT: f64 = 0.75;
+/// Cost of a shaping stitch the plan did not ask for, against the squared excess slant.
+const UNPLANNED: f64 = 1.5;
+/// Cost of two incs (or decs) side by side where the round has room to part them.
+const SIDE_BY_SIDE: f64 = 8.0;
+/// Cost of a shaping stitch worked over one of the last shaping round's (a column).
+const STACKED: f64 = 1.0;
+/// How far (in stitches) the linking may stray from the correspondence.
+const BAND: f64 = 5.0;
+
+/// The cheapest monotone linking with only sc (1 below → 1 top), inc (1 → 2) and dec (2 → 1)
+/// cells: dynamic programming over (stitches below consumed, stitches made), as AmiGo's and
+/// autoknit's row couplings do. Cost: each cell's slant beyond [`FREE_SLANT`], squared (the
+/// slant is how far its top is from where the correspondence `x` maps its bottom), plus
+/// [`UNPLANNED`] for an inc or dec the plan does not have, [`SIDE_BY_SIDE`] for two shaping
+/// stitches together where the round has room, [`STACKED`] for one over a `marks`ed stitch
+/// of the round below. Only the shaping the counts need: never an inc and a dec in one round.
+/// `None` when no linking stays within [`BAND`] of the correspondence.
+fn refine(
+    x: &[f64],
+    m: usize,
+    plan_inc: &[bool],
+    plan_dec: &[bool],
+    marks: &[bool],
+) -> Option<Vec<Cell>> {
+    let n = x.len() - 1;
+    let (may_inc, may_dec) = (m > n, m < n);
+    let room = 2 * m.abs_diff(n) <= n.min(m);
+    let side_cost = if room { SIDE_BY_SIDE } else { 0.0 };
+    let marked = |i: usize| marks.get(i).copied().unwrap_or(false);
+    let slant = |below: f64, top: f64| -> f64 {
+        let s = (below - top).abs() - FREE_SLANT;
+        if s > 0.0 { s * s } else { 0.0 }
+    };
+    let at = |i: f64| -> f64 {
+        let k = (i.floor() as usize).min(n.saturating_sub(1));
+        x[k] + (x[k + 1] - x[k]) * (i - k as f64)
+    };
+    let lo: Vec<usize> = (0..=n)
+        .map(|i| (x[i] - BAND).floor().max(0.0) as usize)
+        .collect();
+    let hi: Vec<usize> = (0..=n)
+        .map(|i| ((x[i] + BAND).ceil() as usize).min(m))
+        .collect();
+    if !(lo[n] <= m && m <= hi[n]) {
+        return None;
+    }
+    let width: Vec<usize> = (0..=n).map(|i| hi[i] + 1 - lo[i].min(hi[i] + 1)).collect();
+    let mut offset = Vec::with_capacity(n + 2);
+    offset.push(0usize);
+    for w in &width {
+        offset.push(offset[offset.len() - 1] + w);
+    }
+    let size = offset[n + 1];
+    // State bit: whether the last cell was a shaping stitch.
+    let mut cost = vec![[f64::INFINITY; 2]; size];
+    let mut from = vec![[(0u8, 0u8); 2]; size];
+    let idx = |i: usize, j: usize| -> Option<usize> {
+        (j >= lo[i] && j <= hi[i]).then(|| offset[i] + j - lo[i])
+    };
+    cost[idx(0, 0)?][0] = 0.0;
+    for i in 1..=n {
+        for j in lo[i]..=hi[i] {
+            let here = offset[i] + j - lo[i];
+            // sc
+            if j >= 1
+                && let Some(p) = idx(i - 1, j - 1)
+            {
+                let c = slant(x[i - 1], (j - 1) as f64);
+                for sb in 0..2 {
+                    let k = cost[p][sb] + c;
+                    if k < cost[here][0] {
+                        cost[here][0] = k;
+                        from[here][0] = (0, sb as u8);
+                    }
+                }
+            }
+            if may_inc
+                && j >= 2
+                && let Some(p) = idx(i - 1, j - 2)
+            {
+                let extra = if plan_inc[i - 1] { 0.0 } else { UNPLANNED }
+                    + if marked(i - 1) { STACKED } else { 0.0 };
+                let c = slant(x[i - 1], j as f64 - 1.5) + extra;
+                for sb in 0..2 {
+                    let k = cost[p][sb] + c + if sb == 1 { side_cost } else { 0.0 };
+                    if k < cost[here][1] {
+                        cost[here][1] = k;
+                        from[here][1] = (1, sb as u8);
+                    }
+                }
+            }
+            if may_dec
+                && i >= 2
+                && j >= 1
+                && let Some(p) = idx(i - 2, j - 1)
+            {
+                let extra = if plan_dec[j - 1] { 0.0 } else { UNPLANNED }
+                    + if marked(i - 2) || marked(i - 1) {
+                        STACKED
+                    } else {
+                        0.0
+                    };
+                let c = slant(at(i as f64 - 1.5), (j - 1) as f64) + extra;
+                for sb in 0..2 {
+                    let k = cost[p][sb] + c + if sb == 1 { side_cost } else { 0.0 };
+                    if k < cost[here][1] {
+                        cost[here][1] = k;
+                        from[here][1] = (2, sb as u8);
+                    }
+                }
+            }
+        }
+    }
+    let end = idx(n, m)?;
+    let mut st = if cost[end][0] <= cost[end][1] { 0 } else { 1 };
+    if !cost[end][st].is_finite() {
+        return None;
+    }
+    let mut cells = Vec::with_capacity(n.max(m));
+    let (mut i, mut j) = (n, m);
+    while i > 0 || j > 0 {
+        let k = idx(i, j)?;
+        let (op, prev) = from[k][st];
+        let (kind, di, dj) = match op {
+            0 => (StitchKind::Sc, 1, 1),
+            1 => (StitchKind::Inc, 1, 2),
+            _ => (StitchKind::Dec, 2, 1),
+        };
+        if i < di || j < dj {
+            return None;
+        }
+        i -= di;
+        j -= dj;
+        st = prev as usize;
+        cells.push(Cell {
+            kind,
+            below: i,
+            top: j,
+        });
+    }
+    cells.reverse();
+    Some(cells)
+}
 
 /// For every stitch of the round below, how many stitches away (cyclically) the nearest one
 /// made by a shaping stitch is (`f64::INFINITY` when there is none).
@@ -364,117 +420,6 @@ fn follow(n: usize, m: usize, plan_inc: &[bool], plan_dec: &[bool]) -> Vec<Cell>
     cells
 }
 
-/// Slant (in stitches) a cell may have at no cost: a regular round's cells lean by up to half
-/// a stitch either way.
-const FREE_SLANT: f64 = 0.75;
-/// Cost of a shaping stitch the plan did not ask for, against the squared excess slant.
-const UNPLANNED: f64 = 1.5;
-/// How far (in stitches) the linking may stray from the correspondence.
-const BAND: f64 = 5.0;
-
-/// The cheapest monotone linking with only sc (1 below → 1 top), inc (1 → 2) and dec (2 → 1)
-/// cells: dynamic programming over (stitches below consumed, stitches made), as AmiGo's and
-/// autoknit's row couplings do. Cost: each cell's slant beyond [`FREE_SLANT`], squared (the
-/// slant is how far its top is from where the correspondence `x` maps its bottom), plus
-/// [`UNPLANNED`] for an inc or dec the plan does not have. `None` when no linking stays
-/// within [`BAND`] of the correspondence.
-fn refine(x: &[f64], m: usize, plan_inc: &[bool], plan_dec: &[bool]) -> Option<Vec<Cell>> {
-    let n = x.len() - 1;
-    let slant = |below: f64, top: f64| -> f64 {
-        let s = (below - top).abs() - FREE_SLANT;
-        if s > 0.0 { s * s } else { 0.0 }
-    };
-    let at = |i: f64| -> f64 {
-        // The correspondence at a fractional index of the round below.
-        let k = (i.floor() as usize).min(n.saturating_sub(1));
-        x[k] + (x[k + 1] - x[k]) * (i - k as f64)
-    };
-    // Band of tops j for each i.
-    let lo: Vec<usize> = (0..=n)
-        .map(|i| (x[i] - BAND).floor().max(0.0) as usize)
-        .collect();
-    let hi: Vec<usize> = (0..=n)
-        .map(|i| ((x[i] + BAND).ceil() as usize).min(m))
-        .collect();
-    if !(lo[n] <= m && m <= hi[n]) {
-        return None;
-    }
-    let width: Vec<usize> = (0..=n).map(|i| hi[i] + 1 - lo[i].min(hi[i] + 1)).collect();
-    let mut offset = Vec::with_capacity(n + 2);
-    offset.push(0usize);
-    for w in &width {
-        offset.push(offset[offset.len() - 1] + w);
-    }
-    let size = offset[n + 1];
-    let mut cost = vec![f64::INFINITY; size];
-    let mut from = vec![0u8; size];
-    let idx = |i: usize, j: usize| -> Option<usize> {
-        (j >= lo[i] && j <= hi[i]).then(|| offset[i] + j - lo[i])
-    };
-    cost[idx(0, 0)?] = 0.0;
-    for i in 1..=n {
-        for j in lo[i]..=hi[i] {
-            let here = offset[i] + j - lo[i];
-            let mut best = (f64::INFINITY, 0u8);
-            if j >= 1
-                && let Some(p) = idx(i - 1, j - 1)
-            {
-                let c = cost[p] + slant(x[i - 1], (j - 1) as f64);
-                if c < best.0 {
-                    best = (c, 0);
-                }
-            }
-            if j >= 2
-                && let Some(p) = idx(i - 1, j - 2)
-            {
-                let extra = if plan_inc[i - 1] { 0.0 } else { UNPLANNED };
-                let c = cost[p] + slant(x[i - 1], j as f64 - 1.5) + extra;
-                if c < best.0 {
-                    best = (c, 1);
-                }
-            }
-            if i >= 2
-                && j >= 1
-                && let Some(p) = idx(i - 2, j - 1)
-            {
-                let extra = if plan_dec[j - 1] { 0.0 } else { UNPLANNED };
-                let c = cost[p] + slant(at(i as f64 - 1.5), (j - 1) as f64) + extra;
-                if c < best.0 {
-                    best = (c, 2);
-                }
-            }
-            cost[here] = best.0;
-            from[here] = best.1;
-        }
-    }
-    let end = idx(n, m)?;
-    if !cost[end].is_finite() {
-        return None;
-    }
-    let mut cells = Vec::with_capacity(n.max(m));
-    let (mut i, mut j) = (n, m);
-    while i > 0 || j > 0 {
-        let k = idx(i, j)?;
-        let (kind, di, dj) = match from[k] {
-            0 => (StitchKind::Sc, 1, 1),
-            1 => (StitchKind::Inc, 1, 2),
-            _ => (StitchKind::Dec, 2, 1),
-        };
-        if i < di || j < dj {
-            return None;
-        }
-        i -= di;
-        j -= dj;
-        cells.push(Cell {
-            kind,
-            below: i,
-            top: j,
-        });
-    }
-    cells.reverse();
-    Some(cells)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -487,36 +432,10 @@ mod tests {
     }
 
     #[test]
-    fn spread_places_exactly_d_evenly() {
-        for len in 1..40 {
-            for d in 0..=len {
-                for phase in [0.0, 0.3, 0.99] {
-                    let s = spread(&vec![0.0; len], d, phase);
-                    assert_eq!(s.iter().filter(|&&b| b).count(), d, "len {len} d {d}");
-                }
-            }
-        }
-        let s = spread(&[0.0; 12], 3, 0.0);
-        let at: Vec<usize> = (0..12).filter(|&i| s[i]).collect();
-        assert_eq!(at, [3, 7, 11]);
-    }
-
-    #[test]
-    fn spread_follows_the_density() {
-        let mut excess = vec![0.0; 40];
-        for x in &mut excess[15..25] {
-            *x = 1.0;
-        }
-        let s = spread(&excess, 5, 0.0);
-        let inside = (15..25).filter(|&i| s[i]).count();
-        assert!(inside >= 3, "{s:?}");
-    }
-
-    #[test]
     fn links_cover_both_rounds() {
         for (n, m) in [(6, 12), (12, 18), (18, 9), (10, 10), (7, 13)] {
             let t: Vec<f64> = (0..=m).map(|j| j as f64 * n as f64 / m as f64).collect();
-            let cells = link(&t, n, 0.4, &[]);
+            let cells = link(&t, n, &[], true);
             let into: u32 = cells.iter().map(|c| c.kind.into()).sum();
             let makes: u32 = cells.iter().map(|c| c.kind.makes()).sum();
             assert_eq!((into as usize, makes as usize), (n, m));

@@ -2,19 +2,29 @@
 //! width, and link each round to the round below with only sc, inc and dec, so that every round
 //! is workable (DESIGN.md §3). Entry point: [`stitch`].
 //!
-//! Steps, in working order (from the centre outward, the reverse of wrapping):
-//! 1. clean every contour and make every loop run the same way as the outer boundary
-//!    (`loops[0]` keeps the direction the wrapping gave it);
-//! 2. choose each round's stitch count, `round(length / w)`, adjusted where a round would more
-//!    than double or halve the one below (a warning says so) — counts are never fudged later;
-//! 3. choose round 1's start (nearest a fixed direction, at random with `settings.seed`, or at
-//!    the chain's first end), then on each next round the point nearest the previous start, so
-//!    the spiral's jog runs in a line; resample every round from its start by arc length;
-//! 4. link each round to the one below ([`link`]): increases or decreases spread by the
-//!    geometry, evenly and staggered from round to round.
+//! Steps, in working order (from the centre outward, the reverse of wrapping), each a function:
+//! 1. [`working_loops`]: clean every contour and make every loop run the same way as the outer
+//!    boundary (`loops[0]` keeps the direction the wrapping gave it);
+//! 2. [`choose_start`]: a magic ring of round(2πh/w) stitches (6 at w = h), with rounds added
+//!    inside an innermost contour more than 1.1 rings long (and between it and a second contour
+//!    much longer than two rings), or a foundation chain for an oval centre;
+//! 3. [`round_counts`]: each round's count ([`counts`]): the contours' own `round(length / w)`,
+//!    smoothed so that after round 2 no round changes by more than 1.3 · 2πh/w (jumps are
+//!    spread over the neighbouring rounds), with clean repeats where the shaping goes evenly
+//!    all round;
+//! 4. [`first_round`] and [`next_round`]: round 1 from a start nearest a fixed direction (at
+//!    random with `settings.seed`, or at the chain's first end), each next round from the point
+//!    nearest the previous start, so the spiral's jog runs in a line; every round resampled by
+//!    arc length and linked to the one below ([`link`]) with only the incs or decs its count
+//!    needs, placed by [`place`]: evenly within the stretch that needs them, apart, and away
+//!    from the last two shaping rounds'. Where the surface bends so that the stitches would
+//!    lean, the round takes a few stitches more (or fewer) and the next gives them back: a
+//!    bend worked over two rounds, never an inc and a dec in one round.
 
+mod counts;
 mod kind;
 mod link;
+mod place;
 mod polyline;
 
 use glam::DVec3;
@@ -31,6 +41,16 @@ pub const MIN_RING: usize = 6;
 /// A round worked into a magic ring with more stitches than this gets smaller rounds added
 /// inside it (a ring of 13+ stitches cannot be pulled closed neatly).
 pub const MAX_RING: usize = 12;
+/// A ring's round may lie on a contour up to this many times its own length; a longer
+/// innermost contour gets a round added inside it (the first rounds then keep their height).
+const RING_STRETCH: f64 = 1.1;
+/// An innermost contour longer than this many times the ring's round is worth a note.
+const FAR_CENTRE: f64 = 1.6;
+/// A round whose stitches would lean by more than this many stitches (a bend of the surface)
+/// is worked as a bend over two rounds ([`stitch`]).
+const BEND_SLANT: f64 = 1.5;
+/// The most stitches a bend adds to one round (and takes back in the next).
+const MAX_BEND: usize = 3;
 /// The fewest stitches of any round.
 pub const MIN_ROUND: usize = 3;
 /// The most stitches of one round (a guard against absurd scales; 500 m of round at 5 mm).
@@ -116,21 +136,118 @@ pub struct StitchCell {
 /// Resamples a patch's contours into stitches and links every round to the one below.
 ///
 /// Input: the contours (`loops[0]` the outer boundary, then inward; the centre a point or a
-/// chain), the stitch width `w` in mm and the `seed` of a random start (`None`: the start is
-/// chosen deterministically). Output: rounds in working order whose
+/// chain), the stitch width `w` and row height `h` in mm, and the `seed` of a random start
+/// (`None`: the start is chosen deterministically). Output: rounds in working order whose
 /// stitches are only sc / inc / dec and consume exactly what the round below makes. Never
 /// panics: unusable contours are skipped with a warning, and a patch with no usable contour
 /// becomes a single round at its centre.
-pub fn stitch(contours: &Contours, w: f64, seed: Option<u64>) -> StitchMesh {
-    let w = if w.is_finite() && w > 0.0 {
-        w
-    } else {
-        Settings::default().stitch_width_mm
-    };
+pub fn stitch(contours: &Contours, w: f64, h: f64, seed: Option<u64>) -> StitchMesh {
+    let gauge = Gauge::of(w, h);
     let mut warnings = Vec::new();
+    let mut loops = working_loops(contours, &mut warnings);
+    let centre = centre_of(contours, &loops);
+    let start = choose_start(contours, &mut loops, centre, &gauge, &mut warnings);
+    if loops.is_empty() {
+        return lone_round(start, warnings);
+    }
+    let counts = round_counts(&loops, &start, &gauge, &mut warnings);
+    let mut rounds: Vec<StitchRound> = Vec::with_capacity(loops.len());
+    rounds.push(first_round(&loops[0], &start, counts[0], seed));
+    let mut marks = vec![0u8; counts[0]];
+    // Whether the round below took a bend's stitches (so this one gives them back).
+    let mut bent = false;
+    for r in 1..loops.len() {
+        let (mut round, mut next_marks, mut slant) =
+            next_round(&loops[r], &rounds[r - 1], counts[r], &marks);
+        let below = rounds[r - 1].count();
+        let bend_here = r >= 2 && r + 1 < loops.len() && slant > BEND_SLANT && !bent;
+        bent = false;
+        if bend_here {
+            // A bend (one side of the round grows, the other shrinks) worked in two rounds,
+            // never with an inc and a dec in one: this round takes a few more stitches (or
+            // fewer, in a decreasing stretch) where the surface grows, the next gives them
+            // back where it shrinks.
+            let up = counts[r] >= below;
+            for b in 1..=MAX_BEND {
+                let c = if up {
+                    counts[r] + b
+                } else {
+                    counts[r].saturating_sub(b)
+                };
+                // Within the step of both neighbours, and no more than double or half either.
+                let next = counts[r + 1];
+                if c < MIN_ROUND
+                    || c.abs_diff(below) > gauge.step
+                    || c.abs_diff(next) > gauge.step
+                    || c > 2 * below
+                    || 2 * c < below
+                    || next > 2 * c
+                    || 2 * next < c
+                {
+                    break;
+                }
+                let (r2, m2, s2) = next_round(&loops[r], &rounds[r - 1], c, &marks);
+                if s2 < slant - 0.25 {
+                    (round, next_marks, slant) = (r2, m2, s2);
+                    bent = true;
+                    if s2 <= BEND_SLANT {
+                        break;
+                    }
+                }
+            }
+        }
+        rounds.push(round);
+        marks = next_marks;
+    }
+    StitchMesh {
+        start,
+        rounds,
+        warnings,
+    }
+}
 
-    // 1. Clean and orient, outer boundary first.
-    let mut outer_first: Vec<(Option<usize>, Closed)> = Vec::new();
+/// Stitch width and row height, in mm, and what follows from them.
+struct Gauge {
+    w: f64,
+    /// Stitches of a magic ring: round(2πh/w), 6 when rows are as tall as stitches are wide.
+    ring: usize,
+    /// The largest change of count from one round to the next after round 2: 1.3 · 2πh/w.
+    step: usize,
+}
+
+impl Gauge {
+    fn of(w: f64, h: f64) -> Gauge {
+        let ok = |x: f64, default: f64| if x.is_finite() && x > 0.0 { x } else { default };
+        let defaults = Settings::default();
+        let w = ok(w, defaults.stitch_width_mm);
+        let h = ok(h, defaults.row_height_mm);
+        let flat = std::f64::consts::TAU * h / w;
+        Gauge {
+            w,
+            ring: (flat.round() as usize).clamp(MIN_ROUND, MAX_RING),
+            step: ((1.3 * flat).floor() as usize).max(2),
+        }
+    }
+
+    /// A contour's own count: `round(length / w)`.
+    fn desired(&self, c: &Closed) -> usize {
+        let n = (c.length() / self.w).round();
+        if n.is_finite() {
+            (n as usize).clamp(MIN_ROUND, MAX_ROUND)
+        } else {
+            MIN_ROUND
+        }
+    }
+}
+
+/// A patch's loops in working order (innermost first), each with its index into
+/// [`Contours::loops`] (`None` for a round added inside the innermost contour).
+type Loops = Vec<(Option<usize>, Closed)>;
+
+/// Step 1: every usable contour, cleaned, running the same way as the outer boundary
+/// (`loops[0]` keeps the direction the wrapping gave it), innermost first.
+fn working_loops(contours: &Contours, warnings: &mut Vec<Warning>) -> Loops {
+    let mut outer_first: Loops = Vec::new();
     for (i, raw) in contours.loops.iter().enumerate() {
         let Some(mut c) = Closed::new(raw) else {
             warnings.push(Warning::new(format!(
@@ -145,23 +262,13 @@ pub fn stitch(contours: &Contours, w: f64, seed: Option<u64>) -> StitchMesh {
         }
         outer_first.push((Some(i), c));
     }
-    let mut loops: Vec<(Option<usize>, Closed)> = outer_first.into_iter().rev().collect();
+    outer_first.into_iter().rev().collect()
+}
 
-    let desired = |c: &Closed| -> usize {
-        let n = (c.length() / w).round();
-        if n.is_finite() {
-            (n as usize).clamp(MIN_ROUND, MAX_ROUND)
-        } else {
-            MIN_ROUND
-        }
-    };
-
-    // 2. The start, and any rounds it needs.
-    let chain = match &contours.centre {
-        Centre::Chain(path) => Open::new(path),
-        Centre::Point(_) => None,
-    };
-    let centre = match &contours.centre {
+/// The patch's centre: its centre point, the middle of its chain, or the innermost contour's
+/// centroid.
+fn centre_of(contours: &Contours, loops: &Loops) -> DVec3 {
+    match &contours.centre {
         Centre::Point(p) if p.is_finite() => *p,
         Centre::Chain(path) if !path.is_empty() => {
             let fin: Vec<DVec3> = path.iter().copied().filter(|p| p.is_finite()).collect();
@@ -175,16 +282,26 @@ pub fn stitch(contours: &Contours, w: f64, seed: Option<u64>) -> StitchMesh {
             .first()
             .map(|(_, c)| c.centroid())
             .unwrap_or(DVec3::ZERO),
-    };
+    }
+}
 
-    let mut rounds: Vec<StitchRound> = Vec::with_capacity(loops.len() + 1);
-    let start = if let Some(chain) = chain {
-        let first_count = balanced(&loops.iter().map(|(_, c)| desired(c)).collect::<Vec<_>>())
-            .first()
-            .copied();
-        // Chain stitches along the path; enough loops that round 1 at most doubles them and
-        // at most halves them.
-        let along = (chain.length() / w).round().max(1.0) as usize;
+/// Step 2: what round 1 is worked into. A chain (for an oval centre) gets enough loops that
+/// round 1 at most doubles and at most halves them. A magic ring whose innermost contour is
+/// much longer than the ring's round gets smaller rounds added inside it (a warning says so).
+fn choose_start(
+    contours: &Contours,
+    loops: &mut Loops,
+    centre: DVec3,
+    gauge: &Gauge,
+    warnings: &mut Vec<Warning>,
+) -> StitchStart {
+    let chain = match &contours.centre {
+        Centre::Chain(path) => Open::new(path),
+        Centre::Point(_) => None,
+    };
+    if let Some(chain) = chain {
+        let first_count = loops.first().map(|(_, c)| gauge.desired(c));
+        let along = (chain.length() / gauge.w).round().max(1.0) as usize;
         let k = match first_count {
             Some(c1) => along.clamp(c1.div_ceil(4).max(1), c1.max(1)),
             None => along.clamp(2, MAX_ROUND / 2),
@@ -193,183 +310,233 @@ pub fn stitch(contours: &Contours, w: f64, seed: Option<u64>) -> StitchMesh {
         let side: Vec<DVec3> = (0..k).map(|i| chain.at((i as f64 + 0.5) * step)).collect();
         let mut base = side.clone();
         base.extend(side.iter().rev());
-        StitchStart::Chain {
+        return StitchStart::Chain {
             path: chain.points.clone(),
             loops: base,
-        }
-    } else {
-        // Rings wider than MAX_RING get rounds added inside the innermost contour.
-        let mut added = 0;
-        while let Some((_, inner)) = loops.first()
-            && desired(inner) > MAX_RING
-            && added < 8
-        {
-            let smaller = inner.scaled(centre, 0.5);
-            loops.insert(0, (None, smaller));
-            added += 1;
-        }
-        if added > 0 {
-            warnings.push(Warning::new(format!(
-                "the centre is far inside the innermost contour: {added} round(s) added to close the magic ring"
-            )));
-        }
-        StitchStart::MagicRing { centre }
-    };
-
-    // A patch with no usable contour: one round at the centre.
-    if loops.is_empty() {
-        let points: Vec<DVec3> = match &start {
-            StitchStart::Chain { loops, .. } => loops.clone(),
-            StitchStart::MagicRing { centre } => vec![*centre; MIN_RING],
         };
-        let stitches = points
-            .iter()
-            .enumerate()
-            .map(|(j, &p)| StitchCell {
-                kind: StitchKind::Sc,
-                below: if start.base() > 0 { j } else { 0 },
-                top: j,
-                pos: p,
-            })
-            .collect();
-        rounds.push(StitchRound {
+    }
+    // A ring's round may lie on a contour up to RING_STRETCH times its length; beyond that,
+    // rounds are added inside, each about a ring's length (at least half the one outside it).
+    let limit = (RING_STRETCH * gauge.ring as f64).ceil() as usize;
+    // Worth a note only when the centre is far inside (more than FAR_CENTRE rings' length).
+    let far = loops.first().is_some_and(|(_, inner)| {
+        gauge.desired(inner) > (FAR_CENTRE * gauge.ring as f64).ceil() as usize
+    });
+    let mut added = 0;
+    while let Some((_, inner)) = loops.first()
+        && gauge.desired(inner) > limit
+        && added < 8
+    {
+        let factor = (gauge.ring as f64 / gauge.desired(inner) as f64).max(0.5);
+        let smaller = inner.scaled(centre, factor);
+        loops.insert(0, (None, smaller));
+        added += 1;
+    }
+    // Round 2 at most doubles the ring: a second contour much longer than that (the centre
+    // off to one side of the first) gets a round between, the second scaled towards the
+    // centre to about double the ring.
+    if loops.len() >= 2 && gauge.desired(&loops[1].1) > 5 * gauge.ring / 2 {
+        let factor = 2.0 * gauge.ring as f64 / gauge.desired(&loops[1].1) as f64;
+        let between = loops[1].1.scaled(centre, factor);
+        loops.insert(1, (None, between));
+        added += 1;
+    }
+    if added > 0 && far {
+        warnings.push(Warning::new(format!(
+            "the centre is far inside the innermost contour: {added} round(s) added to close the magic ring"
+        )));
+    }
+    StitchStart::MagicRing { centre }
+}
+
+/// A patch with no usable contour: one round at the centre.
+fn lone_round(start: StitchStart, warnings: Vec<Warning>) -> StitchMesh {
+    let points: Vec<DVec3> = match &start {
+        StitchStart::Chain { loops, .. } => loops.clone(),
+        StitchStart::MagicRing { centre } => vec![*centre; MIN_RING],
+    };
+    let stitches = points
+        .iter()
+        .enumerate()
+        .map(|(j, &p)| StitchCell {
+            kind: StitchKind::Sc,
+            below: if start.base() > 0 { j } else { 0 },
+            top: j,
+            pos: p,
+        })
+        .collect();
+    StitchMesh {
+        start,
+        rounds: vec![StitchRound {
             contour: None,
             mids: points.clone(),
             points,
             stitches,
-        });
-        return StitchMesh {
-            start,
-            rounds,
-            warnings,
-        };
-    }
-
-    // 3. Counts, from the centre outward, each within half and double of the one below.
-    let want = balanced(&loops.iter().map(|(_, c)| desired(c)).collect::<Vec<_>>());
-    let mut counts: Vec<usize> = Vec::with_capacity(loops.len());
-    for (r, (_, c)) in loops.iter().enumerate() {
-        let (lo, hi) = match (r, &start) {
-            (0, StitchStart::MagicRing { .. }) => (MIN_RING, MAX_RING.max(desired(c))),
-            (0, s) => (s.base().div_ceil(2), 2 * s.base()),
-            _ => (counts[r - 1].div_ceil(2), 2 * counts[r - 1]),
-        };
-        let lo = lo.max(MIN_ROUND);
-        let n = want[r].clamp(lo, hi.max(lo));
-        let wanted = desired(c);
-        // Warn where a round's stitches are made more than a tenth wider or narrower.
-        if n.abs_diff(wanted) * 10 > wanted && !(r == 0 && n == MIN_RING) {
-            warnings.push(Warning {
-                patch: None,
-                round: Some(r as u32 + 1),
-                message: format!(
-                    "the contour wants {wanted} stitches but is worked with {n}, so that it and the rounds either side can be worked into each other (add a seam or change the stitch size)"
-                ),
-            });
-        }
-        counts.push(n);
-    }
-
-    // 4. Starts and resampling.
-    let (first_points, first_mids) = {
-        let c = &loops[0].1;
-        let s0 = match (&start, seed) {
-            (StitchStart::Chain { path, .. }, _) => c.project(path[0]),
-            (_, Some(seed)) => unit_random(seed) * c.length(),
-            (_, None) => {
-                // The point furthest towards a fixed direction (+X, ties broken towards −Z).
-                let dir = DVec3::new(1.0, 0.0, -1e-3);
-                let mid = c.centroid();
-                let best = c
-                    .points
-                    .iter()
-                    .copied()
-                    .max_by(|a, b| (*a - mid).dot(dir).total_cmp(&(*b - mid).dot(dir)))
-                    .unwrap_or(c.points[0]);
-                c.project(best)
-            }
-        };
-        c.resample(s0, counts[0])
-    };
-    let first = match &start {
-        StitchStart::MagicRing { centre } => (0..counts[0])
-            .map(|j| StitchCell {
-                kind: StitchKind::Sc,
-                below: 0,
-                top: j,
-                pos: (first_points[j] + *centre) * 0.5,
-            })
-            .collect(),
-        StitchStart::Chain { path, loops: base } => {
-            link_to_chain(&first_points, &first_mids, path, base)
-        }
-    };
-    rounds.push(StitchRound {
-        contour: loops[0].0,
-        points: first_points,
-        mids: first_mids,
-        stitches: first,
-    });
-
-    for r in 1..loops.len() {
-        let (contour, c) = &loops[r];
-        let below = &rounds[r - 1];
-        let s0 = c.project(below.points[0]);
-        let (points, mids) = c.resample(s0, counts[r]);
-        let raw = link::nearest_indices(&points, &below.points, &below.mids);
-        let t = link::correspondence(&raw, below.count());
-        let shaped = shaped_tops(below);
-        let cells = link::link(&t, below.count(), phase(r), &shaped);
-        let stitches = cells
-            .iter()
-            .map(|cell| {
-                let top = match cell.kind {
-                    StitchKind::Inc => mids[cell.top],
-                    _ => points[cell.top],
-                };
-                let bottom = match cell.kind {
-                    StitchKind::Dec => below.mids[cell.below],
-                    _ => below.points[cell.below],
-                };
-                StitchCell {
-                    kind: cell.kind,
-                    below: cell.below,
-                    top: cell.top,
-                    pos: (top + bottom) * 0.5,
-                }
-            })
-            .collect();
-        rounds.push(StitchRound {
-            contour: *contour,
-            points,
-            mids,
-            stitches,
-        });
-    }
-
-    StitchMesh {
-        start,
-        rounds,
+        }],
         warnings,
     }
 }
 
-/// Stitch counts where neighbouring contours' lengths jump by more than double (or half),
-/// which no round of sc, inc and dec can bridge: the round on the short side gets more
-/// stitches (or, for halving, fewer) by the geometric mean of the jump, so that the outer one
-/// is adjusted by the same ratio later instead of taking all of it.
-fn balanced(want: &[usize]) -> Vec<usize> {
-    let mut out = want.to_vec();
-    for k in (0..out.len().saturating_sub(1)).rev() {
-        let (inner, outer) = (out[k] as f64, out[k + 1] as f64);
-        // A little over double is left to the forward clamp (6 → 13 is worked 6 → 12).
-        if outer > 2.2 * inner {
-            out[k] = (inner * outer / 2.0).sqrt().ceil() as usize;
-        } else if 2.2 * outer < inner {
-            out[k] = ((2.0 * inner * outer).sqrt().floor() as usize).max(MIN_ROUND);
+/// Step 3: every round's count ([`counts::counts`]): the contours' own counts, smoothed so no
+/// round changes by more than the gauge's step after round 2, with clean repeats where a
+/// round's shaping goes evenly all the way round (judged on a first resampling at the
+/// contours' own counts). A warning notes where a round's stitches are more than a fifth
+/// wider or narrower than its contour asks (a note for the person generating).
+fn round_counts(
+    loops: &Loops,
+    start: &StitchStart,
+    gauge: &Gauge,
+    warnings: &mut Vec<Warning>,
+) -> Vec<usize> {
+    let want: Vec<usize> = loops.iter().map(|(_, c)| gauge.desired(c)).collect();
+    let mut even = vec![false; loops.len()];
+    let mut below: Option<(Vec<DVec3>, Vec<DVec3>)> = None;
+    for (r, (_, c)) in loops.iter().enumerate() {
+        let s0 = match &below {
+            Some((points, _)) => c.project(points[0]),
+            None => 0.0,
+        };
+        let (points, mids) = c.resample(s0, want[r]);
+        if let Some((bp, bm)) = &below {
+            let raw = link::nearest_indices(&points, bp, bm);
+            let t = link::correspondence(&raw, bp.len());
+            even[r] = place::is_even(&link::invert(&t, bp.len()), points.len());
+        }
+        below = Some((points, mids));
+    }
+    let chain = match start {
+        StitchStart::Chain { loops, .. } => Some(loops.len()),
+        StitchStart::MagicRing { .. } => None,
+    };
+    let counts = counts::counts(&want, chain, gauge.ring, gauge.step, &even, MIN_ROUND);
+    for (r, (&n, &wanted)) in counts.iter().zip(&want).enumerate() {
+        if n.abs_diff(wanted) * 5 > wanted && !(r == 0 && n == gauge.ring) {
+            warnings.push(Warning {
+                patch: None,
+                round: Some(r as u32 + 1),
+                message: format!(
+                    "the contour wants {wanted} stitches but is worked with {n}, so that the counts change smoothly from round to round (add a seam or change the stitch size)"
+                ),
+            });
         }
     }
-    out
+    counts
+}
+
+/// Step 4a: round 1 on the innermost contour, from its start (nearest a fixed direction, at
+/// random with `seed`, or at the chain's first end), worked into the start.
+fn first_round(
+    (contour, c): &(Option<usize>, Closed),
+    start: &StitchStart,
+    count: usize,
+    seed: Option<u64>,
+) -> StitchRound {
+    let s0 = match (start, seed) {
+        (StitchStart::Chain { path, .. }, _) => c.project(path[0]),
+        (_, Some(seed)) => unit_random(seed) * c.length(),
+        (_, None) => {
+            // The point furthest towards a fixed direction (+X, ties broken towards −Z).
+            let dir = DVec3::new(1.0, 0.0, -1e-3);
+            let mid = c.centroid();
+            let best = c
+                .points
+                .iter()
+                .copied()
+                .max_by(|a, b| (*a - mid).dot(dir).total_cmp(&(*b - mid).dot(dir)))
+                .unwrap_or(c.points[0]);
+            c.project(best)
+        }
+    };
+    let (points, mids) = c.resample(s0, count);
+    let stitches = match start {
+        StitchStart::MagicRing { centre } => (0..count)
+            .map(|j| StitchCell {
+                kind: StitchKind::Sc,
+                below: 0,
+                top: j,
+                pos: (points[j] + *centre) * 0.5,
+            })
+            .collect(),
+        StitchStart::Chain { path, loops: base } => link_to_chain(&points, &mids, path, base),
+    };
+    StitchRound {
+        contour: *contour,
+        points,
+        mids,
+        stitches,
+    }
+}
+
+/// Step 4b: the next round on its contour, from the point nearest the round below's start
+/// (so the spiral's jog runs in a line), resampled by arc length and linked to the round
+/// below ([`link::link`]). `marks`: which of the round below's stitches stand over the last
+/// shaping round's shaping stitches (for the stagger); returns the same for this round.
+fn next_round(
+    (contour, c): &(Option<usize>, Closed),
+    below: &StitchRound,
+    count: usize,
+    marks: &[u8],
+) -> (StitchRound, Vec<u8>, f64) {
+    let s0 = c.project(below.points[0]);
+    let (points, mids) = c.resample(s0, count);
+    let raw = link::nearest_indices(&points, &below.points, &below.mids);
+    let t = link::correspondence(&raw, below.count());
+    let cells = link::link(&t, below.count(), marks, true);
+    let slant = link::slant_of(&t, below.count(), &cells);
+    let shaping = cells.iter().any(|cell| cell.kind != StitchKind::Sc);
+    // Bit 0: stands over the last shaping round's shaping stitches; bit 1: the one before.
+    let mut next_marks = vec![0u8; points.len()];
+    let mark = |i: usize| marks.get(i % marks.len().max(1)).copied().unwrap_or(0);
+    for cell in &cells {
+        match cell.kind {
+            StitchKind::Sc => {
+                next_marks[cell.top] = if shaping {
+                    (mark(cell.below) & 1) << 1
+                } else {
+                    mark(cell.below)
+                };
+            }
+            StitchKind::Dec => {
+                next_marks[cell.top] = 1 | ((mark(cell.below) | mark(cell.below + 1)) & 1) << 1
+            }
+            StitchKind::Inc => {
+                let b = 1 | (mark(cell.below) & 1) << 1;
+                next_marks[cell.top] = b;
+                if let Some(s) = next_marks.get_mut(cell.top + 1) {
+                    *s = b;
+                }
+            }
+        }
+    }
+    let stitches = cells
+        .iter()
+        .map(|cell| {
+            let top = match cell.kind {
+                StitchKind::Inc => mids[cell.top],
+                _ => points[cell.top],
+            };
+            let bottom = match cell.kind {
+                StitchKind::Dec => below.mids[cell.below],
+                _ => below.points[cell.below],
+            };
+            StitchCell {
+                kind: cell.kind,
+                below: cell.below,
+                top: cell.top,
+                pos: (top + bottom) * 0.5,
+            }
+        })
+        .collect();
+    (
+        StitchRound {
+            contour: *contour,
+            points,
+            mids,
+            stitches,
+        },
+        next_marks,
+        slant,
+    )
 }
 
 /// Round 1 worked into a foundation chain's loops (`base`: along the chain and back). The
@@ -403,7 +570,7 @@ fn link_to_chain(
             .collect(),
     };
     let t = link::correspondence(&raw, n);
-    link::link(&t, n, 0.0, &[])
+    link::link(&t, n, &[], false)
         .into_iter()
         .map(|cell| {
             let top = match cell.kind {
@@ -422,30 +589,6 @@ fn link_to_chain(
             }
         })
         .collect()
-}
-
-/// Which of a round's points were made by an inc or a dec.
-fn shaped_tops(round: &StitchRound) -> Vec<bool> {
-    let mut shaped = vec![false; round.points.len()];
-    for cell in &round.stitches {
-        match cell.kind {
-            StitchKind::Sc => {}
-            StitchKind::Dec => shaped[cell.top] = true,
-            StitchKind::Inc => {
-                shaped[cell.top] = true;
-                if let Some(s) = shaped.get_mut(cell.top + 1) {
-                    *s = true;
-                }
-            }
-        }
-    }
-    shaped
-}
-
-/// The phase of round `r`'s shaping stitches: golden-ratio steps, so that increases of
-/// neighbouring rounds fall between each other instead of stacking into corners.
-fn phase(r: usize) -> f64 {
-    (0.5 + r as f64 * 0.618_033_988_749_894_9).fract()
 }
 
 /// A reproducible number in `[0, 1)` from a seed (SplitMix64). Hand-written: one number per

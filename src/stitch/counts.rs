@@ -1,0 +1,220 @@
+//! Each round's stitch count: a smooth sequence that follows the surface's own counts
+//! (`round(length / w)` of every contour) but that a crocheter can work without ruffles.
+//!
+//! * Round 1 into a magic ring has `ring` stitches (round(2πh/w): 6 when rows are as tall as
+//!   stitches are wide), round 1 into a chain between half and double the chain's loops.
+//! * Round 2 at most doubles (or halves) round 1; after it no round changes by more than
+//!   `step` stitches (the 1.3 · 2πh/w), and never more than double or half. Where the
+//!   contours ask for more (a jump between wrap sides, a branch), the change is spread over the
+//!   neighbouring rounds by least squares, so the rounds either side take their share.
+//! * A single round that sticks out (a contour longer than both neighbours) is smoothed with
+//!   its neighbours first (a median of three): following it would make a ruffle.
+//! * Where a round's shaping goes all the way round (`round[r]`), counts whose change divides
+//!   the round below (so the round is one unit repeated: `[sc 3, inc] x6`) are preferred, as
+//!   long as they cost no more than a count about one stitch (or one in 25) off the
+//!   surface's; the last round, which is sewn on, keeps to its own.
+//!
+//! Dynamic programming over (round, count) with a band of counts each round can reach.
+
+/// Cost of a change of count, per stitch (a tie-break towards even rounds in noisy contours).
+const CHANGE: f64 = 0.02;
+/// How much more the last round's count (the edge that is sewn on) keeps to its contour.
+const EDGE: f64 = 6.0;
+/// The worth of a clean repeat, against the squared relative error of a count.
+const CLEAN: f64 = 1.05;
+
+/// The counts of every round, in working order.
+///
+/// `want[r]`: the surface's own count of round r; `chain`: the loops of a foundation chain
+/// (`None` for a magic ring of `ring` stitches); `step`: the largest change after round 2;
+/// `round[r]`: whether round r's shaping is spread all the way round (clean repeats wanted);
+/// `min_round`: the fewest stitches of a round.
+pub(crate) fn counts(
+    want: &[usize],
+    chain: Option<usize>,
+    ring: usize,
+    step: usize,
+    round: &[bool],
+    min_round: usize,
+) -> Vec<usize> {
+    let len = want.len();
+    if len == 0 {
+        return Vec::new();
+    }
+    let target = median3(want);
+    let step = step.max(1);
+    // The band of counts each round may take: what the round below can reach, kept near
+    // the surface's count (but never empty).
+    let mut lo = vec![0usize; len];
+    let mut hi = vec![0usize; len];
+    for r in 0..len {
+        let (reach_lo, reach_hi) = match (r, chain) {
+            (0, None) => (ring, ring),
+            (0, Some(base)) => (base.div_ceil(2), 2 * base),
+            (1, _) => (lo[0].div_ceil(2), 2 * hi[0]),
+            _ => (
+                lo[r - 1].saturating_sub(step).max(lo[r - 1].div_ceil(2)),
+                (hi[r - 1] + step).min(2 * hi[r - 1]),
+            ),
+        };
+        let reach_lo = reach_lo.max(min_round);
+        let reach_hi = reach_hi.max(reach_lo);
+        let t = target[r];
+        let near_lo = (t / 2).saturating_sub(3 * step);
+        let near_hi = 2 * t + 3 * step;
+        let (a, b) = (reach_lo.max(near_lo), reach_hi.min(near_hi));
+        if a <= b {
+            lo[r] = a;
+            hi[r] = b;
+        } else if near_hi < reach_lo {
+            lo[r] = reach_lo;
+            hi[r] = reach_lo;
+        } else {
+            lo[r] = reach_hi;
+            hi[r] = reach_hi;
+        }
+    }
+    // Forward pass: cheapest cost of every (round, count), and where it came from.
+    // The last round is sewn to its neighbour along the seam: it keeps closer to its length.
+    let fidelity = |r: usize, c: usize| -> f64 {
+        let t = target[r].max(1) as f64;
+        let e = c as f64 - t;
+        let weight = if r + 1 == len { EDGE } else { 1.0 };
+        weight * e * e / t
+    };
+    // What a clean repeat is worth: about the fidelity cost of a count one stitch (or one in
+    // 25) off the surface's; nothing on the last round, whose length is sewn on.
+    let clean_penalty = |r: usize| -> f64 {
+        if r + 1 == len {
+            return 0.0;
+        }
+        let t = target[r].max(1) as f64;
+        CLEAN * (1.0f64).max(t / 25.0).powi(2) / t
+    };
+    let mut cost: Vec<Vec<f64>> = Vec::with_capacity(len);
+    let mut from: Vec<Vec<usize>> = Vec::with_capacity(len);
+    cost.push((lo[0]..=hi[0]).map(|c| fidelity(0, c)).collect());
+    from.push(vec![0; hi[0] - lo[0] + 1]);
+    for r in 1..len {
+        let mut row = Vec::with_capacity(hi[r] - lo[r] + 1);
+        let mut back = Vec::with_capacity(hi[r] - lo[r] + 1);
+        for c in lo[r]..=hi[r] {
+            let mut best = (f64::INFINITY, lo[r - 1]);
+            // Counts of the round below that c can be worked into.
+            let (p_lo, p_hi) = if r == 1 {
+                (c.div_ceil(2), 2 * c)
+            } else {
+                (
+                    c.saturating_sub(step).max(c.div_ceil(2)),
+                    (c + step).min(2 * c),
+                )
+            };
+            for p in p_lo.max(lo[r - 1])..=p_hi.min(hi[r - 1]) {
+                let mut k = cost[r - 1][p - lo[r - 1]] + CHANGE * c.abs_diff(p) as f64;
+                let d = c.abs_diff(p);
+                if round.get(r).copied().unwrap_or(false) && d > 0 && (d == 1 || p % d != 0) {
+                    k += clean_penalty(r);
+                }
+                if k < best.0 {
+                    best = (k, p);
+                }
+            }
+            row.push(best.0 + fidelity(r, c));
+            back.push(best.1);
+        }
+        cost.push(row);
+        from.push(back);
+    }
+    // Backtrack from the cheapest last count.
+    let last = len - 1;
+    let mut c = (lo[last]..=hi[last])
+        .min_by(|&a, &b| cost[last][a - lo[last]].total_cmp(&cost[last][b - lo[last]]))
+        .unwrap_or(lo[last]);
+    let mut out = vec![0; len];
+    for r in (0..len).rev() {
+        out[r] = c;
+        if r > 0 {
+            c = from[r][c - lo[r]];
+        }
+    }
+    out
+}
+
+/// Each count replaced by the median of it and its neighbours (the ends kept).
+fn median3(v: &[usize]) -> Vec<usize> {
+    let mut out = v.to_vec();
+    for i in 1..v.len().saturating_sub(1) {
+        let mut w = [v[i - 1], v[i], v[i + 1]];
+        w.sort_unstable();
+        out[i] = w[1];
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(c: &[usize], chain: Option<usize>, ring: usize, step: usize) {
+        if chain.is_none() {
+            assert_eq!(c[0], ring);
+        }
+        for r in 1..c.len() {
+            assert!(c[r] <= 2 * c[r - 1] && 2 * c[r] >= c[r - 1], "{c:?}");
+            if r >= 2 {
+                assert!(c[r].abs_diff(c[r - 1]) <= step, "{c:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_disk_grows_by_six() {
+        let want: Vec<usize> = (1..=10).map(|k| 6 * k).collect();
+        let c = counts(&want, None, 6, 8, &[true; 10], 3);
+        assert_eq!(c, want);
+    }
+
+    #[test]
+    fn jumps_are_spread_over_the_neighbours() {
+        let want = [6, 12, 18, 20, 22, 50, 52, 54, 54];
+        let c = counts(&want, None, 6, 8, &[false; 9], 3);
+        check(&c, None, 6, 8);
+        // The jump of 28 is taken over several rounds, before and after it.
+        assert!(c[4] > 22 && c[5] < 50, "{c:?}");
+    }
+
+    #[test]
+    fn a_ruffle_is_smoothed_away() {
+        let want = [6, 12, 18, 24, 30, 30, 38, 30, 30, 30];
+        let c = counts(&want, None, 6, 8, &[false; 10], 3);
+        assert_eq!(c[6], 30, "{c:?}");
+    }
+
+    #[test]
+    fn round_pieces_take_clean_repeats() {
+        let want = [6, 12, 17, 23, 29, 35, 40, 44, 47, 48];
+        let round = [true; 10];
+        let c = counts(&want, None, 6, 8, &round, 3);
+        check(&c, None, 6, 8);
+        for r in 1..c.len() {
+            let d = c[r].abs_diff(c[r - 1]);
+            assert!(d == 0 || (d > 1 && c[r - 1].is_multiple_of(d)), "{c:?}");
+            assert!(c[r].abs_diff(want[r]) * 6 <= want[r] + 6, "{c:?}");
+        }
+    }
+
+    #[test]
+    fn decreases_are_limited_too() {
+        let want = [6, 12, 18, 40, 40, 30, 12, 6];
+        let c = counts(&want, None, 6, 8, &[false; 8], 3);
+        check(&c, None, 6, 8);
+    }
+
+    #[test]
+    fn a_chain_start_stays_within_its_loops() {
+        let want = [30, 36, 42];
+        let c = counts(&want, Some(10), 6, 8, &[false; 3], 3);
+        assert!(c[0] <= 20, "{c:?}");
+        check(&c, Some(10), 6, 8);
+    }
+}
