@@ -42,8 +42,8 @@ pub fn clean(mesh: Mesh) -> Result<(Mesh, Vec<Warning>)> {
             "no faces left: every face is degenerate (zero area or a repeated vertex)",
         ));
     }
-    make_manifold(&mut mesh, &mut warnings);
-    orient(&mut mesh, &mut warnings);
+    let edges = make_manifold(&mut mesh, &mut warnings);
+    orient(&mut mesh, edges, &mut warnings);
     drop_unused(&mut mesh);
     Ok((mesh, warnings))
 }
@@ -122,13 +122,28 @@ fn weld(mut mesh: Mesh) -> Mesh {
         };
         let mut grid: HashMap<(i64, i64, i64), Vec<u32>, foldhash::fast::FixedState> =
             HashMap::with_capacity_and_hasher(n, foldhash::fast::FixedState::default());
+        // A bit per hashed cell, set once the cell holds a representative: nearly all of a
+        // vertex's 27 cells are empty, and the bit says so without probing the map.
+        let shift = 64 - (8 * n).next_power_of_two().max(64).trailing_zeros();
+        let mut occupied = vec![0u64; 1usize << (64 - shift - 6)];
+        let bit = |(x, y, z): (i64, i64, i64)| {
+            let h = (x as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                ^ (y as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
+                ^ (z as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
+            (h.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize
+        };
         for (i, p) in mesh.positions.iter().enumerate() {
             let (x, y, z) = cell(*p);
             let mut found = None;
             'search: for dx in -1..=1 {
                 for dy in -1..=1 {
                     for dz in -1..=1 {
-                        if let Some(list) = grid.get(&(x + dx, y + dy, z + dz)) {
+                        let c = (x + dx, y + dy, z + dz);
+                        let b = bit(c);
+                        if occupied[b / 64] >> (b % 64) & 1 == 0 {
+                            continue;
+                        }
+                        if let Some(list) = grid.get(&c) {
                             for &r in list {
                                 if mesh.positions[reps[r as usize] as usize].distance(*p) <= tol {
                                     found = Some(r);
@@ -145,6 +160,8 @@ fn weld(mut mesh: Mesh) -> Mesh {
                     let r = reps.len() as u32;
                     reps.push(i as u32);
                     grid.entry((x, y, z)).or_default().push(r);
+                    let b = bit((x, y, z));
+                    occupied[b / 64] |= 1 << (b % 64);
                     r
                 }
             };
@@ -354,8 +371,9 @@ fn list_places(points: &[DVec3]) -> String {
 /// (corners joined through twin edges) its own copy of the vertex. On an edge with more than
 /// two faces the faces are paired by angle around the edge, neighbours with opposite
 /// directions along it (two sheets touching along an edge come apart); the others become
-/// boundary there.
-fn make_manifold(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
+/// boundary there. Returns the faces around each edge ([`edge_runs`]) when no face changed
+/// (the usual case), so orienting need not sort them again.
+fn make_manifold(mesh: &mut Mesh, warnings: &mut Vec<Warning>) -> Option<Vec<EdgeFace>> {
     let edges = edge_runs(&mesh.triangles);
     let mut sets = Sets((0..3 * mesh.triangles.len() as u32).collect());
     let mut edge_places = Vec::new();
@@ -413,6 +431,8 @@ fn make_manifold(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
             list_places(&pinched)
         )));
     }
+    // Faces change only where a vertex was split or a face detached (on a bad edge).
+    (split.is_empty() && edge_places.is_empty()).then_some(edges)
 }
 
 /// The corner of face `f` at vertex `v`, as an index into the corner sets.
@@ -535,10 +555,11 @@ fn detach(mesh: &mut Mesh, f: u32, edge: [u32; 2]) {
 }
 
 /// Flips faces so that each connected component is consistently oriented, then turns closed
-/// components (and open ones that clearly enclose a volume) outward.
-fn orient(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
+/// components (and open ones that clearly enclose a volume) outward. `edges`: the mesh's
+/// [`edge_runs`], if already at hand.
+fn orient(mesh: &mut Mesh, edges: Option<Vec<EdgeFace>>, warnings: &mut Vec<Warning>) {
     let nf = mesh.triangles.len();
-    let edges = edge_runs(&mesh.triangles);
+    let edges = edges.unwrap_or_else(|| edge_runs(&mesh.triangles));
     // Neighbour across each edge: (face, same direction along the edge?).
     let mut twin = vec![[None::<(u32, bool)>; 3]; nf];
     let mut boundary = vec![false; nf];

@@ -129,13 +129,26 @@ fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
                 to: cb,
             };
             let moved: Vec<DVec3> = a.iter().map(|&p| motion.axes * (p - ca) + cb).collect();
-            let d = 0.5 * (mean_nearest(&moved, b) + mean_nearest(b, &moved));
             // A thin piece (an ear) fits turned over nearly as well as mirrored, with its
             // inside out: the simplest motion (fewest flips, axes kept) wins unless another
             // fits clearly better.
             let flips = signs.count_ones() as f64;
             let turned = if perm == [0, 1, 2] { 0.0 } else { 1.0 };
-            let score = d * (1.0 + 0.15 * flips + 0.5 * turned);
+            let weight = 1.0 + 0.15 * flips + 0.5 * turned;
+            // A motion stops being measured once it cannot beat the best so far: the score
+            // only grows as distances are added (a bound, so the same motion wins).
+            let beaten = |m1: f64, m2: f64| {
+                best.as_ref()
+                    .is_some_and(|(bs, _, _)| 0.5 * (m1 + m2) * weight >= *bs)
+            };
+            let Some(m1) = mean_nearest(&moved, b, |m| beaten(m, 0.0)) else {
+                continue;
+            };
+            let Some(m2) = mean_nearest(b, &moved, |m| beaten(m1, m)) else {
+                continue;
+            };
+            let d = 0.5 * (m1 + m2);
+            let score = d * weight;
             if best.as_ref().is_none_or(|(bs, _, _)| score < *bs) {
                 best = Some((score, d, motion));
             }
@@ -144,17 +157,23 @@ fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
     best.filter(|(_, d, _)| *d < w).map(|(_, _, m)| m)
 }
 
-/// The mean distance from each point of `a` to its nearest in `b`.
-fn mean_nearest(a: &[DVec3], b: &[DVec3]) -> f64 {
-    a.iter()
-        .map(|p| {
-            b.iter()
-                .map(|q| p.distance_squared(*q))
-                .fold(f64::INFINITY, f64::min)
-                .sqrt()
-        })
-        .sum::<f64>()
-        / a.len().max(1) as f64
+/// The mean distance from each point of `a` to its nearest in `b`, or `None` as soon as
+/// `give_up` says so of the mean so far (a lower bound of the whole mean: every distance not
+/// yet added is at least 0), checked every 16 points.
+fn mean_nearest(a: &[DVec3], b: &[DVec3], give_up: impl Fn(f64) -> bool) -> Option<f64> {
+    let n = a.len().max(1) as f64;
+    let mut sum = 0.0;
+    for (i, p) in a.iter().enumerate() {
+        sum += b
+            .iter()
+            .map(|q| p.distance_squared(*q))
+            .fold(f64::INFINITY, f64::min)
+            .sqrt();
+        if i % 16 == 15 && give_up(sum / n) {
+            return None;
+        }
+    }
+    Some(sum / n)
 }
 
 #[cfg(test)]
