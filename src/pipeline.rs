@@ -103,15 +103,22 @@ pub struct Loaded {
 pub fn load_scaled(path: &Path, scale: Scale) -> Result<Loaded> {
     let bytes = crate::files::read(path, mesh::MAX_OBJ_BYTES, "OBJ")?;
     let sha256 = sha256_hex(&bytes);
-    let (mut mesh, warnings) = mesh::load_obj_bytes(path, bytes)?;
-    let model_unit_mm = scale_to_mm(&mut mesh, scale)
-        .ok_or_else(|| Error::input(path, "the model has no extent (all vertices coincide)"))?;
+    let (mesh, model_unit_mm, warnings) = mesh_scaled(path, bytes, scale)?;
     Ok(Loaded {
         mesh,
         model_unit_mm,
         warnings,
         sha256,
     })
+}
+
+/// The OBJ at `path` (its `bytes`) loaded and scaled to millimetres, with the millimetres per
+/// model unit and the loader's warnings ([`load_scaled`] without the file's hash).
+fn mesh_scaled(path: &Path, bytes: Vec<u8>, scale: Scale) -> Result<(Mesh, f64, Vec<Warning>)> {
+    let (mut mesh, warnings) = mesh::load_obj_bytes(path, bytes)?;
+    let model_unit_mm = scale_to_mm(&mut mesh, scale)
+        .ok_or_else(|| Error::input(path, "the model has no extent (all vertices coincide)"))?;
+    Ok((mesh, model_unit_mm, warnings))
 }
 
 /// Scales `mesh` (in model units) to millimetres: by the given millimetres per unit, or so that
@@ -510,8 +517,11 @@ pub fn simulate(project: &mut Project, project_path: &Path) -> Option<Warning> {
     let mut warning = None;
     let mut reference = None;
     for path in candidates {
-        match load_scaled(&path, Scale::UnitMm(project.model_unit_mm)) {
-            Ok(Loaded { mesh, .. }) => {
+        // The reference surface alone: no hash of the file (a tenth of simulating Spot).
+        let mesh = crate::files::read(&path, mesh::MAX_OBJ_BYTES, "OBJ")
+            .and_then(|bytes| mesh_scaled(&path, bytes, Scale::UnitMm(project.model_unit_mm)));
+        match mesh {
+            Ok((mesh, ..)) => {
                 reference = Some(crate::mesh::closest::SurfaceIndex::new(
                     &mesh.positions,
                     &mesh.triangles,
