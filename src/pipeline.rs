@@ -336,15 +336,24 @@ pub fn generate(
     progress(Stage::Colour);
     let clock = Instant::now();
     let solid = solid_colours(seam_file.as_ref(), input.seams)?;
+    // The face first (from the model's paint, not the stitches'): the stitches under the eyes
+    // do not compete for yarns.
+    let colour::FaceFound { face, hidden } = colour::find_face(
+        &mesh,
+        &patterns,
+        &pattern_faces,
+        input.settings.stitch_width_mm,
+    );
     let colour::Painted {
         mut palette,
         warnings: colour_warnings,
-    } = colour::paint_patches(
+    } = colour::paint_visible(
         &mesh,
         &mut patterns,
         &pattern_faces,
         &solid,
         input.settings.max_colours,
+        &hidden,
     );
     warnings.extend(colour_warnings);
     let mut seams: Vec<project::Seam> = joins
@@ -356,12 +365,6 @@ pub fn generate(
         })
         .chain(branch_seams)
         .collect();
-    let colour::FaceFound { face, hidden } = colour::find_face(
-        &mesh,
-        &patterns,
-        &pattern_faces,
-        input.settings.stitch_width_mm,
-    );
     let pieces = patterns.len();
     colour::plan(
         &mut patterns,

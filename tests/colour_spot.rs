@@ -346,12 +346,11 @@ fn spot_in_the_default_colour_work_has_few_changes_and_still_its_spots() {
     assert_eq!(dark, BIG_SPOTS.len(), "{dark} of the big spots are dark");
     assert_eq!(at(275.0, 830.0).name, "pink");
     assert_eq!(at(143.0, 58.0).name, "grey");
-    // The inner ears are grey appliqués on the ears: light grey, or (since #11's shaping moved
-    // the ears' stitches and the palette now takes the inner ears' few light grey stitches for
-    // a blend of cream and grey) the hooves' grey.
+    // The inner ears are light grey appliqués on the ears (the eyes' black, under the safety
+    // eyes, does not take light grey's place among the six yarns).
     for (x, y) in [(60.0, 440.0), (500.0, 478.0)] {
         assert!(
-            grey_near(&project, point_at_pixel(&mesh, x, y)),
+            light_grey_near(&project, point_at_pixel(&mesh, x, y)),
             "inner ear at ({x}, {y})"
         );
     }
@@ -376,19 +375,14 @@ fn dark_near(patterns: &[PatchPattern], palette: &[knit3d::project::Yarn], p: DV
         .any(|s| lightness(palette[s.colour as usize].rgb) < 90.0)
 }
 
-/// Whether a stitch within 6 mm of `p` is light grey or grey (an inner ear).
-fn grey_near(project: &knit3d::project::Project, p: DVec3) -> bool {
+/// Whether a stitch within 6 mm of `p` is light grey (an inner ear).
+fn light_grey_near(project: &knit3d::project::Project, p: DVec3) -> bool {
     project
         .patches
         .iter()
         .flat_map(|p| p.rounds.iter().flat_map(|r| &r.stitches))
         .filter(|s| glam::Vec3::from_array(s.pos).as_dvec3().distance(p) <= 6.0)
-        .any(|s| {
-            matches!(
-                project.palette[s.colour as usize].name.as_str(),
-                "light grey" | "grey"
-            )
-        })
+        .any(|s| project.palette[s.colour as usize].name == "light grey")
 }
 
 /// Every appliqué is a workable flat piece of one yarn, sewn on by an appliqué seam, and the

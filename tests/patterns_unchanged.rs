@@ -40,7 +40,7 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
         "spot/spot_textured.obj",
         "tests/fixtures/spot.seams.ron",
         1938,
-        "81fe019f0e248ecc",
+        "4d44d25ee5d3e38d",
     ),
     (
         "stanford-bunny/stanford-bunny.obj",

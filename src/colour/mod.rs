@@ -27,7 +27,7 @@ mod specks;
 pub use changes::{ColourChange, changes};
 pub use face::{FaceFound, find_face};
 pub use names::{DEFAULT_YARN, NAMES, name_of, parse_colour};
-pub use paint::{Painted, paint, paint_patches};
+pub use paint::{Painted, paint, paint_patches, paint_visible};
 pub use palette::{BLEND_DELTA_E, MIN_YARN_DELTA_E};
 pub use plan::plan;
 pub use sample::{Sampler, face_colour, has_paint, sample_texture};

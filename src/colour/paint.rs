@@ -53,9 +53,37 @@ pub fn paint_patches(
     solid: &[(String, [u8; 3])],
     max_colours: usize,
 ) -> Painted {
+    paint_visible(mesh, patterns, faces, solid, max_colours, &[])
+}
+
+/// [`paint_patches`], with `hidden[i]` the stitches of pattern `i` that no yarn will show
+/// (under a safety eye or embroidery: see [`super::find_face`]; may be shorter than
+/// `patterns`): their paint does not compete for the `max_colours` yarns, so the black of
+/// painted eyes does not take the place of a colour the crocheter works (Spot's light grey
+/// inner ears). They still take the nearest yarn; the colour plan covers them.
+pub fn paint_visible(
+    mesh: &Mesh,
+    patterns: &mut [PatchPattern],
+    faces: &[Vec<u32>],
+    solid: &[(String, [u8; 3])],
+    max_colours: usize,
+    hidden: &[Vec<bool>],
+) -> Painted {
     let (solids, warnings) = Solids::new(patterns, solid, max_colours);
     let samples = sample(mesh, patterns, faces, &solids);
-    let (centres, fallback) = quantise(&samples, patterns, &solids, max_colours);
+    let shown: Vec<Vec<Option<[u8; 3]>>> = samples
+        .iter()
+        .enumerate()
+        .map(|(i, s)| match hidden.get(i) {
+            Some(h) => s
+                .iter()
+                .zip(h.iter().chain(std::iter::repeat(&false)))
+                .map(|(c, &h)| if h { None } else { *c })
+                .collect(),
+            None => s.clone(),
+        })
+        .collect();
+    let (centres, fallback) = quantise(&shown, patterns, &solids, max_colours);
     let graphs: Vec<Option<Vec<Vec<usize>>>> = patterns
         .iter()
         .map(|p| solids.of(&p.name).is_none().then(|| neighbours(p)))
