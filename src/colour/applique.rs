@@ -34,16 +34,8 @@ pub fn applique(
     h: f32,
 ) -> Option<(PatchPattern, Seam)> {
     let stitches: Vec<(usize, usize, Vec3)> = base
-        .rounds
-        .iter()
-        .enumerate()
-        .flat_map(|(r, round)| {
-            round
-                .stitches
-                .iter()
-                .enumerate()
-                .map(move |(s, st)| (r, s, Vec3::from_array(st.pos)))
-        })
+        .indexed_stitches()
+        .map(|(r, s, st)| (r, s, Vec3::from_array(st.pos)))
         .collect();
     let points: Vec<Vec3> = island
         .iter()

@@ -86,16 +86,8 @@ impl Stitches {
 
     fn new(pattern: &PatchPattern) -> Stitches {
         let all: Vec<(usize, usize, [f32; 3])> = pattern
-            .rounds
-            .iter()
-            .enumerate()
-            .flat_map(|(r, round)| {
-                round
-                    .stitches
-                    .iter()
-                    .enumerate()
-                    .map(move |(s, st)| (r, s, st.pos))
-            })
+            .indexed_stitches()
+            .map(|(r, s, st)| (r, s, st.pos))
             .collect();
         let boxes = all
             .chunks(Self::RUN)

@@ -83,6 +83,17 @@ impl PatchPattern {
     pub fn stitch_count(&self) -> usize {
         self.rounds.iter().map(|r| r.stitches.len()).sum()
     }
+
+    /// Every stitch in working order with its round and its place in the round.
+    pub fn indexed_stitches(&self) -> impl Iterator<Item = (usize, usize, &Stitch)> + '_ {
+        self.rounds.iter().enumerate().flat_map(|(r, round)| {
+            round
+                .stitches
+                .iter()
+                .enumerate()
+                .map(move |(s, st)| (r, s, st))
+        })
+    }
 }
 
 /// Why a pattern cannot be crocheted.

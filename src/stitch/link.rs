@@ -378,25 +378,17 @@ fn distance_to_shaped(shaped: &[bool], n: usize) -> Vec<f64> {
         return away;
     }
     // Two sweeps round the loop each way.
-    let mut last = f64::INFINITY;
-    for k in 0..2 * n {
-        let i = k % n;
-        last = if shaped.get(i).copied().unwrap_or(false) {
-            0.0
-        } else {
-            last + 1.0
-        };
-        away[i] = away[i].min(last);
-    }
-    let mut last = f64::INFINITY;
-    for k in (0..2 * n).rev() {
-        let i = k % n;
-        last = if shaped.get(i).copied().unwrap_or(false) {
-            0.0
-        } else {
-            last + 1.0
-        };
-        away[i] = away[i].min(last);
+    for backward in [false, true] {
+        let mut last = f64::INFINITY;
+        for j in 0..2 * n {
+            let i = (if backward { 2 * n - 1 - j } else { j }) % n;
+            last = if shaped.get(i).copied().unwrap_or(false) {
+                0.0
+            } else {
+                last + 1.0
+            };
+            away[i] = away[i].min(last);
+        }
     }
     away
 }

@@ -6,8 +6,8 @@ use super::keymap::{Action, Context};
 use super::progress::{self, Mark, PatchProgress, Progress};
 use super::style::Look;
 use crate::export::finishing::{self, FaceStep, FaceStepKind, PieceFinish};
-use crate::pattern::Stitch;
 use crate::pattern::written::{Part, round_parts};
+use crate::pattern::{Round, Stitch};
 use crate::project::Project;
 
 /// Marks further apart than this (seconds) are a pause, not crochet time.
@@ -215,12 +215,7 @@ impl App {
     /// Round `r` of the shown patch as written parts ([`round_parts`], with the colour the
     /// rounds before it end in), written once and kept.
     pub fn round_parts(&self, r: usize) -> Vec<Part> {
-        let Some(round) = self
-            .project
-            .patches
-            .get(self.patch)
-            .and_then(|p| p.rounds.get(r))
-        else {
+        let Some(round) = self.round_of_patch(r) else {
             return Vec::new();
         };
         let key = (self.patch, r, self.terms);
@@ -342,12 +337,7 @@ impl App {
     /// Stitches of round `r` made up to and including stitch `s`, counted as a crocheter counts
     /// a round (an increase makes two): the first and last of the stitch's own.
     pub fn count_at(&self, r: usize, s: usize) -> (u32, u32) {
-        let Some(round) = self
-            .project
-            .patches
-            .get(self.patch)
-            .and_then(|p| p.rounds.get(r))
-        else {
+        let Some(round) = self.round_of_patch(r) else {
             return (0, 0);
         };
         let before: u32 = round.stitches.iter().take(s).map(|st| st.makes).sum();
@@ -381,25 +371,23 @@ impl App {
             .map_or(0, |p| p.rounds.len())
     }
 
-    /// Stitches in round `r` of the current patch.
-    pub fn round_len(&self, r: usize) -> usize {
+    /// Round `r` of the current patch, if it has one.
+    fn round_of_patch(&self, r: usize) -> Option<&Round> {
         self.project
             .patches
             .get(self.patch)
             .and_then(|p| p.rounds.get(r))
-            .map_or(0, |r| r.stitches.len())
+    }
+
+    /// Stitches in round `r` of the current patch.
+    pub fn round_len(&self, r: usize) -> usize {
+        self.round_of_patch(r).map_or(0, |r| r.stitches.len())
     }
 
     /// The stitch under the cursor, if the patch has one there.
     pub fn stitch(&self) -> Option<&Stitch> {
         let (r, s) = self.cursor();
-        self.project
-            .patches
-            .get(self.patch)?
-            .rounds
-            .get(r)?
-            .stitches
-            .get(s)
+        self.round_of_patch(r)?.stitches.get(s)
     }
 
     /// Flat index (through the patch) of round `r`, stitch `s` of the current patch.
