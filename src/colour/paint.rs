@@ -71,19 +71,7 @@ pub fn paint_visible(
 ) -> Painted {
     let (solids, warnings) = Solids::new(patterns, solid, max_colours);
     let samples = sample(mesh, patterns, faces, &solids);
-    let shown: Vec<Vec<Option<[u8; 3]>>> = samples
-        .iter()
-        .enumerate()
-        .map(|(i, s)| match hidden.get(i) {
-            Some(h) => s
-                .iter()
-                .zip(h.iter().chain(std::iter::repeat(&false)))
-                .map(|(c, &h)| if h { None } else { *c })
-                .collect(),
-            None => s.clone(),
-        })
-        .collect();
-    let (centres, fallback) = quantise(&shown, patterns, &solids, max_colours);
+    let (centres, fallback) = quantise(&samples, hidden, patterns, &solids, max_colours);
     let graphs: Vec<Option<Vec<Vec<usize>>>> = patterns
         .iter()
         .map(|p| solids.of(&p.name).is_none().then(|| neighbours(p)))
@@ -181,16 +169,26 @@ fn sample(
 }
 
 /// The yarn centres (fixed yarns first, they never move; then free yarns chosen by k-means),
-/// and the yarn that takes stitches without paint.
+/// and the yarn that takes stitches without paint. `hidden[i][k]`: stitch `k` of pattern `i`
+/// is under the face, and its paint is left out of the choice.
 fn quantise(
     samples: &[Vec<Option<[u8; 3]>>],
+    hidden: &[Vec<bool>],
     patterns: &[PatchPattern],
     solids: &Solids,
     max_colours: usize,
 ) -> (Vec<Lab3>, usize) {
     let mut histogram: BTreeMap<[u8; 3], f64> = BTreeMap::new();
-    for rgb in samples.iter().flatten().flatten() {
-        *histogram.entry(*rgb).or_default() += 1.0;
+    for (i, s) in samples.iter().enumerate() {
+        let hidden = hidden.get(i).map_or(&[][..], |h| h.as_slice());
+        for (k, rgb) in s.iter().enumerate() {
+            // A stitch under the face shows no yarn: its paint chooses none.
+            if let Some(rgb) = rgb
+                && !hidden.get(k).copied().unwrap_or(false)
+            {
+                *histogram.entry(*rgb).or_default() += 1.0;
+            }
+        }
     }
     let bins: Vec<(Lab3, f64)> = histogram.iter().map(|(c, w)| (lab_of(*c), *w)).collect();
     let fixed_lab: Vec<Lab3> = solids.fixed.iter().map(|c| lab_of(*c)).collect();
