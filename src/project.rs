@@ -214,11 +214,11 @@ impl Project {
         Ok(project)
     }
 
+    /// The project file's text: `ron`'s pretty form (depth 6, one-space indent), with the
+    /// stitch lists (nearly all of the file) written by [`stitches::write`], byte for byte
+    /// what `ron` writes for them.
     pub fn to_ron(&self) -> String {
-        let config = ron::ser::PrettyConfig::new()
-            .depth_limit(6)
-            .indentor(" ".to_string());
-        ron::ser::to_string_pretty(self, config).expect("a project always serialises")
+        stitches::write(self).unwrap_or_else(|| ron_text(self))
     }
 
     /// Reads and checks the project at `path` ([`crate::files::read_text`], then
@@ -244,6 +244,14 @@ impl Project {
     pub fn is_imported(&self) -> bool {
         self.model.faces == 0
     }
+}
+
+/// `value` in the project file's `ron` form.
+fn ron_text<T: Serialize>(value: &T) -> String {
+    let config = ron::ser::PrettyConfig::new()
+        .depth_limit(6)
+        .indentor(" ".to_string());
+    ron::ser::to_string_pretty(value, config).expect("a project always serialises")
 }
 
 impl Project {

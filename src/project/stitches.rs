@@ -1,16 +1,105 @@
-//! The stitch lists of a project file, read without `ron`: they are nearly all of the file (a
-//! 58k-stitch toy's project is 5 MB of lines like
+//! The stitch lists of a project file, read and written without `ron`: they are nearly all of
+//! the file (a 58k-stitch toy's project is 5 MB of lines like
 //! `(kind: sc, into: 1, makes: 1, colour: 0, pos: (1.7, -31.7, 76.2)),`) and `ron` reads them
 //! at about 30 MB/s, too slow for the follower to open a big toy at once. Every list in the
 //! form [`Project::to_ron`](super::Project::to_ron) writes is read here and emptied in the
 //! text, and `ron` reads the rest; a list in any other form (comments, other field orders,
 //! hexadecimal numbers, `NaN`) leaves the whole text to `ron`, so what is read never differs.
+//!
+//! Writing is the same split the other way: `ron` writes the project with every round's list
+//! empty, and the lists are written into those places here, in `ron`'s own form (its pretty
+//! configuration's indentation, its `{:?}` floats), so the file is byte for byte what `ron`
+//! alone would write (a test compares them).
+
+use std::fmt::Write as _;
 
 use serde::Deserialize;
 use serde::de::IntoDeserializer;
 
 use super::Project;
-use crate::pattern::{Stitch, StitchKind};
+use crate::pattern::{PatchPattern, Round, Stitch, StitchKind};
+
+/// How a round's stitch list stands in the text `ron` writes when it is empty: on a line of its
+/// own at the round's depth (five levels of one-space indent). A string's text cannot hold it,
+/// since `ron` writes a string's line breaks as `\n`.
+const EMPTY: &str = "\n     stitches: [],\n";
+
+/// The project's text with its stitch lists written here and the rest by `ron`; `None` (for
+/// `ron` to write it all) should the empty lists not be found one for each round.
+pub(super) fn write(project: &Project) -> Option<String> {
+    let skeleton = Project {
+        format: project.format.clone(),
+        version: project.version,
+        settings: project.settings.clone(),
+        model: project.model.clone(),
+        model_unit_mm: project.model_unit_mm,
+        patches: project
+            .patches
+            .iter()
+            .map(|p| PatchPattern {
+                name: p.name.clone(),
+                start: p.start.clone(),
+                rounds: vec![Round::default(); p.rounds.len()],
+            })
+            .collect(),
+        seams: project.seams.clone(),
+        palette: project.palette.clone(),
+        warnings: project.warnings.clone(),
+        timings: project.timings.clone(),
+        stuffed: project.stuffed.clone(),
+        notes: project.notes.clone(),
+        face: project.face.clone(),
+    };
+    let text = super::ron_text(&skeleton);
+    let rounds = project.patches.iter().flat_map(|p| &p.rounds);
+    let stitches: usize = rounds.clone().map(|r| r.stitches.len()).sum();
+    // Each stitch's line is under a hundred bytes.
+    let mut out = String::with_capacity(text.len() + stitches * 100);
+    let mut rest = text.as_str();
+    for round in rounds {
+        let at = rest.find(EMPTY)?;
+        // Up to and with `stitches: [`.
+        let open = at + EMPTY.len() - "],\n".len();
+        out.push_str(&rest[..open]);
+        if !round.stitches.is_empty() {
+            for stitch in &round.stitches {
+                out.push_str("\n      ");
+                write_stitch(&mut out, stitch);
+                out.push(',');
+            }
+            out.push_str("\n     ");
+        }
+        rest = &rest[open..];
+    }
+    (!rest.contains(EMPTY)).then_some(())?;
+    out.push_str(rest);
+    Some(out)
+}
+
+/// One stitch as `ron` writes it past its depth limit: on one line, `, ` between fields.
+fn write_stitch(out: &mut String, s: &Stitch) {
+    out.push_str(match s.kind {
+        StitchKind::Sc => "(kind: sc, into: ",
+        StitchKind::Inc => "(kind: inc, into: ",
+        StitchKind::Dec => "(kind: dec, into: ",
+    });
+    let _ = write!(
+        out,
+        "{}, makes: {}, colour: {}, pos: (",
+        s.into, s.makes, s.colour
+    );
+    for (k, &v) in s.pos.iter().enumerate() {
+        if k > 0 {
+            out.push_str(", ");
+        }
+        // `ron` writes a negative NaN's sign itself (`{:?}` leaves it out).
+        if v.is_nan() && v.is_sign_negative() {
+            out.push('-');
+        }
+        let _ = write!(out, "{v:?}");
+    }
+    out.push_str("))");
+}
 
 /// How every round's list begins in the written text.
 const KEY: &str = "stitches: [";
@@ -168,6 +257,23 @@ mod tests {
             let fast = read(&text).expect("the written form is read");
             assert_eq!(fast, by_ron(&text));
             assert_eq!(fast, project);
+        }
+    }
+
+    #[test]
+    fn writes_what_ron_writes() {
+        let mut odd = samples::ball();
+        // Floats `{:?}` writes in other forms, a negative NaN, an empty round, a name that
+        // holds the text of an empty list.
+        let stitch = &mut odd.patches[0].rounds[1].stitches[0];
+        stitch.pos = [1e-7, -3.4e38, f32::NAN];
+        odd.patches[0].rounds[1].stitches[1].pos = [-f32::NAN, f32::INFINITY, -0.0];
+        odd.patches[0].rounds[2].stitches[0].pos = [1.0, 1e16, 123456.79];
+        odd.patches[0].rounds.push(crate::pattern::Round::default());
+        odd.patches[0].name = "ball\n     stitches: [],\n".into();
+        for project in [samples::ball(), samples::large_project(500), odd] {
+            let fast = write(&project).expect("the lists are found");
+            assert_eq!(fast, super::super::ron_text(&project));
         }
     }
 
