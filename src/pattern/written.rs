@@ -207,7 +207,12 @@ pub fn fold(kinds: &[StitchKind]) -> Vec<Item> {
                 let Some(twice) = *twice else {
                     continue;
                 };
-                consider(j, p, twice + digits(len / p) - 1);
+                let whole = if len == n {
+                    whole_unit_bonus(kinds[j], kinds[j + p - 1])
+                } else {
+                    0
+                };
+                consider(j, p, twice + digits(len / p) - 1 - whole);
             }
         }
         let (c, k, j, period) = choice.expect("a run of length 1 is always possible");
@@ -241,11 +246,23 @@ fn item_cost(item: &Item) -> usize {
         Item::Repeat(unit, _) => {
             let first = unit[0].0;
             let last = unit[unit.len() - 1].0;
-            text + if first == last { 8 } else { 0 } + if first != StitchKind::Sc { 1 } else { 0 }
+            text + if first == last { SPLIT_RUN } else { 0 }
+                + if first != StitchKind::Sc { 1 } else { 0 }
         }
         Item::Run(..) => text,
     }
 }
+
+/// What [`item_cost`]'s split-run penalty gives back when one repeat is the whole stretch
+/// folded (a whole round, or all of it between colour changes): a designer writes
+/// `[sc, inc, sc 3] x2 (12)`, one clean repeat, rather than `sc, inc, sc 4, inc, sc 3`; only
+/// beside other items does a unit that splits a run read worse than the runs written out.
+fn whole_unit_bonus(first: StitchKind, last: StitchKind) -> usize {
+    if first == last { SPLIT_RUN } else { 0 }
+}
+
+/// [`item_cost`]'s penalty for a repeat whose unit begins and ends with the same stitch.
+const SPLIT_RUN: usize = 8;
 
 /// True when the round is worked into a magic ring (every stitch has `into` 0).
 fn in_magic_ring(round: &Round) -> bool {
@@ -438,8 +455,8 @@ pub(crate) mod tests {
         let mut cost_at = vec![(0usize, 0usize); n + 1];
         for i in 1..=n {
             let mut choice: Option<(usize, usize, usize, Item)> = None;
-            let mut consider = |j: usize, item: Item| {
-                let (c, k) = (cost_at[j].0 + item_cost(&item), cost_at[j].1 + 1);
+            let mut consider = |j: usize, bonus: usize, item: Item| {
+                let (c, k) = (cost_at[j].0 + item_cost(&item) - bonus, cost_at[j].1 + 1);
                 if choice
                     .as_ref()
                     .is_none_or(|(bc, bk, _, _)| (c, k) < (*bc, *bk))
@@ -450,7 +467,7 @@ pub(crate) mod tests {
             for j in (0..i).rev() {
                 let len = i - j;
                 if kinds[j..i].iter().all(|&k| k == kinds[j]) {
-                    consider(j, Item::Run(kinds[j], len as u32));
+                    consider(j, 0, Item::Run(kinds[j], len as u32));
                 }
                 for p in 2..=len / 2 {
                     if len % p != 0 || (j..i - p).any(|k| kinds[k] != kinds[k + p]) {
@@ -458,7 +475,12 @@ pub(crate) mod tests {
                     }
                     let unit = runs(&kinds[j..j + p]);
                     if unit.len() >= 2 {
-                        consider(j, Item::Repeat(unit, (len / p) as u32));
+                        let whole = if len == n {
+                            whole_unit_bonus(kinds[j], kinds[j + p - 1])
+                        } else {
+                            0
+                        };
+                        consider(j, whole, Item::Repeat(unit, (len / p) as u32));
                     }
                 }
             }
@@ -475,6 +497,24 @@ pub(crate) mod tests {
         }
         items.reverse();
         items
+    }
+
+    #[test]
+    fn a_whole_round_that_repeats_is_one_repeat_even_when_its_unit_splits_a_run() {
+        use StitchKind::{Inc, Sc};
+        let text = |kinds: &[StitchKind]| {
+            fold(kinds)
+                .iter()
+                .map(|i| i.write(Terms::Us))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        // The teddy's ear, 10 → 12, and its head's second round, 6 → 8.
+        assert_eq!(
+            text(&[Sc, Inc, Sc, Sc, Sc, Sc, Inc, Sc, Sc, Sc]),
+            "[sc, inc, sc 3] x2"
+        );
+        assert_eq!(text(&[Sc, Inc, Sc, Sc, Inc, Sc]), "[sc, inc, sc] x2");
     }
 
     #[test]
