@@ -1,35 +1,65 @@
 //! Distance from a point to a closed polyline, in O(log n) per query.
 //!
-//! A balanced kd-tree over the polyline's vertices finds the nearest vertex; the distance is then
-//! the least over the few segments around it. When the segments are short next to the distance
-//! asked for (the wrapping asks for distances around a row height, along contours whose segments
-//! are a fraction of one) this is exact but for an error below `L² / (8 d)` for segment length L.
+//! The nearest polyline vertex is found in a bounding-box tree over runs of consecutive vertices
+//! (a contour's neighbouring points are near each other in space, so the boxes of a run are
+//! tight, and building it costs one pass, no sorting); the distance is then the least over the
+//! few segments around that vertex. When the segments are short next to the distance asked for
+//! (the wrapping asks for distances around a row height, along contours whose segments are a
+//! fraction of one) this is exact but for an error below `L² / (8 d)` for segment length L.
 //! A uniform grid would cost O(d / L) segment tests per query, growing with mesh resolution:
-//! this keeps the wrapping linear in the number of vertices. Hand-written (60 lines) rather than
-//! a kd-tree crate because those bring a dozen dependencies for what is one query.
+//! this keeps the wrapping linear in the number of vertices. Hand-written rather than a
+//! spatial-index crate because those bring a dozen dependencies for what is one query.
+//!
+//! Where two vertices are exactly as near (a contour through a mesh vertex has the same point
+//! twice), the answer is the one the previous index, a kd-tree over the vertices, gave (kept
+//! for that case only, built when first needed), so the contours are bit for bit what they were.
+
+use std::cell::OnceCell;
 
 use glam::DVec3;
 
+/// Vertices per leaf of the box tree.
 const LEAF: usize = 8;
+/// Vertices per leaf of the kd-tree that settles ties.
+const KD_LEAF: usize = 8;
 
-/// A closed polyline with a kd-tree over its vertices.
+/// A closed polyline with a box tree over its runs of vertices.
 pub(crate) struct PolylineDistance<'a> {
     points: &'a [DVec3],
-    /// Vertex indices in kd-tree order: the node of range `lo..hi` is at `(lo + hi) / 2`.
-    order: Vec<u32>,
-    /// The split axis of the node at each position.
-    axis: Vec<u8>,
+    /// The boxes of the implicit tree: node `k` covers a range of vertices, its children
+    /// `2k + 1` and `2k + 2` the two halves (the first `(lo + hi) / 2 - lo` and the rest).
+    boxes: Vec<[DVec3; 2]>,
+    /// The kd-tree over the vertices that breaks ties as the wrapping always has.
+    kd: OnceCell<KdTree>,
+}
+
+/// The nearest vertex to a point: its squared distance and index, and whether another vertex
+/// (not the hint) is exactly as near.
+struct Nearest {
+    d2: f64,
+    index: u32,
+    tie: bool,
 }
 
 impl<'a> PolylineDistance<'a> {
     pub fn new(points: &'a [DVec3]) -> Self {
-        let mut order: Vec<u32> = (0..points.len() as u32).collect();
-        let mut axis = vec![0u8; points.len()];
-        build(points, &mut order, &mut axis);
+        let n = points.len();
+        let mut boxes = Vec::new();
+        if n > 0 {
+            // The deepest level: halving the larger part until it fits a leaf.
+            let mut size = n;
+            let mut depth = 0;
+            while size > LEAF {
+                size = size.div_ceil(2);
+                depth += 1;
+            }
+            boxes = vec![[DVec3::ZERO; 2]; (2usize << depth) - 1];
+            build_boxes(points, &mut boxes, 0, 0, n);
+        }
         PolylineDistance {
             points,
-            order,
-            axis,
+            boxes,
+            kd: OnceCell::new(),
         }
     }
 
@@ -41,14 +71,17 @@ impl<'a> PolylineDistance<'a> {
         if n == 0 {
             return (f64::INFINITY, 0);
         }
-        let mut best = (f64::INFINITY, 0u32);
-        if let Some(h) = hint.filter(|&h| (h as usize) < n) {
-            best = (self.points[h as usize].distance_squared(q), h);
-        }
-        self.search(q, 0, n, &mut best);
-        let j = best.1 as usize;
-        let mut d2 = best.0;
+        let hint = hint.filter(|&h| (h as usize) < n);
+        let found = self.nearest(q, hint);
+        let (mut d2, j) = if found.tie && hint != Some(found.index) {
+            self.kd
+                .get_or_init(|| KdTree::new(self.points))
+                .nearest(self.points, q, hint)
+        } else {
+            (found.d2, found.index)
+        };
         if n >= 2 {
+            let j = j as usize;
             // The segments on either side of the nearest vertex, and one more each way, so a
             // nearest vertex just past the nearest segment's end still finds it.
             for k in 0..4 {
@@ -57,7 +90,7 @@ impl<'a> PolylineDistance<'a> {
                 d2 = d2.min(segment_distance_squared(q, self.points[a], self.points[b]));
             }
         }
-        (d2.sqrt(), best.1)
+        (d2.sqrt(), j)
     }
 
     /// Like [`Self::distance`], but exact only when the distance is at least `threshold`:
@@ -97,10 +130,125 @@ impl<'a> PolylineDistance<'a> {
         self.distance(q, Some(start as u32))
     }
 
-    fn search(&self, q: DVec3, lo: usize, hi: usize, best: &mut (f64, u32)) {
+    /// The vertex nearest `q`, starting from `hint`'s distance. Boxes exactly as far as the best
+    /// so far are still opened, so a tie is always seen.
+    fn nearest(&self, q: DVec3, hint: Option<u32>) -> Nearest {
+        let mut best = match hint {
+            Some(h) => Nearest {
+                d2: self.points[h as usize].distance_squared(q),
+                index: h,
+                tie: false,
+            },
+            None => Nearest {
+                d2: f64::INFINITY,
+                index: 0,
+                tie: true,
+            },
+        };
+        if box_distance2(&self.boxes[0], q) <= best.d2 {
+            self.visit(q, 0, 0, self.points.len(), &mut best);
+        }
+        best
+    }
+
+    /// Searches node `k` (over `points[lo..hi]`, its box no farther than the best), the nearer
+    /// child first.
+    fn visit(&self, q: DVec3, k: usize, lo: usize, hi: usize, best: &mut Nearest) {
         if hi - lo <= LEAF {
+            for (i, p) in self.points[lo..hi].iter().enumerate() {
+                let d2 = p.distance_squared(q);
+                if d2 < best.d2 {
+                    *best = Nearest {
+                        d2,
+                        index: (lo + i) as u32,
+                        tie: false,
+                    };
+                } else if d2 == best.d2 && (lo + i) as u32 != best.index {
+                    best.tie = true;
+                }
+            }
+            return;
+        }
+        let mid = (lo + hi) / 2;
+        let (a, b) = (2 * k + 1, 2 * k + 2);
+        let (da, db) = (
+            box_distance2(&self.boxes[a], q),
+            box_distance2(&self.boxes[b], q),
+        );
+        if da <= db {
+            if da <= best.d2 {
+                self.visit(q, a, lo, mid, best);
+            }
+            if db <= best.d2 {
+                self.visit(q, b, mid, hi, best);
+            }
+        } else {
+            if db <= best.d2 {
+                self.visit(q, b, mid, hi, best);
+            }
+            if da <= best.d2 {
+                self.visit(q, a, lo, mid, best);
+            }
+        }
+    }
+}
+
+/// Fills the box of node `k` over `points[lo..hi]` and those below it.
+fn build_boxes(points: &[DVec3], boxes: &mut [[DVec3; 2]], k: usize, lo: usize, hi: usize) {
+    if hi - lo <= LEAF {
+        let mut b = [points[lo], points[lo]];
+        for p in &points[lo + 1..hi] {
+            b[0] = b[0].min(*p);
+            b[1] = b[1].max(*p);
+        }
+        boxes[k] = b;
+        return;
+    }
+    let mid = (lo + hi) / 2;
+    build_boxes(points, boxes, 2 * k + 1, lo, mid);
+    build_boxes(points, boxes, 2 * k + 2, mid, hi);
+    let (a, b) = (boxes[2 * k + 1], boxes[2 * k + 2]);
+    boxes[k] = [a[0].min(b[0]), a[1].max(b[1])];
+}
+
+/// The squared distance from `q` to a box: no more than that of any point in it, in floating
+/// point too (each term is rounded the same way as a point's, and rounding is monotone).
+fn box_distance2(b: &[DVec3; 2], q: DVec3) -> f64 {
+    let g = (b[0] - q).max(q - b[1]).max(DVec3::ZERO);
+    g.x * g.x + g.y * g.y + g.z * g.z
+}
+
+/// A balanced kd-tree over the vertices: how the wrapping settled a tie between two vertices
+/// exactly as near (the hint if it is one of them, else the first one met).
+struct KdTree {
+    /// Vertex indices in kd-tree order: the node of range `lo..hi` is at `(lo + hi) / 2`.
+    order: Vec<u32>,
+    /// The split axis of the node at each position.
+    axis: Vec<u8>,
+}
+
+impl KdTree {
+    fn new(points: &[DVec3]) -> Self {
+        let mut order: Vec<u32> = (0..points.len() as u32).collect();
+        let mut axis = vec![0u8; points.len()];
+        kd_build(points, &mut order, &mut axis);
+        KdTree { order, axis }
+    }
+
+    /// The squared distance to the nearest vertex and its index.
+    fn nearest(&self, points: &[DVec3], q: DVec3, hint: Option<u32>) -> (f64, u32) {
+        let mut best = (f64::INFINITY, 0u32);
+        if let Some(h) = hint {
+            best = (points[h as usize].distance_squared(q), h);
+        }
+        self.search(points, q, 0, points.len(), &mut best);
+        best
+    }
+
+    fn search(&self, points: &[DVec3], q: DVec3, lo: usize, hi: usize, best: &mut (f64, u32)) {
+        if hi - lo <= KD_LEAF {
             for &i in &self.order[lo..hi] {
-                let d2 = self.points[i as usize].distance_squared(q);
+                let d2 = points[i as usize].distance_squared(q);
                 if d2 < best.0 {
                     *best = (d2, i);
                 }
@@ -109,7 +257,7 @@ impl<'a> PolylineDistance<'a> {
         }
         let mid = (lo + hi) / 2;
         let i = self.order[mid];
-        let p = self.points[i as usize];
+        let p = points[i as usize];
         let d2 = p.distance_squared(q);
         if d2 < best.0 {
             *best = (d2, i);
@@ -121,16 +269,16 @@ impl<'a> PolylineDistance<'a> {
         } else {
             ((mid + 1, hi), (lo, mid))
         };
-        self.search(q, near.0, near.1, best);
+        self.search(points, q, near.0, near.1, best);
         if delta * delta < best.0 {
-            self.search(q, far.0, far.1, best);
+            self.search(points, q, far.0, far.1, best);
         }
     }
 }
 
-fn build(points: &[DVec3], order: &mut [u32], axis: &mut [u8]) {
+fn kd_build(points: &[DVec3], order: &mut [u32], axis: &mut [u8]) {
     let n = order.len();
-    if n <= LEAF {
+    if n <= KD_LEAF {
         return;
     }
     // Split the widest extent at its median.
@@ -154,8 +302,8 @@ fn build(points: &[DVec3], order: &mut [u32], axis: &mut [u8]) {
     axis[mid] = ax as u8;
     let (left, right) = order.split_at_mut(mid);
     let (al, ar) = axis.split_at_mut(mid);
-    build(points, left, al);
-    build(points, &mut right[1..], &mut ar[1..]);
+    kd_build(points, left, al);
+    kd_build(points, &mut right[1..], &mut ar[1..]);
 }
 
 /// Squared distance from `q` to the segment `a`–`b`.
@@ -194,6 +342,49 @@ mod tests {
                 assert!((below - brute).abs() < 1e-3, "{below} vs {brute}");
             } else {
                 assert!(below < 4.0 && below >= brute - 1e-9, "{below} vs {brute}");
+            }
+        }
+    }
+
+    /// The box tree gives the kd-tree's answer, ties included: a contour with every point
+    /// twice (as where it runs through mesh vertices) and queries on its points and between.
+    #[test]
+    fn agrees_with_the_kd_tree_on_ties() {
+        let mut pts: Vec<DVec3> = Vec::new();
+        for i in 0..120 {
+            let a = i as f64 / 120.0 * std::f64::consts::TAU;
+            let p = DVec3::new(8.0 * a.cos(), 5.0 * a.sin(), (2.0 * a).sin());
+            pts.push(p);
+            if i % 3 == 0 {
+                pts.push(p);
+            }
+        }
+        let tree = PolylineDistance::new(&pts);
+        let kd = KdTree::new(&pts);
+        let n = pts.len();
+        for k in 0..600 {
+            let q = if k % 2 == 0 {
+                pts[k % n]
+            } else {
+                DVec3::new(
+                    (k as f64 * 0.37).sin() * 10.0,
+                    (k as f64 * 0.91).cos() * 7.0,
+                    (k as f64 * 0.13).sin() * 2.0,
+                )
+            };
+            for hint in [None, Some((k * 13 % n) as u32), Some((k % n) as u32)] {
+                let (d2, j) = kd.nearest(&pts, q, hint);
+                let mut expected = d2;
+                for s in 0..4 {
+                    let a = (j as usize + n + s - 2) % n;
+                    expected = expected.min(segment_distance_squared(q, pts[a], pts[(a + 1) % n]));
+                }
+                let (d, i) = tree.distance(q, hint);
+                assert_eq!(
+                    (d.to_bits(), i),
+                    (expected.sqrt().to_bits(), j),
+                    "query {k}"
+                );
             }
         }
     }

@@ -17,11 +17,10 @@ pub(crate) struct Surface {
     pub vertex_area: Vec<f64>,
     /// Longest edge after refinement.
     pub max_edge: f64,
-    /// CSR adjacency: the neighbours of `v` are `nbr[nbr_start[v]..nbr_start[v + 1]]`, each with
-    /// the index of the edge to it in `nbr_edge`.
+    /// CSR adjacency: the neighbours of `v` are `nbr[nbr_start[v]..nbr_start[v + 1]]`, sorted.
+    /// The edge from `a` to a larger `b` is numbered by the place of `b` in `nbr`.
     nbr_start: Vec<u32>,
     nbr: Vec<u32>,
-    nbr_edge: Vec<u32>,
     /// CSR vertex to triangles.
     tri_start: Vec<u32>,
     tri: Vec<u32>,
@@ -63,7 +62,6 @@ impl Surface {
         let Adjacency {
             nbr_start,
             nbr,
-            nbr_edge,
             edge_count,
         } = adjacency;
 
@@ -108,7 +106,6 @@ impl Surface {
             max_edge,
             nbr_start,
             nbr,
-            nbr_edge,
             tri_start,
             tri,
             edge_count: edge_count as usize,
@@ -125,21 +122,21 @@ impl Surface {
 
     /// The index of the edge between `a` and `b`, if they are neighbours.
     pub fn edge(&self, a: u32, b: u32) -> Option<u32> {
+        let (a, b) = if a < b { (a, b) } else { (b, a) };
         let lo = self.nbr_start[a as usize] as usize;
         let hi = self.nbr_start[a as usize + 1] as usize;
         self.nbr[lo..hi]
             .binary_search(&b)
             .ok()
-            .map(|k| self.nbr_edge[lo + k])
+            .map(|k| (lo + k) as u32)
     }
 }
 
-/// Vertex adjacency in CSR form with every undirected edge numbered, built by counting (no
-/// global sort: the neighbour lists are short).
+/// Vertex adjacency in CSR form, built by counting (no global sort: the neighbour lists are
+/// short). Every undirected edge is numbered by its place in the smaller vertex's list.
 struct Adjacency {
     nbr_start: Vec<u32>,
     nbr: Vec<u32>,
-    nbr_edge: Vec<u32>,
     edge_count: u32,
 }
 
@@ -160,8 +157,9 @@ impl Adjacency {
         for t in triangles {
             for i in 0..3 {
                 let (a, b, c) = (t[i], t[(i + 1) % 3], t[(i + 2) % 3]);
-                raw[fill[a as usize] as usize] = b;
-                raw[fill[a as usize] as usize + 1] = c;
+                let f = fill[a as usize] as usize;
+                raw[f] = b;
+                raw[f + 1] = c;
                 fill[a as usize] += 2;
             }
         }
@@ -170,7 +168,7 @@ impl Adjacency {
         let mut nbr = Vec::with_capacity(raw.len() / 2 + nv);
         for v in 0..nv {
             let list = &mut raw[start[v] as usize..start[v + 1] as usize];
-            list.sort_unstable();
+            sort_short(list);
             let mut last = u32::MAX;
             for &u in list.iter() {
                 if u != last {
@@ -180,33 +178,47 @@ impl Adjacency {
             }
             nbr_start[v + 1] = nbr.len() as u32;
         }
-        let mut nbr_edge = vec![u32::MAX; nbr.len()];
-        let mut edge_count = 0u32;
-        for a in 0..nv {
-            for k in nbr_start[a] as usize..nbr_start[a + 1] as usize {
-                let b = nbr[k] as usize;
-                if a < b {
-                    nbr_edge[k] = edge_count;
-                    let lo = nbr_start[b] as usize;
-                    let hi = nbr_start[b + 1] as usize;
-                    if let Ok(j) = nbr[lo..hi].binary_search(&(a as u32)) {
-                        nbr_edge[lo + j] = edge_count;
-                    }
-                    edge_count += 1;
-                }
-            }
-        }
+        let edge_count = nbr.len() as u32;
         Adjacency {
             nbr_start,
             nbr,
-            nbr_edge,
             edge_count,
         }
     }
 }
 
-fn ordered(a: u32, b: u32) -> (u32, u32) {
-    if a < b { (a, b) } else { (b, a) }
+/// Sorts a vertex's neighbour list: insertion sort for the usual dozen, the library's beyond.
+fn sort_short(list: &mut [u32]) {
+    if list.len() > 32 {
+        list.sort_unstable();
+        return;
+    }
+    for i in 1..list.len() {
+        let x = list[i];
+        let mut j = i;
+        while j > 0 && list[j - 1] > x {
+            list[j] = list[j - 1];
+            j -= 1;
+        }
+        list[j] = x;
+    }
+}
+
+/// The key of an undirected edge: the smaller vertex in the high half.
+fn edge_key(a: u32, b: u32) -> u64 {
+    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+    ((lo as u64) << 32) | hi as u64
+}
+
+/// Which of a triangle's edges (`t[i]`–`t[i + 1]`, bit `i`) are longer than `sqrt(max_sq)`.
+fn long_edges(p: &[DVec3], t: [u32; 3], max_sq: f64) -> u8 {
+    let mut mask = 0;
+    for i in 0..3 {
+        if p[t[i] as usize].distance_squared(p[t[(i + 1) % 3] as usize]) > max_sq {
+            mask |= 1 << i;
+        }
+    }
+    mask
 }
 
 /// Splits every edge longer than `sqrt(max_sq)` at its midpoint, pass after pass, keeping the
@@ -220,21 +232,28 @@ fn refine(
     boundary: &mut Vec<u32>,
     max_sq: f64,
 ) {
-    let long = |p: &[DVec3], a: u32, b: u32| p[a as usize].distance_squared(p[b as usize]) > max_sq;
-    let (mut active, done): (Vec<[u32; 3]>, Vec<[u32; 3]>) = triangles
-        .iter()
-        .partition(|t| (0..3).any(|i| long(positions, t[i], t[(i + 1) % 3])));
+    // The triangles still to split, with the mask of their long edges.
+    let mut active: Vec<([u32; 3], u8)> = Vec::new();
+    let mut done: Vec<[u32; 3]> = Vec::with_capacity(triangles.len());
+    for &t in triangles.iter() {
+        match long_edges(positions, t, max_sq) {
+            0 => done.push(t),
+            mask => active.push((t, mask)),
+        }
+    }
     *triangles = done;
+    let mut split: Vec<u64> = Vec::new();
+    let mut next: Vec<([u32; 3], u8)> = Vec::new();
     // Each pass halves the longest edge; 40 passes cover any ratio of sizes a float holds.
     for _ in 0..40 {
         if active.is_empty() {
             break;
         }
-        let mut split: Vec<(u32, u32)> = Vec::new();
-        for t in &active {
+        split.clear();
+        for &(t, mask) in &active {
             for i in 0..3 {
-                if long(positions, t[i], t[(i + 1) % 3]) {
-                    split.push(ordered(t[i], t[(i + 1) % 3]));
+                if mask & (1 << i) != 0 {
+                    split.push(edge_key(t[i], t[(i + 1) % 3]));
                 }
             }
         }
@@ -244,27 +263,41 @@ fn refine(
             break;
         }
         let base = positions.len() as u32;
-        for &(a, b) in &split {
-            positions.push(0.5 * (positions[a as usize] + positions[b as usize]));
+        positions.reserve(split.len());
+        for &k in &split {
+            let (a, b) = ((k >> 32) as usize, (k & 0xffff_ffff) as usize);
+            positions.push(0.5 * (positions[a] + positions[b]));
         }
+        // Only a long edge can have been split (every long edge of an active triangle was).
         let mid = |a: u32, b: u32| -> Option<u32> {
             split
-                .binary_search(&ordered(a, b))
+                .binary_search(&edge_key(a, b))
                 .ok()
                 .map(|i| base + i as u32)
         };
-        let mut next: Vec<[u32; 3]> = Vec::with_capacity(active.len() * 3);
-        for &v in &active {
-            let m = [mid(v[0], v[1]), mid(v[1], v[2]), mid(v[2], v[0])];
-            let mut out: Vec<[u32; 3]> = Vec::with_capacity(4);
-            match m.iter().filter(|x| x.is_some()).count() {
-                0 => out.push(v),
+        next.clear();
+        triangles.reserve(active.len() * 2);
+        for &(v, mask) in &active {
+            let m = [0, 1, 2].map(|i| {
+                if mask & (1 << i) != 0 {
+                    mid(v[i], v[(i + 1) % 3])
+                } else {
+                    None
+                }
+            });
+            let mut out = [[0u32; 3]; 4];
+            let count = match m.iter().filter(|x| x.is_some()).count() {
+                0 => {
+                    out[0] = v;
+                    1
+                }
                 1 => {
                     let i = m.iter().position(|x| x.is_some()).unwrap_or(0);
                     let r = [v[i], v[(i + 1) % 3], v[(i + 2) % 3]];
                     let m01 = m[i].unwrap_or(r[0]);
-                    out.push([r[0], m01, r[2]]);
-                    out.push([m01, r[1], r[2]]);
+                    out[0] = [r[0], m01, r[2]];
+                    out[1] = [m01, r[1], r[2]];
+                    2
                 }
                 2 => {
                     // Rotate so the unsplit edge is (r2, r0).
@@ -272,15 +305,16 @@ fn refine(
                     let r = [v[(i + 1) % 3], v[(i + 2) % 3], v[i]];
                     let m01 = m[(i + 1) % 3].unwrap_or(r[0]);
                     let m12 = m[(i + 2) % 3].unwrap_or(r[1]);
-                    out.push([m01, r[1], m12]);
+                    out[0] = [m01, r[1], m12];
                     let p = |x: u32| positions[x as usize];
                     if p(r[0]).distance_squared(p(m12)) < p(m01).distance_squared(p(r[2])) {
-                        out.push([r[0], m01, m12]);
-                        out.push([r[0], m12, r[2]]);
+                        out[1] = [r[0], m01, m12];
+                        out[2] = [r[0], m12, r[2]];
                     } else {
-                        out.push([r[0], m01, r[2]]);
-                        out.push([m01, m12, r[2]]);
+                        out[1] = [r[0], m01, r[2]];
+                        out[2] = [m01, m12, r[2]];
                     }
+                    3
                 }
                 _ => {
                     let (m01, m12, m20) = (
@@ -288,27 +322,28 @@ fn refine(
                         m[1].unwrap_or(v[1]),
                         m[2].unwrap_or(v[2]),
                     );
-                    out.push([v[0], m01, m20]);
-                    out.push([m01, v[1], m12]);
-                    out.push([m20, m12, v[2]]);
-                    out.push([m01, m12, m20]);
+                    out[0] = [v[0], m01, m20];
+                    out[1] = [m01, v[1], m12];
+                    out[2] = [m20, m12, v[2]];
+                    out[3] = [m01, m12, m20];
+                    4
                 }
-            }
-            for t in out {
-                if (0..3).any(|i| long(positions, t[i], t[(i + 1) % 3])) {
-                    next.push(t);
-                } else {
-                    triangles.push(t);
+            };
+            for &t in &out[..count] {
+                match long_edges(positions, t, max_sq) {
+                    0 => triangles.push(t),
+                    mask => next.push((t, mask)),
                 }
             }
         }
-        active = next;
+        std::mem::swap(&mut active, &mut next);
         if boundary.len() >= 2 {
             let mut refined = Vec::with_capacity(boundary.len() * 2);
             for i in 0..boundary.len() {
                 let (a, b) = (boundary[i], boundary[(i + 1) % boundary.len()]);
                 refined.push(a);
-                if let Some(m) = mid(a, b) {
+                let long = positions[a as usize].distance_squared(positions[b as usize]) > max_sq;
+                if let Some(m) = long.then(|| mid(a, b)).flatten() {
                     refined.push(m);
                 }
             }
@@ -316,7 +351,7 @@ fn refine(
         }
     }
     // Whatever the guard left unrefined stays as it is.
-    triangles.append(&mut active);
+    triangles.extend(active.iter().map(|&(t, _)| t));
 }
 
 #[cfg(test)]
