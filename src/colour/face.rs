@@ -207,13 +207,15 @@ fn features(mesh: &Mesh, patterns: &[PatchPattern], faces: &[Vec<u32>]) -> Vec<F
     // Per face: its samples' lightness and colour.
     let mut samples: Vec<Vec<(f32, [u8; 3])>> = vec![Vec::new(); nt];
     let mut lightness: Vec<Vec<f32>> = vec![Vec::new(); patterns.len() + 1];
+    // A texture's samples repeat their colours: each colour's lightness is worked out once.
+    let mut lightness_of: HashMap<[u8; 3], f32, foldhash::fast::FixedState> = HashMap::default();
     for (t, tri) in mesh.triangles.iter().enumerate() {
         if tri.iter().any(|&v| v as usize >= nv) {
             continue;
         }
         for bary in &points {
             if let Some(rgb) = face_colour(mesh, t, *bary) {
-                let l = lab_of(rgb)[0];
+                let l = *lightness_of.entry(rgb).or_insert_with(|| lab_of(rgb)[0]);
                 samples[t].push((l, rgb));
                 lightness[piece_of[t].unwrap_or(patterns.len())].push(l);
             }
@@ -332,8 +334,10 @@ fn median(values: &mut [f32]) -> f32 {
     if values.is_empty() {
         return 100.0;
     }
-    values.sort_by(f32::total_cmp);
-    values[values.len() / 2]
+    // The middle of the sorted order, found without sorting the rest.
+    *values
+        .select_nth_unstable_by(values.len() / 2, f32::total_cmp)
+        .1
 }
 
 /// The long axis of weighted points on the plane of `normal`, and their extent along and

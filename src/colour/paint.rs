@@ -144,7 +144,8 @@ fn sample(
     faces: &[Vec<u32>],
     solids: &Solids,
 ) -> Vec<Vec<Option<[u8; 3]>>> {
-    let whole = Sampler::new(mesh);
+    // The whole mesh's sampler only when some pattern has no faces of its own.
+    let whole = std::cell::OnceCell::new();
     patterns
         .iter()
         .enumerate()
@@ -154,7 +155,11 @@ fn sample(
                 Some(f) if painted && !f.is_empty() => Sampler::on_faces(mesh, f),
                 _ => None,
             };
-            let sampler = own.as_ref().or(whole.as_ref()).filter(|_| painted);
+            let sampler = match &own {
+                Some(own) => Some(own),
+                None if painted => whole.get_or_init(|| Sampler::new(mesh)).as_ref(),
+                None => None,
+            };
             p.rounds
                 .iter()
                 .flat_map(|r| &r.stitches)

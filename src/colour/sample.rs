@@ -138,12 +138,20 @@ pub fn sample_texture(texture: &crate::mesh::Texture, u: f64, v: f64) -> Option<
     let clampi = |i: f64, n: usize| (i.max(0.0) as usize).min(n - 1);
     let (xa, xb) = (clampi(x0, w), clampi(x0 + 1.0, w));
     let (ya, yb) = (clampi(y0, h), clampi(y0 + 1.0, h));
-    let px = |x: usize, y: usize, ch: usize| texture.rgb[(y * w + x) * 3 + ch] as f64;
-    Some([0, 1, 2].map(|ch| {
-        let top = px(xa, ya, ch) * (1.0 - fx) + px(xb, ya, ch) * fx;
-        let bottom = px(xa, yb, ch) * (1.0 - fx) + px(xb, yb, ch) * fx;
-        (top * (1.0 - fy) + bottom * fy).round().clamp(0.0, 255.0) as u8
-    }))
+    // The four texels, each its three channels (indexed once, not per channel).
+    let texel = |x: usize, y: usize| {
+        let i = (y * w + x) * 3;
+        let t = &texture.rgb[i..i + 3];
+        [t[0] as f64, t[1] as f64, t[2] as f64]
+    };
+    let (a, b, c, d) = (texel(xa, ya), texel(xb, ya), texel(xa, yb), texel(xb, yb));
+    let mut out = [0u8; 3];
+    for ch in 0..3 {
+        let top = a[ch] * (1.0 - fx) + b[ch] * fx;
+        let bottom = c[ch] * (1.0 - fx) + d[ch] * fx;
+        out[ch] = (top * (1.0 - fy) + bottom * fy).round().clamp(0.0, 255.0) as u8;
+    }
+    Some(out)
 }
 
 fn unit_to_byte(c: f64) -> u8 {

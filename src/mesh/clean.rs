@@ -106,9 +106,14 @@ fn diagonal(mesh: &Mesh) -> f64 {
     (hi - lo).length()
 }
 
-/// Welds vertices within the tolerance with a hash grid of cell size = tolerance: a vertex
-/// only needs to look at its own and the 26 neighbouring cells. Greedy: each vertex joins the
-/// first earlier representative within reach, so the result follows the file's order.
+/// Welds vertices within the tolerance on a grid of cell size = tolerance: a vertex only
+/// needs to look at its own and the 26 neighbouring cells. Greedy: each vertex joins the
+/// first earlier representative within reach — the first in the order of the cells (x, then
+/// y, then z) and, within a cell, the earliest — so the result follows the file's order.
+///
+/// The vertices within reach of each other are found first, in one sweep over the vertices
+/// sorted by cell (nine pointers, one per neighbouring column of cells, only move forward);
+/// nearly every vertex has none, and the greedy pass then needs no lookups for it.
 fn weld(mut mesh: Mesh) -> Mesh {
     let tol = WELD_TOLERANCE * diagonal(&mesh);
     let n = mesh.positions.len();
@@ -120,51 +125,50 @@ fn weld(mut mesh: Mesh) -> Mesh {
             let c = ((p - lo) / tol).floor();
             (c.x as i64, c.y as i64, c.z as i64)
         };
-        let mut grid: HashMap<(i64, i64, i64), Vec<u32>, foldhash::fast::FixedState> =
-            HashMap::with_capacity_and_hasher(n, foldhash::fast::FixedState::default());
-        // A bit per hashed cell, set once the cell holds a representative: nearly all of a
-        // vertex's 27 cells are empty, and the bit says so without probing the map.
-        let shift = 64 - (8 * n).next_power_of_two().max(64).trailing_zeros();
-        let mut occupied = vec![0u64; 1usize << (64 - shift - 6)];
-        let bit = |(x, y, z): (i64, i64, i64)| {
-            let h = (x as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-                ^ (y as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
-                ^ (z as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
-            (h.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize
-        };
-        for (i, p) in mesh.positions.iter().enumerate() {
-            let (x, y, z) = cell(*p);
-            let mut found = None;
-            'search: for dx in -1..=1 {
-                for dy in -1..=1 {
-                    for dz in -1..=1 {
-                        let c = (x + dx, y + dy, z + dz);
-                        let b = bit(c);
-                        if occupied[b / 64] >> (b % 64) & 1 == 0 {
-                            continue;
-                        }
-                        if let Some(list) = grid.get(&c) {
-                            for &r in list {
-                                if mesh.positions[reps[r as usize] as usize].distance(*p) <= tol {
-                                    found = Some(r);
-                                    break 'search;
-                                }
-                            }
-                        }
+        let mut sorted: Vec<((i64, i64, i64), u32)> = mesh
+            .positions
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| (cell(p), i as u32))
+            .collect();
+        sorted.sort_unstable();
+        // (vertex, the cell of an earlier vertex within reach, that vertex).
+        let mut near: Vec<(u32, (i64, i64, i64), u32)> = Vec::new();
+        let mut column = [0usize; 9];
+        for &((x, y, z), i) in &sorted {
+            let p = mesh.positions[i as usize];
+            for (k, at) in column.iter_mut().enumerate() {
+                let (cx, cy) = (
+                    x.saturating_add(k as i64 / 3 - 1),
+                    y.saturating_add(k as i64 % 3 - 1),
+                );
+                let (first, last) = ((cx, cy, z.saturating_sub(1)), (cx, cy, z.saturating_add(1)));
+                while *at < sorted.len() && sorted[*at].0 < first {
+                    *at += 1;
+                }
+                for &(c, j) in sorted[*at..].iter().take_while(|e| e.0 <= last) {
+                    if j < i && mesh.positions[j as usize].distance(p) <= tol {
+                        near.push((i, c, j));
                     }
                 }
             }
-            map[i] = match found {
-                Some(r) => r,
-                None => {
-                    let r = reps.len() as u32;
-                    reps.push(i as u32);
-                    grid.entry((x, y, z)).or_default().push(r);
-                    let b = bit((x, y, z));
-                    occupied[b / 64] |= 1 << (b % 64);
-                    r
+        }
+        near.sort_unstable();
+        let mut rep_of = vec![u32::MAX; n];
+        let mut next = near.iter().peekable();
+        for (i, m) in map.iter_mut().enumerate() {
+            let mut found = None;
+            while let Some(&(_, _, j)) = next.next_if(|e| e.0 as usize == i) {
+                if found.is_none() && rep_of[j as usize] != u32::MAX {
+                    found = Some(rep_of[j as usize]);
                 }
-            };
+            }
+            *m = found.unwrap_or_else(|| {
+                let r = reps.len() as u32;
+                reps.push(i as u32);
+                rep_of[i] = r;
+                r
+            });
         }
     } else {
         // All vertices at one point (or none): they are one vertex.
@@ -739,6 +743,86 @@ impl Mesh {
             non_manifold_edges: non_manifold,
             boundary_loops,
             components,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The weld's rule, by brute force: each vertex joins the earlier representative within
+    /// the tolerance (in a neighbouring cell) that is first by cell, then by index.
+    fn weld_map_by_rule(positions: &[DVec3], tol: f64, lo: DVec3, by_cell: bool) -> Vec<u32> {
+        let cell = |p: DVec3| {
+            let c = ((p - lo) / tol).floor();
+            (c.x as i64, c.y as i64, c.z as i64)
+        };
+        let mut reps: Vec<u32> = Vec::new();
+        let mut map = Vec::new();
+        for (i, &p) in positions.iter().enumerate() {
+            let (x, y, z) = cell(p);
+            let found = (0..reps.len())
+                .filter(|&r| {
+                    let q = positions[reps[r] as usize];
+                    let (a, b, c) = cell(q);
+                    (a - x).abs() <= 1
+                        && (b - y).abs() <= 1
+                        && (c - z).abs() <= 1
+                        && q.distance(p) <= tol
+                })
+                .min_by_key(|&r| {
+                    let c = cell(positions[reps[r] as usize]);
+                    (if by_cell { c } else { (0, 0, 0) }, r)
+                });
+            map.push(match found {
+                Some(r) => r as u32,
+                None => {
+                    reps.push(i as u32);
+                    (reps.len() - 1) as u32
+                }
+            });
+        }
+        map
+    }
+
+    #[test]
+    fn welding_joins_the_first_representative_in_cell_order() {
+        // Clusters of points about a tolerance apart, so that a vertex often has several
+        // representatives within reach, in different cells.
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut positions = vec![DVec3::ZERO, DVec3::ONE];
+        let tol = WELD_TOLERANCE * 3f64.sqrt();
+        for _ in 0..60 {
+            let centre = DVec3::new(next(), next(), next());
+            for _ in 0..12 {
+                let jitter = DVec3::new(next(), next(), next()) - 0.5;
+                positions.push(centre + jitter * 3.0 * tol);
+            }
+        }
+        let n = positions.len() as u32;
+        let mesh = Mesh {
+            triangles: (0..n / 3).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
+            positions: positions.clone(),
+            ..Mesh::default()
+        };
+        let (lo, _) = mesh.bounds();
+        let tol = WELD_TOLERANCE * diagonal(&mesh);
+        let map = weld_map_by_rule(&positions, tol, lo, true);
+        // The points are close enough for the order of the cells to matter.
+        assert_ne!(map, weld_map_by_rule(&positions, tol, lo, false));
+        let welded = weld(mesh.clone());
+        let reps = map.iter().max().unwrap() + 1;
+        assert!((reps as usize) < positions.len() * 2 / 3, "{reps}");
+        assert_eq!(welded.positions.len(), reps as usize);
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            assert_eq!(welded.triangles[t], tri.map(|v| map[v as usize]));
         }
     }
 }
