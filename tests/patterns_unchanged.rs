@@ -46,7 +46,7 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
         "stanford-bunny/stanford-bunny.obj",
         "tests/fixtures/bunny.seams.ron",
         2053,
-        "7a975c6ce8aafefe",
+        "42e8c198cfa43378",
     ),
     (
         "teapot/teapot.obj",

@@ -59,7 +59,7 @@ fn piece(len: f64, tilt: f64, harmonics: &[f64], aspect: f64, h: f64) -> Contour
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(512))]
 
     #[test]
     fn random_round_pieces_keep_the_bars(
@@ -79,7 +79,7 @@ proptest! {
         prop_assert!(m.max_change as f64 <= m.limit, "{m} {counts:?}");
         prop_assert_eq!(m.mixed.0, 0, "{} {:?}", m, counts);
         prop_assert!(m.efficiency() >= 0.97, "{m} {counts:?}");
-        prop_assert!(m.column <= 4, "{m} {counts:?}");
+        prop_assert!(m.column <= 3, "{m} {counts:?}");
         prop_assert_eq!(m.ring6.0, 1, "{} {:?}", m, counts);
     }
 }

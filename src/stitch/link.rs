@@ -163,6 +163,62 @@ pub(crate) fn isotonic(v: &mut [f64]) {
     }
 }
 
+/// What linking the next round needs to know of a stitch (a loop) of the round below.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Mark {
+    /// It stands over the last shaping round's shaping stitches.
+    pub last: bool,
+    /// It stands over the shaping stitches of the shaping round before that.
+    pub before: bool,
+    /// It was made by a shaping stitch at the top of a column this many rounds tall: incs (or
+    /// decs, when `dec`) each worked into a stitch made by the last, counted as issue #11
+    /// counts them (only in rounds with room to avoid it); 0 when made by an sc.
+    pub column: u8,
+    pub dec: bool,
+}
+
+impl Mark {
+    /// The marks of the stitches a cell makes, from the marks of the loops it is worked into
+    /// (`under`: one, two for a dec). `shaping`: whether its round has any shaping; `room`:
+    /// whether it has room to keep its shaping out of the columns below (three stitches below
+    /// per shaping stitch).
+    pub(crate) fn made(kind: StitchKind, under: &[Mark], shaping: bool, room: bool) -> Mark {
+        let any_last = under.iter().any(|u| u.last);
+        let stacked = |dec: bool| -> u8 {
+            under
+                .iter()
+                .filter(|u| u.column > 0 && u.dec == dec)
+                .map(|u| u.column)
+                .max()
+                .unwrap_or(0)
+        };
+        match kind {
+            StitchKind::Sc if shaping => Mark {
+                before: any_last,
+                ..Mark::default()
+            },
+            StitchKind::Sc => Mark {
+                column: 0,
+                dec: false,
+                ..under.first().copied().unwrap_or_default()
+            },
+            StitchKind::Inc | StitchKind::Dec => {
+                let dec = kind == StitchKind::Dec;
+                Mark {
+                    last: true,
+                    before: any_last,
+                    column: if room {
+                        stacked(dec).saturating_add(1)
+                    } else {
+                        0
+                    },
+                    dec,
+                }
+            }
+        }
+    }
+}
+
 /// One cell between a round and the round below: a stitch worked into `below` (and the next,
 /// for a dec) that makes `top` (and the next, for an inc).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -180,11 +236,11 @@ pub(crate) struct Cell {
 /// standing over the last shaping round's shaping stitches). `regular`: false where the
 /// shaping must follow the geometry alone, side by side if need be (round 1 round a chain:
 /// the incs go at its ends, as in `3 sc in the last ch`).
-pub(crate) fn link(t: &[f64], n: usize, marks: &[u8], regular: bool) -> Vec<Cell> {
+pub(crate) fn link(t: &[f64], n: usize, marks: &[Mark], regular: bool) -> Vec<Cell> {
     let m = t.len() - 1;
     let x = invert(t, n);
-    let bit = |b: u8| -> Vec<bool> { marks.iter().map(|m| m & b != 0).collect() };
-    let (last, before) = (bit(1), bit(2));
+    let last: Vec<bool> = marks.iter().map(|k| k.last).collect();
+    let before: Vec<bool> = marks.iter().map(|k| k.before).collect();
     let away = distance_to_shaped(&last, n);
     let away2 = distance_to_shaped(&before, n);
     // Over below-stitch i lie x[i + 1] − x[i] stitches of this round; under stitch j lie
@@ -208,7 +264,7 @@ pub(crate) fn link(t: &[f64], n: usize, marks: &[u8], regular: bool) -> Vec<Cell
         (vec![false; n], plan)
     };
     // Round 1 round a chain follows the geometry alone (its incs at the chain's ends).
-    if regular && let Some(cells) = refine(&x, m, &plan_inc, &plan_dec, &last) {
+    if regular && let Some(cells) = refine(&x, m, &plan_inc, &plan_dec, marks) {
         return cells;
     }
     follow(n, m, &plan_inc, &plan_dec)
@@ -228,10 +284,17 @@ pub(crate) fn slant_of(t: &[f64], n: usize, cells: &[Cell]) -> f64 {
 const FREE_SLANT: f64 = 0.75;
 /// Cost of a shaping stitch the plan did not ask for, against the squared excess slant.
 const UNPLANNED: f64 = 1.5;
-/// Cost of two incs (or decs) side by side where the round has room to part them.
-const SIDE_BY_SIDE: f64 = 8.0;
+/// Cost of two incs (or decs) side by side where the round has room to part them: as much as
+/// a stitch leaning about 6 stitches (the group-cut Spot's and Teapot's junctions of contours
+/// put 5 incs together at 8, the bars allowing 5 %).
+const SIDE_BY_SIDE: f64 = 30.0;
 /// Cost of a shaping stitch worked over one of the last shaping round's (a column).
 const STACKED: f64 = 1.0;
+/// The tallest column of incs (or decs) worked each into the last's stitch (issue #11: no more
+/// than 3 rounds running).
+pub(crate) const MAX_COLUMN: u8 = 3;
+/// Cost of a shaping stitch that would make a column taller than [`MAX_COLUMN`].
+const COLUMN: f64 = 40.0;
 /// How far (in stitches) the linking may stray from the correspondence.
 const BAND: f64 = 5.0;
 
@@ -240,21 +303,31 @@ const BAND: f64 = 5.0;
 /// autoknit's row couplings do. Cost: each cell's slant beyond [`FREE_SLANT`], squared (the
 /// slant is how far its top is from where the correspondence `x` maps its bottom), plus
 /// [`UNPLANNED`] for an inc or dec the plan does not have, [`SIDE_BY_SIDE`] for two shaping
-/// stitches together where the round has room, [`STACKED`] for one over a `marks`ed stitch
-/// of the round below. Only the shaping the counts need: never an inc and a dec in one round.
+/// stitches together where the round has room, [`STACKED`] for one over a stitch of the round
+/// below that stands over the last shaping round's, [`COLUMN`] for one that would make a column
+/// taller than [`MAX_COLUMN`] (`marks`). Only the shaping the counts need: never an inc and a dec in one round.
 /// `None` when no linking stays within [`BAND`] of the correspondence.
 fn refine(
     x: &[f64],
     m: usize,
     plan_inc: &[bool],
     plan_dec: &[bool],
-    marks: &[bool],
+    marks: &[Mark],
 ) -> Option<Vec<Cell>> {
     let n = x.len() - 1;
     let (may_inc, may_dec) = (m > n, m < n);
     let room = 2 * m.abs_diff(n) <= n.min(m);
     let side_cost = if room { SIDE_BY_SIDE } else { 0.0 };
-    let marked = |i: usize| marks.get(i).copied().unwrap_or(false);
+    let marked = |i: usize| marks.get(i).is_some_and(|k| k.last);
+    // A shaping stitch worked into a loop at the top of a column MAX_COLUMN tall would make
+    // it taller (where the round has room to avoid that: three stitches below per shaping).
+    let column_room = 3 * m.abs_diff(n) <= n;
+    let tall = |i: usize, dec: bool| {
+        column_room
+            && marks
+                .get(i)
+                .is_some_and(|k| k.dec == dec && k.column >= MAX_COLUMN)
+    };
     let slant = |below: f64, top: f64| -> f64 {
         let s = (below - top).abs() - FREE_SLANT;
         if s > 0.0 { s * s } else { 0.0 }
@@ -307,7 +380,8 @@ fn refine(
                 && let Some(p) = idx(i - 1, j - 2)
             {
                 let extra = if plan_inc[i - 1] { 0.0 } else { UNPLANNED }
-                    + if marked(i - 1) { STACKED } else { 0.0 };
+                    + if marked(i - 1) { STACKED } else { 0.0 }
+                    + if tall(i - 1, false) { COLUMN } else { 0.0 };
                 let c = slant(x[i - 1], j as f64 - 1.5) + extra;
                 for sb in 0..2 {
                     let k = cost[p][sb] + c + if sb == 1 { side_cost } else { 0.0 };
@@ -325,6 +399,11 @@ fn refine(
                 let extra = if plan_dec[j - 1] { 0.0 } else { UNPLANNED }
                     + if marked(i - 2) || marked(i - 1) {
                         STACKED
+                    } else {
+                        0.0
+                    }
+                    + if tall(i - 2, true) || tall(i - 1, true) {
+                        COLUMN
                     } else {
                         0.0
                     };

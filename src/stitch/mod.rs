@@ -32,6 +32,7 @@ use glam::DVec3;
 use crate::Warning;
 use crate::settings::Settings;
 use crate::wrap::{Centre, Contours};
+use link::Mark;
 use polyline::{Closed, Open};
 
 pub use kind::StitchKind;
@@ -153,7 +154,7 @@ pub fn stitch(contours: &Contours, w: f64, h: f64, seed: Option<u64>) -> StitchM
     let counts = round_counts(&loops, &start, &gauge, &mut warnings);
     let mut rounds: Vec<StitchRound> = Vec::with_capacity(loops.len());
     rounds.push(first_round(&loops[0], &start, counts[0], seed));
-    let mut marks = vec![0u8; counts[0]];
+    let mut marks = vec![Mark::default(); counts[0]];
     // Whether the round below took a bend's stitches (so this one gives them back).
     let mut bent = false;
     for r in 1..loops.len() {
@@ -470,41 +471,43 @@ fn first_round(
 /// Step 4b: the next round on its contour, from the point nearest the round below's start
 /// (so the spiral's jog runs in a line), resampled by arc length and linked to the round
 /// below ([`link::link`]). `marks`: which of the round below's stitches stand over the last
-/// shaping round's shaping stitches (for the stagger); returns the same for this round.
+/// two shaping rounds' shaping stitches (for the stagger) and the columns of incs or decs
+/// they top; returns the same for this round.
 fn next_round(
     (contour, c): &(Option<usize>, Closed),
     below: &StitchRound,
     count: usize,
-    marks: &[u8],
-) -> (StitchRound, Vec<u8>, f64) {
+    marks: &[Mark],
+) -> (StitchRound, Vec<Mark>, f64) {
     let s0 = c.project(below.points[0]);
     let (points, mids) = c.resample(s0, count);
     let raw = link::nearest_indices(&points, &below.points, &below.mids);
     let t = link::correspondence(&raw, below.count());
     let cells = link::link(&t, below.count(), marks, true);
     let slant = link::slant_of(&t, below.count(), &cells);
-    let shaping = cells.iter().any(|cell| cell.kind != StitchKind::Sc);
-    // Bit 0: stands over the last shaping round's shaping stitches; bit 1: the one before.
-    let mut next_marks = vec![0u8; points.len()];
-    let mark = |i: usize| marks.get(i % marks.len().max(1)).copied().unwrap_or(0);
+    let shaping = cells
+        .iter()
+        .filter(|cell| cell.kind != StitchKind::Sc)
+        .count();
+    let room = 3 * shaping <= below.count();
+    let mut next_marks = vec![Mark::default(); points.len()];
+    let mark = |i: usize| {
+        marks
+            .get(i % marks.len().max(1))
+            .copied()
+            .unwrap_or_default()
+    };
     for cell in &cells {
-        match cell.kind {
-            StitchKind::Sc => {
-                next_marks[cell.top] = if shaping {
-                    (mark(cell.below) & 1) << 1
-                } else {
-                    mark(cell.below)
-                };
-            }
-            StitchKind::Dec => {
-                next_marks[cell.top] = 1 | ((mark(cell.below) | mark(cell.below + 1)) & 1) << 1
-            }
-            StitchKind::Inc => {
-                let b = 1 | (mark(cell.below) & 1) << 1;
-                next_marks[cell.top] = b;
-                if let Some(s) = next_marks.get_mut(cell.top + 1) {
-                    *s = b;
-                }
+        let under = [mark(cell.below), mark(cell.below + 1)];
+        let made = Mark::made(
+            cell.kind,
+            &under[..cell.kind.into() as usize],
+            shaping > 0,
+            room,
+        );
+        for k in 0..cell.kind.makes() as usize {
+            if let Some(s) = next_marks.get_mut(cell.top + k) {
+                *s = made;
             }
         }
     }
