@@ -59,15 +59,16 @@ pub(crate) fn pieces(mesh: &CutMesh) -> (Vec<Piece>, Vec<usize>) {
         }
     }
     // Pieces in order of their first triangle.
-    let mut piece_of_root: FastMap<u32, usize> = FastMap::default();
+    let mut piece_of_root = vec![usize::MAX; nt];
     let mut piece_of = vec![0usize; nt];
     let mut members: Vec<Vec<u32>> = Vec::new();
     for t in 0..nt as u32 {
-        let r = faces_uf.find(t);
-        let p = *piece_of_root.entry(r).or_insert_with(|| {
+        let r = faces_uf.find(t) as usize;
+        if piece_of_root[r] == usize::MAX {
             members.push(Vec::new());
-            members.len() - 1
-        });
+            piece_of_root[r] = members.len() - 1;
+        }
+        let p = piece_of_root[r];
         piece_of[t as usize] = p;
         members[p].push(t);
     }

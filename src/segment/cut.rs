@@ -235,16 +235,20 @@ impl CutMesh {
                 *dv = 0.0;
             }
         }
-        let sign = |v: u32| {
-            let x = d[v as usize];
-            if x > 0.0 {
-                1i8
-            } else if x < 0.0 {
-                -1
-            } else {
-                0
-            }
-        };
+        // Each vertex's side of the zero set, once (every triangle asks of its corners).
+        let signs: Vec<i8> = d
+            .iter()
+            .map(|&x| {
+                if x > 0.0 {
+                    1i8
+                } else if x < 0.0 {
+                    -1
+                } else {
+                    0
+                }
+            })
+            .collect();
+        let sign = |v: u32| signs[v as usize];
 
         // The zero set as a graph: vertex nodes (ids < nv) and edge-crossing nodes (nv + k).
         let mut crossing: FastMap<u64, u32> = FastMap::default();
@@ -257,11 +261,16 @@ impl CutMesh {
             })
         };
         let mut label = vec![0i8; self.triangles.len()];
+        // Triangles with two corners on the zero set (only they can have a side on it).
+        let mut on_zero: Vec<u32> = Vec::new();
         for (t, tri) in self.triangles.iter().enumerate() {
             let s = tri.map(sign);
-            let mixed = s.contains(&1) && s.contains(&-1);
-            label[t] = if s.contains(&1) { 1 } else { -1 };
-            if !mixed {
+            let (plus, minus) = (s.contains(&1), s.contains(&-1));
+            label[t] = if plus { 1 } else { -1 };
+            if s.iter().filter(|&&x| x == 0).count() >= 2 {
+                on_zero.push(t as u32);
+            }
+            if !(plus && minus) {
                 continue;
             }
             let mut nodes = Vec::with_capacity(2);
@@ -283,15 +292,6 @@ impl CutMesh {
         // Existing edges on the zero set that separate the two sides. Both triangles of such
         // an edge have two corners on the zero set: only those are looked at, and the edge
         // map is of their sides only (a map of the whole mesh was the costliest step of a cut).
-        let on_zero: Vec<u32> = (0..self.triangles.len() as u32)
-            .filter(|&t| {
-                self.triangles[t as usize]
-                    .iter()
-                    .filter(|&&v| sign(v) == 0)
-                    .count()
-                    >= 2
-            })
-            .collect();
         let edges = EdgeMap::of_some(&self.triangles, &on_zero);
         for &t in &on_zero {
             let tri = self.triangles[t as usize];
@@ -376,7 +376,8 @@ impl CutMesh {
         }
         // Create the crossing vertices.
         let mut vertex_of: FastMap<u32, u32> = FastMap::default();
-        let mut split_of: FastMap<u32, usize> = FastMap::default();
+        // The crossed triangles to split, in increasing order.
+        let mut split: Vec<u32> = Vec::new();
         for &i in &chosen {
             let s = &segments[i];
             for &n in &s.nodes {
@@ -388,7 +389,7 @@ impl CutMesh {
                 }
             }
             if let SegKind::Triangle(t) = s.kind {
-                split_of.insert(t, i);
+                split.push(t);
             }
         }
         let vid = |n: u32| -> u32 { if (n as usize) < nv { n } else { vertex_of[&n] } };
@@ -400,15 +401,20 @@ impl CutMesh {
                 self.cut.insert(key(w, v));
             }
         }
-        // Split the crossed triangles.
+        // Split the crossed triangles (the others are copied over in runs).
+        split.sort_unstable();
+        split.dedup();
         let old_tris = std::mem::take(&mut self.triangles);
         let old_origin = std::mem::take(&mut self.origin);
-        for (t, tri) in old_tris.iter().enumerate() {
-            let Some(&si) = split_of.get(&(t as u32)) else {
-                self.triangles.push(*tri);
-                self.origin.push(old_origin[t]);
-                continue;
-            };
+        self.triangles.reserve(old_tris.len() + 2 * split.len());
+        self.origin.reserve(old_origin.len() + 2 * split.len());
+        let mut copied = 0;
+        for &t in &split {
+            let t = t as usize;
+            self.triangles.extend_from_slice(&old_tris[copied..t]);
+            self.origin.extend_from_slice(&old_origin[copied..t]);
+            copied = t + 1;
+            let tri = &old_tris[t];
             let s = tri.map(sign);
             let o = old_origin[t];
             let mut push = |tris: &mut Vec<[u32; 3]>, a: u32, b: u32, c: u32| {
@@ -435,8 +441,9 @@ impl CutMesh {
                 push(&mut self.triangles, p, b, c);
                 push(&mut self.triangles, p, c, q);
             }
-            let _ = si;
         }
+        self.triangles.extend_from_slice(&old_tris[copied..]);
+        self.origin.extend_from_slice(&old_origin[copied..]);
         for &i in &chosen {
             let [a, b] = segments[i].nodes.map(vid);
             if a != b && self.cut.insert(key(a, b)) {
