@@ -246,7 +246,7 @@ fn drop_degenerate(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
         let [a, b, c] = key.map(u128::from);
         sorted.push(a << 96 | b << 64 | c << 32 | t as u128);
     }
-    sorted.sort_unstable();
+    sort_by_first_corner(&mut sorted, mesh.positions.len());
     let sorted: Vec<(u128, u32)> = sorted.iter().map(|&k| (k >> 32, k as u32)).collect();
     let mut fins = Vec::new();
     for run in runs(&sorted, |e| e.0).filter(|r| r.len() > 1) {
@@ -311,6 +311,30 @@ fn drop_degenerate(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
             list_places(&fins)
         )));
     }
+}
+
+/// Sorts faces packed as `smallest corner << 96 | … | face` (corners below `vertices`) in
+/// linear time: a counting sort on the smallest corner, then a sort of each corner's few
+/// faces — the order of a full sort.
+fn sort_by_first_corner(keys: &mut Vec<u128>, vertices: usize) {
+    let mut start = vec![0u32; vertices + 1];
+    for &k in keys.iter() {
+        start[(k >> 96) as usize + 1] += 1;
+    }
+    for v in 0..vertices {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut out = vec![0u128; keys.len()];
+    for &k in keys.iter() {
+        let slot = &mut fill[(k >> 96) as usize];
+        out[*slot as usize] = k;
+        *slot += 1;
+    }
+    for v in 0..vertices {
+        out[start[v] as usize..start[v + 1] as usize].sort_unstable();
+    }
+    *keys = out;
 }
 
 /// An undirected edge (smaller vertex first), a face on it and which of the face's edges it is.
@@ -384,16 +408,22 @@ fn make_manifold(mesh: &mut Mesh, warnings: &mut Vec<Warning>) -> Option<Vec<Edg
     let mut on_bad_edge = std::collections::HashSet::new();
     for run in runs(&edges, |e| e.0) {
         let (a, b) = run[0].0;
+        let (pair, around);
         let pairs = match run.len() {
             1 => continue,
-            2 => vec![(run[0].1, run[1].1)],
+            // The usual edge: its two faces, without a list of pairs to allocate.
+            2 => {
+                pair = (run[0].1, run[1].1);
+                std::slice::from_ref(&pair)
+            }
             _ => {
                 edge_places.push((mesh.positions[a as usize] + mesh.positions[b as usize]) / 2.0);
                 on_bad_edge.extend([a, b]);
-                pair_around_edge(mesh, run).0
+                around = pair_around_edge(mesh, run).0;
+                &around[..]
             }
         };
-        for (f, g) in pairs {
+        for &(f, g) in pairs {
             for v in [a, b] {
                 sets.union(corner(mesh, f, v), corner(mesh, g, v));
             }
