@@ -468,7 +468,9 @@ impl<'a> Wrapper<'a> {
                 // The distance along the edge is not linear (it bends by about L²/8d): find
                 // where it equals a row by regula falsi (Illinois), so the error of one round
                 // does not carry into the next.
-                let hint = Some(hint[inn as usize]);
+                let hint = hint[inn as usize];
+                // Each point asked for is near the last one: its answer is the next start.
+                let mut warm = hint;
                 let (mut t0, mut f0, mut t1, mut f1) = (0.0, vo - h, 1.0, vi - h);
                 let mut t = linear;
                 let mut side = 0;
@@ -477,7 +479,9 @@ impl<'a> Wrapper<'a> {
                         break;
                     }
                     t = (t0 * f1 - t1 * f0) / (f1 - f0);
-                    let f = tree.distance(po.lerp(pi, t), hint).0 - h;
+                    let (dist, j) = tree.distance_from(po.lerp(pi, t), hint, warm);
+                    warm = j;
+                    let f = dist - h;
                     if f.abs() < 1e-4 * h {
                         break;
                     }

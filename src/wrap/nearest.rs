@@ -26,39 +26,90 @@ const KD_LEAF: usize = 8;
 /// A closed polyline with a box tree over its runs of vertices.
 pub(crate) struct PolylineDistance<'a> {
     points: &'a [DVec3],
-    /// The boxes of the implicit tree: node `k` covers a range of vertices, its children
-    /// `2k + 1` and `2k + 2` the two halves (the first `(lo + hi) / 2 - lo` and the rest).
-    boxes: Vec<[DVec3; 2]>,
+    /// A complete binary tree in an array: node `k`'s children are `2k + 1` and `2k + 2`, and
+    /// the leaves, from `first_leaf` on, hold `LEAF` consecutive vertices each (those past
+    /// the polyline's end an empty box, infinitely far).
+    boxes: Vec<Aabb>,
+    first_leaf: usize,
     /// The kd-tree over the vertices that breaks ties as the wrapping always has.
     kd: OnceCell<KdTree>,
 }
 
+/// An axis-aligned box.
+#[derive(Clone, Copy)]
+struct Aabb {
+    lo: DVec3,
+    hi: DVec3,
+}
+
+impl Aabb {
+    const EMPTY: Aabb = Aabb {
+        lo: DVec3::INFINITY,
+        hi: DVec3::NEG_INFINITY,
+    };
+
+    fn union(self, o: Aabb) -> Aabb {
+        Aabb {
+            lo: self.lo.min(o.lo),
+            hi: self.hi.max(o.hi),
+        }
+    }
+
+    /// The squared distance from `q` to the box: no more than that of any point in it, in
+    /// floating point too (each term is rounded the same way as a point's, and rounding is
+    /// monotone). An empty box is infinitely far.
+    fn distance2(&self, q: DVec3) -> f64 {
+        let g = (self.lo - q).max(q - self.hi).max(DVec3::ZERO);
+        g.x * g.x + g.y * g.y + g.z * g.z
+    }
+}
+
 /// The nearest vertex to a point: its squared distance and index, and whether another vertex
-/// (not the hint) is exactly as near.
+/// is exactly as near.
 struct Nearest {
     d2: f64,
     index: u32,
     tie: bool,
 }
 
+impl Nearest {
+    /// Takes vertex `i` at squared distance `d2` if it is nearer, notes a tie if as near.
+    fn offer(&mut self, d2: f64, i: u32) {
+        if d2 < self.d2 {
+            *self = Nearest {
+                d2,
+                index: i,
+                tie: false,
+            };
+        } else if d2 == self.d2 && i != self.index {
+            self.tie = true;
+        }
+    }
+}
+
 impl<'a> PolylineDistance<'a> {
     pub fn new(points: &'a [DVec3]) -> Self {
-        let n = points.len();
-        let mut boxes = Vec::new();
-        if n > 0 {
-            // The deepest level: halving the larger part until it fits a leaf.
-            let mut size = n;
-            let mut depth = 0;
-            while size > LEAF {
-                size = size.div_ceil(2);
-                depth += 1;
+        let leaves = points.len().div_ceil(LEAF).max(1).next_power_of_two();
+        let first_leaf = leaves - 1;
+        let mut boxes = vec![Aabb::EMPTY; first_leaf + leaves];
+        for (l, run) in points.chunks(LEAF).enumerate() {
+            let mut b = Aabb {
+                lo: run[0],
+                hi: run[0],
+            };
+            for p in &run[1..] {
+                b.lo = b.lo.min(*p);
+                b.hi = b.hi.max(*p);
             }
-            boxes = vec![[DVec3::ZERO; 2]; (2usize << depth) - 1];
-            build_boxes(points, &mut boxes, 0, 0, n);
+            boxes[first_leaf + l] = b;
+        }
+        for k in (0..first_leaf).rev() {
+            boxes[k] = boxes[2 * k + 1].union(boxes[2 * k + 2]);
         }
         PolylineDistance {
             points,
             boxes,
+            first_leaf,
             kd: OnceCell::new(),
         }
     }
@@ -72,25 +123,52 @@ impl<'a> PolylineDistance<'a> {
             return (f64::INFINITY, 0);
         }
         let hint = hint.filter(|&h| (h as usize) < n);
-        let found = self.nearest(q, hint);
-        let (mut d2, j) = if found.tie && hint != Some(found.index) {
-            self.kd
-                .get_or_init(|| KdTree::new(self.points))
-                .nearest(self.points, q, hint)
-        } else {
-            (found.d2, found.index)
+        let found = match hint {
+            Some(h) => Nearest {
+                d2: self.points[h as usize].distance_squared(q),
+                index: h,
+                tie: false,
+            },
+            None => Nearest {
+                d2: f64::INFINITY,
+                index: 0,
+                tie: true,
+            },
         };
-        if n >= 2 {
-            let j = j as usize;
-            // The segments on either side of the nearest vertex, and one more each way, so a
-            // nearest vertex just past the nearest segment's end still finds it.
-            for k in 0..4 {
-                let a = (j + n + k - 2) % n;
-                let b = (a + 1) % n;
-                d2 = d2.min(segment_distance_squared(q, self.points[a], self.points[b]));
+        self.answer(q, hint, found)
+    }
+
+    /// [`Self::distance`], the search started from `warm` (a vertex likely nearer `q` than
+    /// the hint, the answer for a point close by), walked along the polyline to where the
+    /// vertices stop getting nearer. The hint still settles a tie, as in [`Self::distance`].
+    pub fn distance_from(&self, q: DVec3, hint: u32, warm: u32) -> (f64, u32) {
+        let n = self.points.len();
+        if n == 0 {
+            return (f64::INFINITY, 0);
+        }
+        let hint = Some(hint).filter(|&h| (h as usize) < n);
+        let mut i = warm as usize % n;
+        let mut d2 = self.points[i].distance_squared(q);
+        for _ in 0..32 {
+            let (l, r) = ((i + n - 1) % n, (i + 1) % n);
+            let (dl, dr) = (
+                self.points[l].distance_squared(q),
+                self.points[r].distance_squared(q),
+            );
+            if dl < d2 && dl <= dr {
+                (i, d2) = (l, dl);
+            } else if dr < d2 {
+                (i, d2) = (r, dr);
+            } else {
+                break;
             }
         }
-        (d2.sqrt(), j)
+        let found = Nearest {
+            d2,
+            index: i as u32,
+            tie: false,
+        };
+        self.answer(q, hint, found)
     }
 
     /// Like [`Self::distance`], but exact only when the distance is at least `threshold`:
@@ -130,92 +208,104 @@ impl<'a> PolylineDistance<'a> {
         self.distance(q, Some(start as u32))
     }
 
-    /// The vertex nearest `q`, starting from `hint`'s distance. Boxes exactly as far as the best
-    /// so far are still opened, so a tie is always seen.
-    fn nearest(&self, q: DVec3, hint: Option<u32>) -> Nearest {
-        let mut best = match hint {
-            Some(h) => Nearest {
-                d2: self.points[h as usize].distance_squared(q),
+    /// The distance from the vertex nearest `q`, the search started from `found`: a tie goes
+    /// to the hint if it is in it, else to the kd-tree; then the segments around the vertex.
+    fn answer(&self, q: DVec3, hint: Option<u32>, mut found: Nearest) -> (f64, u32) {
+        self.search(q, &mut found);
+        if let Some(h) = hint
+            && h != found.index
+            && self.points[h as usize].distance_squared(q) == found.d2
+        {
+            found = Nearest {
+                d2: found.d2,
                 index: h,
                 tie: false,
-            },
-            None => Nearest {
-                d2: f64::INFINITY,
-                index: 0,
-                tie: true,
-            },
-        };
-        if box_distance2(&self.boxes[0], q) <= best.d2 {
-            self.visit(q, 0, 0, self.points.len(), &mut best);
+            };
         }
-        best
+        let n = self.points.len();
+        let (mut d2, j) = if found.tie && hint != Some(found.index) {
+            self.kd
+                .get_or_init(|| KdTree::new(self.points))
+                .nearest(self.points, q, hint)
+        } else {
+            (found.d2, found.index)
+        };
+        if n >= 2 {
+            let j = j as usize;
+            // The segments on either side of the nearest vertex, and one more each way, so a
+            // nearest vertex just past the nearest segment's end still finds it.
+            for k in 0..4 {
+                let a = (j + n + k - 2) % n;
+                let b = (a + 1) % n;
+                d2 = d2.min(segment_distance_squared(q, self.points[a], self.points[b]));
+            }
+        }
+        (d2.sqrt(), j)
     }
 
-    /// Searches node `k` (over `points[lo..hi]`, its box no farther than the best), the nearer
-    /// child first.
-    fn visit(&self, q: DVec3, k: usize, lo: usize, hi: usize, best: &mut Nearest) {
-        if hi - lo <= LEAF {
-            for (i, p) in self.points[lo..hi].iter().enumerate() {
-                let d2 = p.distance_squared(q);
-                if d2 < best.d2 {
-                    *best = Nearest {
-                        d2,
-                        index: (lo + i) as u32,
-                        tie: false,
-                    };
-                } else if d2 == best.d2 && (lo + i) as u32 != best.index {
-                    best.tie = true;
+    /// Finds the nearest vertex, from the leaf of the one found so far up: every box no
+    /// farther than the best so far is opened, so a tie is always seen.
+    fn search(&self, q: DVec3, best: &mut Nearest) {
+        let mut k = self.first_leaf + best.index as usize / LEAF;
+        self.scan(q, k, best);
+        while k > 0 {
+            let sibling = if k % 2 == 1 { k + 1 } else { k - 1 };
+            if self.boxes[sibling].distance2(q) <= best.d2 {
+                self.descend(q, sibling, best);
+            }
+            k = (k - 1) / 2;
+        }
+    }
+
+    /// Searches the subtree of node `k`, the nearer child first.
+    fn descend(&self, q: DVec3, k: usize, best: &mut Nearest) {
+        let mut stack = [0u32; 48];
+        let mut top = 0;
+        let mut k = k;
+        loop {
+            if k >= self.first_leaf {
+                self.scan(q, k, best);
+            } else {
+                let (a, b) = (2 * k + 1, 2 * k + 2);
+                let (da, db) = (self.boxes[a].distance2(q), self.boxes[b].distance2(q));
+                let ((near, dn), (far, df)) = if da <= db {
+                    ((a, da), (b, db))
+                } else {
+                    ((b, db), (a, da))
+                };
+                if df <= best.d2 && top < stack.len() {
+                    stack[top] = far as u32;
+                    top += 1;
+                }
+                if dn <= best.d2 {
+                    k = near;
+                    continue;
                 }
             }
-            return;
-        }
-        let mid = (lo + hi) / 2;
-        let (a, b) = (2 * k + 1, 2 * k + 2);
-        let (da, db) = (
-            box_distance2(&self.boxes[a], q),
-            box_distance2(&self.boxes[b], q),
-        );
-        if da <= db {
-            if da <= best.d2 {
-                self.visit(q, a, lo, mid, best);
-            }
-            if db <= best.d2 {
-                self.visit(q, b, mid, hi, best);
-            }
-        } else {
-            if db <= best.d2 {
-                self.visit(q, b, mid, hi, best);
-            }
-            if da <= best.d2 {
-                self.visit(q, a, lo, mid, best);
+            // The next pushed node still no farther than the best.
+            loop {
+                if top == 0 {
+                    return;
+                }
+                top -= 1;
+                k = stack[top] as usize;
+                if self.boxes[k].distance2(q) <= best.d2 {
+                    break;
+                }
             }
         }
     }
-}
 
-/// Fills the box of node `k` over `points[lo..hi]` and those below it.
-fn build_boxes(points: &[DVec3], boxes: &mut [[DVec3; 2]], k: usize, lo: usize, hi: usize) {
-    if hi - lo <= LEAF {
-        let mut b = [points[lo], points[lo]];
-        for p in &points[lo + 1..hi] {
-            b[0] = b[0].min(*p);
-            b[1] = b[1].max(*p);
+    /// Offers the vertices of leaf `k`.
+    fn scan(&self, q: DVec3, k: usize, best: &mut Nearest) {
+        let lo = (k - self.first_leaf) * LEAF;
+        let hi = (lo + LEAF).min(self.points.len());
+        if lo < hi {
+            for (i, p) in self.points[lo..hi].iter().enumerate() {
+                best.offer(p.distance_squared(q), (lo + i) as u32);
+            }
         }
-        boxes[k] = b;
-        return;
     }
-    let mid = (lo + hi) / 2;
-    build_boxes(points, boxes, 2 * k + 1, lo, mid);
-    build_boxes(points, boxes, 2 * k + 2, mid, hi);
-    let (a, b) = (boxes[2 * k + 1], boxes[2 * k + 2]);
-    boxes[k] = [a[0].min(b[0]), a[1].max(b[1])];
-}
-
-/// The squared distance from `q` to a box: no more than that of any point in it, in floating
-/// point too (each term is rounded the same way as a point's, and rounding is monotone).
-fn box_distance2(b: &[DVec3; 2], q: DVec3) -> f64 {
-    let g = (b[0] - q).max(q - b[1]).max(DVec3::ZERO);
-    g.x * g.x + g.y * g.y + g.z * g.z
 }
 
 /// A balanced kd-tree over the vertices: how the wrapping settled a tie between two vertices

@@ -141,6 +141,7 @@ struct Adjacency {
 }
 
 impl Adjacency {
+    #[inline(never)]
     fn new(nv: usize, triangles: &[[u32; 3]]) -> Adjacency {
         // Every triangle gives each corner two neighbours (with repeats across triangles).
         let mut start = vec![0u32; nv + 1];
@@ -226,6 +227,7 @@ fn long_edges(p: &[DVec3], t: [u32; 3], max_sq: f64) -> u8 {
 /// and the winding of every triangle. The boundary loop gets the midpoints of its split edges.
 /// A triangle whose edges are all short is never looked at again (both triangles of a long
 /// edge have it), so a few long fan edges cost passes over their own triangles only.
+#[inline(never)]
 fn refine(
     positions: &mut Vec<DVec3>,
     triangles: &mut Vec<[u32; 3]>,
