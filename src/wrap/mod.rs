@@ -257,7 +257,11 @@ fn wrap_fronts(
                     prev = kept;
                 }
                 None => {
-                    region = step.region;
+                    region = step
+                        .band
+                        .iter()
+                        .map(|&v| (surface.positions[v as usize], wrapper.d[v as usize]))
+                        .collect();
                     break;
                 }
             }
@@ -314,9 +318,10 @@ fn dedup(mut points: Vec<DVec3>) -> Vec<DVec3> {
 struct Step {
     /// The loops of the new iso-line.
     loops: Vec<Vec<EdgePoint>>,
-    /// The vertices that were inside the previous contour and are closer to it than a row,
-    /// with their distances: what the centre is made of when no loop is left.
-    region: Vec<(DVec3, f64)>,
+    /// The vertices that were inside the previous contour and are closer to it than a row
+    /// (their distances stay in `Wrapper::d` until the next round): what the centre is made
+    /// of when no loop is left.
+    band: Vec<u32>,
     /// The area of the vertices the round covered.
     area: f64,
 }
@@ -503,10 +508,6 @@ impl<'a> Wrapper<'a> {
             };
             march::trace(s, &candidates, inside, crossing, &mut self.edge_point)
         };
-        let region = queue
-            .iter()
-            .map(|&v| (s.positions[v as usize], self.d[v as usize]))
-            .collect();
         let mut area = 0.0;
         for &v in &queue {
             self.covered[v as usize] = true;
@@ -514,7 +515,7 @@ impl<'a> Wrapper<'a> {
         }
         Step {
             loops,
-            region,
+            band: queue,
             area,
         }
     }

@@ -231,13 +231,14 @@ impl<'a> PolylineDistance<'a> {
             (found.d2, found.index)
         };
         if n >= 2 {
-            let j = j as usize;
             // The segments on either side of the nearest vertex, and one more each way, so a
             // nearest vertex just past the nearest segment's end still finds it.
-            for k in 0..4 {
-                let a = (j + n + k - 2) % n;
-                let b = (a + 1) % n;
+            let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+            let mut a = (j as usize + n - 2) % n;
+            for _ in 0..4 {
+                let b = next(a);
                 d2 = d2.min(segment_distance_squared(q, self.points[a], self.points[b]));
+                a = b;
             }
         }
         (d2.sqrt(), j)
