@@ -6,8 +6,9 @@
 //! 1. [`working_loops`]: clean every contour and make every loop run the same way as the outer
 //!    boundary (`loops[0]` keeps the direction the wrapping gave it);
 //! 2. [`choose_start`]: a magic ring of round(2πh/w) stitches (6 at w = h), with rounds added
-//!    inside an innermost contour more than 1.1 rings long (and between it and a second contour
-//!    much longer than two rings), or a foundation chain for an oval centre;
+//!    inside an innermost contour more than 1.1 rings long and 4/3 rows from the centre (one
+//!    nearer is drawn in to the ring's length: round 1 takes its place), and between it and a
+//!    second contour much longer than two rings; or a foundation chain for an oval centre;
 //! 3. [`round_counts`]: each round's count ([`counts`]): the contours' own `round(length / w)`,
 //!    smoothed so that after round 2 no round changes by more than 1.3 · 2πh/w (jumps are
 //!    spread over the neighbouring rounds), with clean repeats where the shaping goes evenly
@@ -45,6 +46,13 @@ pub const MAX_RING: usize = 12;
 /// A ring's round may lie on a contour up to this many times its own length; a longer
 /// innermost contour gets a round added inside it (the first rounds then keep their height).
 const RING_STRETCH: f64 = 1.1;
+/// A round fits inside the innermost contour only if the contour lies more than this many
+/// row heights from the centre (on average, by arc length): one round from the centre to a
+/// contour `d` away is `|d − h|` off a row's height, two rounds are `|d/2 − h|` each, and two
+/// are nearer from `d = 4h/3`. Nearer than that, round 1 takes the contour's place, drawn in
+/// towards the centre to the ring's length (where 6 sc in a magic ring lie), so the pole is
+/// not raised by a round squeezed in (`6, 8, 14` works up a nub that stuffing pushes out).
+const ROOM: f64 = 4.0 / 3.0;
 /// An innermost contour longer than this many times the ring's round is worth a note.
 const FAR_CENTRE: f64 = 1.6;
 /// A round whose stitches would lean by more than this many stitches (a bend of the surface)
@@ -210,6 +218,7 @@ pub fn stitch(contours: &Contours, w: f64, h: f64, seed: Option<u64>) -> StitchM
 /// Stitch width and row height, in mm, and what follows from them.
 struct Gauge {
     w: f64,
+    h: f64,
     /// Stitches of a magic ring: round(2πh/w), 6 when rows are as tall as stitches are wide.
     ring: usize,
     /// The largest change of count from one round to the next after round 2: 1.3 · 2πh/w.
@@ -225,6 +234,7 @@ impl Gauge {
         let flat = std::f64::consts::TAU * h / w;
         Gauge {
             w,
+            h,
             ring: (flat.round() as usize).clamp(MIN_ROUND, MAX_RING),
             step: ((1.3 * flat).floor() as usize).max(2),
         }
@@ -288,7 +298,9 @@ fn centre_of(contours: &Contours, loops: &Loops) -> DVec3 {
 
 /// Step 2: what round 1 is worked into. A chain (for an oval centre) gets enough loops that
 /// round 1 at most doubles and at most halves them. A magic ring whose innermost contour is
-/// much longer than the ring's round gets smaller rounds added inside it (a warning says so).
+/// much longer than the ring's round gets smaller rounds added inside it (a warning says so)
+/// where there is room for them ([`ROOM`]); where there is not, round 1 lies on the contour
+/// drawn in to the ring's length.
 fn choose_start(
     contours: &Contours,
     loops: &mut Loops,
@@ -324,14 +336,24 @@ fn choose_start(
         gauge.desired(inner) > (FAR_CENTRE * gauge.ring as f64).ceil() as usize
     });
     let mut added = 0;
+    // A round fits inside an innermost contour only more than ROOM rows from the centre;
+    // nearer, round 1 takes the contour's place, drawn in to the ring's length.
+    let room = |c: &Closed| c.mean_distance(centre) > ROOM * gauge.h;
     while let Some((_, inner)) = loops.first()
         && gauge.desired(inner) > limit
+        && room(inner)
         && added < 8
     {
         let factor = (gauge.ring as f64 / gauge.desired(inner) as f64).max(0.5);
         let smaller = inner.scaled(centre, factor);
         loops.insert(0, (None, smaller));
         added += 1;
+    }
+    if let Some((_, inner)) = loops.first()
+        && gauge.desired(inner) > limit
+    {
+        let factor = (gauge.ring as f64 / gauge.desired(inner) as f64).max(0.5);
+        loops[0] = (None, inner.scaled(centre, factor));
     }
     // Round 2 at most doubles the ring: a second contour much longer than that (the centre
     // off to one side of the first) gets a round between, the second scaled towards the

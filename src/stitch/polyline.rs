@@ -122,6 +122,19 @@ impl Closed {
     pub fn centroid(&self) -> DVec3 {
         self.points.iter().copied().sum::<DVec3>() / self.points.len() as f64
     }
+
+    /// The mean distance of the loop's points from `p`, by arc length (each edge counted by
+    /// its midpoint).
+    pub fn mean_distance(&self, p: DVec3) -> f64 {
+        let n = self.points.len();
+        let sum: f64 = (0..n)
+            .map(|i| {
+                let (a, b) = (self.points[i], self.points[(i + 1) % n]);
+                a.distance(b) * ((a + b) * 0.5).distance(p)
+            })
+            .sum();
+        sum / self.length().max(f64::MIN_POSITIVE)
+    }
 }
 
 /// Whether loop `b` runs the same way round as loop `a` (for loops nested on one surface):
