@@ -312,11 +312,12 @@ fn an_edited_project_is_refused_with_the_place_and_what_is_wrong() {
             "colour: 999,",
             "colour 999 is not in the palette",
         ),
-        ("into: 1, makes: 1", "into: 4294967295, makes: 1", "round 2"),
+        // The ball's first sc worked into one stitch is in round 3 (round 2 is inc x6).
+        ("into: 1, makes: 1", "into: 4294967295, makes: 1", "round 3"),
         (
             "(kind: sc, into: 1, makes: 1",
             "(kind: inc, into: 1, makes: 1",
-            "round 2",
+            "round 3",
         ),
         ("skein_m: 100.0", "skein_m: 1e-300", "--skein-m"),
         (

@@ -21,14 +21,14 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
     (
         "patterns/teddy.obj",
         "patterns/teddy.seams.ron",
-        1530,
-        "95f4b7156f7cc52c",
+        1519,
+        "3c3d6b8a5d1cbdd9",
     ),
     (
         "patterns/ball.obj",
         "patterns/ball.seams.ron",
-        2741,
-        "7d5f177193717a9a",
+        2728,
+        "f2039fc2045faa74",
     ),
     (
         "spot/spot.obj",
@@ -60,11 +60,12 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
 /// measured when this table was written; a change may only keep or lower them.
 const FIDELITY: &[(&str, &str, f64, f64)] = &[
     // #11's shaping (rounds a crocheter would write: 6 in the ring, no ruffles, no inc/dec
-    // pairs, clean repeats): ball 1.54/2.72 → 1.49/2.57, Spot 2.14/5.01 → 2.11/4.87; the
-    // teddy is a little worse, 1.17/2.98 → 1.18/3.10 (its inner ears are appliqués: flat
-    // pieces lying on the ears, 1.13 → 1.17 before).
-    ("patterns/ball.obj", "patterns/ball.seams.ron", 1.49, 2.57),
-    ("patterns/teddy.obj", "patterns/teddy.seams.ron", 1.18, 3.10),
+    // pairs, clean repeats): ball 1.54/2.72 → 1.49/2.57, Spot 2.14/5.01 → 2.11/4.87, the
+    // teddy 1.17/2.98 → 1.18/3.10; then round 1 drawn in where no round fits inside the
+    // innermost contour (no nub at the pole: the teddy's head and the ball): the ball
+    // → 1.47/2.51, the teddy → 1.11/2.93.
+    ("patterns/ball.obj", "patterns/ball.seams.ron", 1.47, 2.51),
+    ("patterns/teddy.obj", "patterns/teddy.seams.ron", 1.11, 2.93),
     ("spot/spot.obj", "tests/fixtures/spot.seams.ron", 2.11, 4.87),
 ];
 
