@@ -314,6 +314,33 @@ fn refine(
     plan_dec: &[bool],
     marks: &[Mark],
 ) -> Option<Vec<Cell>> {
+    // The round is a loop: its last stitch sits beside its first. Where the cheapest linking
+    // begins and ends with shaping, it is worked again as if a shaping stitch came before the
+    // first (so a first one pays for the pair), and the cheaper is kept.
+    let (cells, cost, side_cost) = refine_after(x, m, plan_inc, plan_dec, marks, false)?;
+    let shaping = |c: &Cell| c.kind != StitchKind::Sc;
+    if side_cost > 0.0
+        && cells.len() > 1
+        && cells.first().is_some_and(shaping)
+        && cells.last().is_some_and(shaping)
+        && let Some((again, k, _)) = refine_after(x, m, plan_inc, plan_dec, marks, true)
+        && k < cost + side_cost
+    {
+        return Some(again);
+    }
+    Some(cells)
+}
+
+/// [`refine`] from a first stitch worked after a shaping one (`after_shaping`) or after an sc,
+/// with the linking's cost and the cost of two shaping stitches side by side.
+fn refine_after(
+    x: &[f64],
+    m: usize,
+    plan_inc: &[bool],
+    plan_dec: &[bool],
+    marks: &[Mark],
+    after_shaping: bool,
+) -> Option<(Vec<Cell>, f64, f64)> {
     let n = x.len() - 1;
     let (may_inc, may_dec) = (m > n, m < n);
     let room = 2 * m.abs_diff(n) <= n.min(m);
@@ -358,7 +385,7 @@ fn refine(
     let idx = |i: usize, j: usize| -> Option<usize> {
         (j >= lo[i] && j <= hi[i]).then(|| offset[i] + j - lo[i])
     };
-    cost[idx(0, 0)?][0] = 0.0;
+    cost[idx(0, 0)?][usize::from(after_shaping)] = 0.0;
     for i in 1..=n {
         for j in lo[i]..=hi[i] {
             let here = offset[i] + j - lo[i];
@@ -420,7 +447,8 @@ fn refine(
     }
     let end = idx(n, m)?;
     let mut st = if cost[end][0] <= cost[end][1] { 0 } else { 1 };
-    if !cost[end][st].is_finite() {
+    let total = cost[end][st];
+    if !total.is_finite() {
         return None;
     }
     let mut cells = Vec::with_capacity(n.max(m));
@@ -446,7 +474,7 @@ fn refine(
         });
     }
     cells.reverse();
-    Some(cells)
+    Some((cells, total, side_cost))
 }
 
 /// For every stitch of the round below, how many stitches away (cyclically) the nearest one
