@@ -147,18 +147,22 @@ impl<'a> PolylineDistance<'a> {
             return (f64::INFINITY, 0);
         }
         let hint = Some(hint).filter(|&h| (h as usize) < n);
+        let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+        let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
+        let at = |i: usize| self.points[i].distance_squared(q);
         let mut i = warm as usize % n;
-        let mut d2 = self.points[i].distance_squared(q);
+        let mut d2 = at(i);
+        let (mut l, mut r) = (prev(i), next(i));
+        let (mut dl, mut dr) = (at(l), at(r));
         for _ in 0..32 {
-            let (l, r) = ((i + n - 1) % n, (i + 1) % n);
-            let (dl, dr) = (
-                self.points[l].distance_squared(q),
-                self.points[r].distance_squared(q),
-            );
             if dl < d2 && dl <= dr {
-                (i, d2) = (l, dl);
+                (r, dr, i, d2) = (i, d2, l, dl);
+                l = prev(i);
+                dl = at(l);
             } else if dr < d2 {
-                (i, d2) = (r, dr);
+                (l, dl, i, d2) = (i, d2, r, dr);
+                r = next(i);
+                dr = at(r);
             } else {
                 break;
             }
@@ -181,16 +185,23 @@ impl<'a> PolylineDistance<'a> {
         if n < 2 {
             return self.distance(q, Some(hint));
         }
-        let seg = |i: usize| segment_distance_squared(q, self.points[i], self.points[(i + 1) % n]);
+        let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+        let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
+        let seg = |i: usize| self.segment2(q, i);
         let mut i = hint as usize % n;
         let mut best = seg(i);
+        // The segments either side, each measured once as the walk moves.
+        let (mut l, mut r) = (prev(i), next(i));
+        let (mut dl, mut dr) = (seg(l), seg(r));
         for _ in 0..64 {
-            let (l, r) = ((i + n - 1) % n, (i + 1) % n);
-            let (dl, dr) = (seg(l), seg(r));
             if dl < best && dl <= dr {
-                (i, best) = (l, dl);
+                (r, dr, i, best) = (i, best, l, dl);
+                l = prev(i);
+                dl = seg(l);
             } else if dr < best {
-                (i, best) = (r, dr);
+                (l, dl, i, best) = (i, best, r, dr);
+                r = next(i);
+                dr = seg(r);
             } else {
                 break;
             }
@@ -199,13 +210,20 @@ impl<'a> PolylineDistance<'a> {
             return (best.sqrt(), i as u32);
         }
         // Start the tree search from the nearer end of the segment found.
-        let (a, b) = (i, (i + 1) % n);
+        let (a, b) = (i, next(i));
         let start = if self.points[a].distance_squared(q) <= self.points[b].distance_squared(q) {
             a
         } else {
             b
         };
         self.distance(q, Some(start as u32))
+    }
+
+    /// The squared distance from `q` to the segment from vertex `i` to the next.
+    #[inline(always)]
+    fn segment2(&self, q: DVec3, i: usize) -> f64 {
+        let j = if i + 1 == self.points.len() { 0 } else { i + 1 };
+        segment_distance_squared(q, self.points[i], self.points[j])
     }
 
     /// The distance from the vertex nearest `q`, the search started from `found`: a tie goes

@@ -132,8 +132,7 @@ impl Surface {
     }
 }
 
-/// Vertex adjacency in CSR form, built by counting (no global sort: the neighbour lists are
-/// short). Every undirected edge is numbered by its place in the smaller vertex's list.
+/// Vertex adjacency in CSR form, built by counting (no sort at all). Every undirected edge is numbered by its place in the smaller vertex's list.
 struct Adjacency {
     nbr_start: Vec<u32>,
     nbr: Vec<u32>,
@@ -164,14 +163,23 @@ impl Adjacency {
                 fill[a as usize] += 2;
             }
         }
-        // Sort and dedup each short list, compacting.
+        // The lists are symmetric (`b` is in `a`'s as often as `a` is in `b`'s), so going
+        // through them in vertex order and appending each list's owner to the lists of its
+        // entries fills every list again in ascending order, repeats side by side: sorted
+        // without sorting, then compacted.
+        let mut sorted = vec![0u32; raw.len()];
+        fill.copy_from_slice(&start);
+        for b in 0..nv {
+            for &a in &raw[start[b] as usize..start[b + 1] as usize] {
+                sorted[fill[a as usize] as usize] = b as u32;
+                fill[a as usize] += 1;
+            }
+        }
         let mut nbr_start = vec![0u32; nv + 1];
         let mut nbr = Vec::with_capacity(raw.len() / 2 + nv);
         for v in 0..nv {
-            let list = &mut raw[start[v] as usize..start[v + 1] as usize];
-            sort_short(list);
             let mut last = u32::MAX;
-            for &u in list.iter() {
+            for &u in &sorted[start[v] as usize..start[v + 1] as usize] {
                 if u != last {
                     nbr.push(u);
                     last = u;
@@ -185,23 +193,6 @@ impl Adjacency {
             nbr,
             edge_count,
         }
-    }
-}
-
-/// Sorts a vertex's neighbour list: insertion sort for the usual dozen, the library's beyond.
-fn sort_short(list: &mut [u32]) {
-    if list.len() > 32 {
-        list.sort_unstable();
-        return;
-    }
-    for i in 1..list.len() {
-        let x = list[i];
-        let mut j = i;
-        while j > 0 && list[j - 1] > x {
-            list[j] = list[j - 1];
-            j -= 1;
-        }
-        list[j] = x;
     }
 }
 
