@@ -157,7 +157,7 @@ pub(crate) fn read(
         found: Found::default(),
     };
     let ascii = text.is_ascii();
-    for (i, line) in text.lines().enumerate() {
+    for (i, line) in lines(text).enumerate() {
         r.line(line, i + 1, ascii)?;
     }
     r.finish(stem, warnings)
@@ -177,6 +177,51 @@ impl<'a> Iterator for Words<'a> {
             Words::Unicode(w) => w.next(),
         }
     }
+}
+
+/// A face corner of one to three `/`-separated parts, each plain digits (at most 18, not 0) or
+/// empty (but the first): its indices. `None` for anything else (signs, relative indices,
+/// zero, garbage), which [`Reader::corner`] reads and reports in full.
+fn plain_corner(word: &str) -> Option<[Option<u64>; 3]> {
+    let mut parts = [None; 3];
+    let mut kind = 0;
+    let (mut value, mut digits) = (0u64, 0);
+    for &b in word.as_bytes() {
+        match b {
+            b'0'..=b'9' if digits < 18 => {
+                value = value * 10 + u64::from(b - b'0');
+                digits += 1;
+            }
+            b'/' if kind < 2 => {
+                parts[kind] = (digits > 0).then_some(value);
+                (kind, value, digits) = (kind + 1, 0, 0);
+            }
+            _ => return None,
+        }
+    }
+    parts[kind] = (digits > 0).then_some(value);
+    (parts[0].is_some() && parts.iter().flatten().all(|&i| i > 0)).then_some(parts)
+}
+
+/// The lines of `text` as [`str::lines`] gives them (split after each `\n`, a `\r` before it
+/// dropped), found by a plain byte loop: OBJ lines are short, and the general searcher's
+/// set-up per line cost more than the search.
+fn lines(text: &str) -> impl Iterator<Item = &str> {
+    let mut rest = text;
+    std::iter::from_fn(move || {
+        if rest.is_empty() {
+            return None;
+        }
+        let line = match rest.bytes().position(|b| b == b'\n') {
+            Some(end) => {
+                let line = &rest[..end];
+                rest = &rest[end + 1..];
+                line.strip_suffix('\r').unwrap_or(line)
+            }
+            None => std::mem::take(&mut rest),
+        };
+        Some(line)
+    })
 }
 
 /// Up to `N` words into an array; returns how many there were in all.
@@ -336,6 +381,18 @@ impl Reader<'_, '_> {
     /// One corner `v`, `v/vt`, `v//vn` or `v/vt/vn`: its 0-based vertex and texture
     /// coordinate (or [`NO_UV`]).
     fn corner(&mut self, word: &str, n: usize) -> Result<(u32, u32)> {
+        if let Some(parts) = plain_corner(word) {
+            // Indices counted from 1, as nearly every file writes them: resolved as below.
+            let mut resolved = [u32::MAX; 3];
+            for (kind, index) in parts.into_iter().enumerate() {
+                let Some(index) = index else { continue };
+                if index > self.max_ref[kind].0 {
+                    self.max_ref[kind] = (index, n);
+                }
+                resolved[kind] = u32::try_from(index - 1).unwrap_or(u32::MAX - 1);
+            }
+            return Ok((resolved[0], resolved[1]));
+        }
         let counts = [self.positions.len(), self.texcoords.len(), self.normals];
         let mut resolved = [u32::MAX; 3];
         let mut parts = word.split('/');
@@ -646,4 +703,50 @@ pub(crate) fn binary_line(bytes: &[u8]) -> Option<usize> {
         .position(|&b| b < 0x20 && !matches!(b, b'\n' | b'\r' | b'\t' | 0x0c))
         .unwrap_or(valid);
     (bad < bytes.len()).then(|| 1 + bytes[..bad].iter().filter(|&&b| b == b'\n').count())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_are_those_of_str_lines() {
+        for text in [
+            "",
+            "\n",
+            "a",
+            "a\n",
+            "a\r\nb",
+            "a\r\n\r\nb\r",
+            "\r\n",
+            "a\rb\n\n",
+            "é\nü\r\n",
+        ] {
+            let ours: Vec<&str> = lines(text).collect();
+            assert_eq!(ours, text.lines().collect::<Vec<_>>(), "{text:?}");
+        }
+    }
+
+    #[test]
+    fn plain_corners_are_read_as_in_full() {
+        assert_eq!(plain_corner("12"), Some([Some(12), None, None]));
+        assert_eq!(plain_corner("3/4"), Some([Some(3), Some(4), None]));
+        assert_eq!(plain_corner("3//5"), Some([Some(3), None, Some(5)]));
+        assert_eq!(plain_corner("3/4/5"), Some([Some(3), Some(4), Some(5)]));
+        assert_eq!(plain_corner("3/4/"), Some([Some(3), Some(4), None]));
+        for other in [
+            "",
+            "/4",
+            "0",
+            "3/0",
+            "-1",
+            "+3",
+            "3/4/5/6",
+            "3a",
+            "1234567890123456789",
+            "３",
+        ] {
+            assert_eq!(plain_corner(other), None, "{other:?}");
+        }
+    }
 }
