@@ -22,6 +22,7 @@ use knit3d::mesh::{self, Mesh};
 use knit3d::pattern::{PatchPattern, StitchKind, check_workable};
 use knit3d::pipeline::{self, Input};
 use knit3d::settings::{Scale, Settings};
+use proptest::prelude::*;
 use shaping::{Measures, measure};
 
 /// A gauge and a toy size.
@@ -68,24 +69,33 @@ const GAUGES: [Gauge; 6] = [
     },
 ];
 
-/// A temporary OBJ of `mesh` (removed when dropped).
-struct TempObj(PathBuf);
+/// A temporary OBJ of `mesh` (removed when dropped). With `KNIT3D_KEEP_GROUP_MODELS=DIR` the
+/// OBJs are kept in DIR instead, to run `knit3d generate DIR/animal.obj` and read the pattern.
+struct TempObj(PathBuf, bool);
 
 impl TempObj {
     fn new(name: &str, mesh: &Mesh) -> TempObj {
-        let path = std::env::temp_dir().join(format!(
-            "knit3d-shaping-groups-{}-{}.obj",
-            std::process::id(),
-            name.replace(' ', "-")
-        ));
+        let file = name.replace(' ', "-");
+        let (path, keep) = match std::env::var_os("KNIT3D_KEEP_GROUP_MODELS") {
+            Some(dir) if !dir.is_empty() => (PathBuf::from(dir).join(format!("{file}.obj")), true),
+            _ => (
+                std::env::temp_dir().join(format!(
+                    "knit3d-shaping-groups-{}-{file}.obj",
+                    std::process::id()
+                )),
+                false,
+            ),
+        };
         std::fs::write(&path, mesh::obj_string(mesh, name)).expect("write a temporary OBJ");
-        TempObj(path)
+        TempObj(path, keep)
     }
 }
 
 impl Drop for TempObj {
     fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.0);
+        if !self.1 {
+            let _ = std::fs::remove_file(&self.0);
+        }
     }
 }
 
@@ -154,27 +164,7 @@ fn check(name: &str, mesh: &Mesh, gauges: &[Gauge], round: &[&str]) -> Vec<Strin
         eprintln!("{label:36} {} pieces: {m}", patterns.len());
         let whole = failures(&label, &m);
         if !whole.is_empty() {
-            // Name the pieces that break a bar.
-            for p in &patterns {
-                let one = measure(std::slice::from_ref(p), g.w, g.h);
-                if !failures("", &one).is_empty() {
-                    eprintln!("  {label}: {}: {one}", p.name);
-                    if std::env::var_os("KNIT3D_SHAPING_ROUNDS").is_some() {
-                        for (r, round) in p.rounds.iter().enumerate() {
-                            let kinds: String = round
-                                .stitches
-                                .iter()
-                                .map(|s| match s.kind {
-                                    StitchKind::Sc => '.',
-                                    StitchKind::Inc => 'V',
-                                    StitchKind::Dec => 'A',
-                                })
-                                .collect();
-                            eprintln!("    {:3} ({:3}) {kinds}", r + 1, round.count());
-                        }
-                    }
-                }
-            }
+            explain(&label, &patterns, g);
         }
         out.extend(whole);
         round_pieces.extend(
@@ -201,6 +191,33 @@ fn check(name: &str, mesh: &Mesh, gauges: &[Gauge], round: &[&str]) -> Vec<Strin
         }
     }
     out
+}
+
+/// Prints the measures of the pieces of `patterns` that break a bar (and, with
+/// `KNIT3D_SHAPING_ROUNDS` set, their rounds: `.` sc, `V` inc, `A` dec).
+fn explain(label: &str, patterns: &[PatchPattern], g: Gauge) {
+    for p in patterns {
+        let one = measure(std::slice::from_ref(p), g.w, g.h);
+        if failures("", &one).is_empty() {
+            continue;
+        }
+        eprintln!("  {label}: {}: {one}", p.name);
+        if std::env::var_os("KNIT3D_SHAPING_ROUNDS").is_none() {
+            continue;
+        }
+        for (r, round) in p.rounds.iter().enumerate() {
+            let kinds: String = round
+                .stitches
+                .iter()
+                .map(|s| match s.kind {
+                    StitchKind::Sc => '.',
+                    StitchKind::Inc => 'V',
+                    StitchKind::Dec => 'A',
+                })
+                .collect();
+            eprintln!("    {:3} ({:3}) {kinds}", r + 1, round.count());
+        }
+    }
 }
 
 fn assert_none(failures: Vec<String>) {
@@ -347,4 +364,44 @@ fn the_bunny_by_planes() {
         return;
     };
     assert_none(check("bunny", &m, &TWO, &[]));
+}
+
+/// The fewest shaping stitches a random toy's stagger is held to the bar over.
+const STAGGER_SAMPLES: usize = 40;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// Random lumpy ellipsoids cut by one to three tilted planes into groups, at random gauges
+    /// and sizes: every round workable, and the hard bars on the whole model.
+    #[test]
+    fn random_group_cut_shapes_keep_the_bars(
+        axes in (0.6f64..1.4, 0.6f64..1.6, 0.6f64..1.4),
+        bumps in prop::collection::vec((0.0f64..0.12, (-4.0f64..4.0, -4.0f64..4.0, -4.0f64..4.0), 0.0f64..6.3), 0..4),
+        cuts in prop::collection::vec(-0.75f64..0.75, 1..4),
+        tilt in -0.4f64..0.4,
+        w in 3.0f64..8.0,
+        aspect in 0.8f64..1.0,
+        size in 80.0f64..260.0,
+    ) {
+        let mut cuts = cuts;
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup_by(|a, b| (*a - *b).abs() < 0.15);
+        let bumps: Vec<(f64, [f64; 3], f64)> =
+            bumps.into_iter().map(|(a, (x, y, z), ph)| (a, [x, y, z], ph)).collect();
+        let mesh = group_models::lumpy(DVec3::new(axes.0, axes.1, axes.2), &bumps, &cuts, tilt);
+        let g = Gauge { w, h: w * aspect, size };
+        let patterns = generate("lumpy", &mesh, g);
+        let m = measure(&patterns, g.w, g.h);
+        let mut fails = failures("lumpy", &m);
+        // The stagger is a mean: over a small toy's few shaping stitches (fewer than
+        // STAGGER_SAMPLES) one round's clustered incs decide it.
+        if m.stagger.1 < STAGGER_SAMPLES {
+            fails.retain(|f| !f.contains("stagger"));
+        }
+        if !fails.is_empty() {
+            explain("lumpy", &patterns, g);
+        }
+        prop_assert!(fails.is_empty(), "{fails:?} {m} {g:?}");
+    }
 }

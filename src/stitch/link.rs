@@ -264,10 +264,67 @@ pub(crate) fn link(t: &[f64], n: usize, marks: &[Mark], regular: bool) -> Vec<Ce
         (vec![false; n], plan)
     };
     // Round 1 round a chain follows the geometry alone (its incs at the chain's ends).
-    if regular && let Some(cells) = refine(&x, m, &plan_inc, &plan_dec, marks) {
-        return cells;
+    if !regular {
+        return follow(n, m, &plan_inc, &plan_dec);
     }
-    follow(n, m, &plan_inc, &plan_dec)
+    let fine = refine(&x, m, &plan_inc, &plan_dec, marks);
+    let fine_faults = fine.as_ref().map(|c| faults(c, n, m, marks));
+    if let (Some(cells), Some(0)) = (&fine, fine_faults) {
+        return cells.clone();
+    }
+    // The correspondence jumps further than BAND (a fold, the seam of a tilted cut), so no
+    // linking near it keeps the shaping apart and out of columns: the plan's own linking,
+    // mended where it would stack a column or put two side by side, if that is better.
+    let planned = follow(n, m, &plan_inc, &plan_dec);
+    if let Some(mended) = refine(&tops_of(&planned, n, m), m, &plan_inc, &plan_dec, marks)
+        && fine_faults.is_none_or(|f| faults(&mended, n, m, marks) < f)
+    {
+        return mended;
+    }
+    fine.unwrap_or(planned)
+}
+
+/// How many of the faults a linking of a round of `m` to the round below of `n` has:
+/// two shaping stitches side by side (round the loop) where the round has room to part them,
+/// and shaping stitches that make a column taller than [`MAX_COLUMN`] where it has room.
+fn faults(cells: &[Cell], n: usize, m: usize, marks: &[Mark]) -> usize {
+    let d = m.abs_diff(n);
+    let shaping = |c: &Cell| c.kind != StitchKind::Sc;
+    let mut out = 0;
+    if 2 * d <= n.min(m) {
+        out += (0..cells.len())
+            .filter(|&k| shaping(&cells[k]) && shaping(&cells[(k + 1) % cells.len()]))
+            .count();
+    }
+    if 3 * d <= n {
+        out += cells
+            .iter()
+            .filter(|c| {
+                shaping(c)
+                    && (0..c.kind.into() as usize).any(|k| {
+                        marks.get(c.below + k).is_some_and(|u| {
+                            u.dec == (c.kind == StitchKind::Dec) && u.column >= MAX_COLUMN
+                        })
+                    })
+            })
+            .count();
+    }
+    out
+}
+
+/// For every loop `i` of the round below (and `n`), the top a linking `cells` (of a round of
+/// `m` below `n`) works it into: the inverse correspondence the linking itself makes.
+fn tops_of(cells: &[Cell], n: usize, m: usize) -> Vec<f64> {
+    let mut x: Vec<f64> = (0..=n).map(|i| (i * m) as f64 / n.max(1) as f64).collect();
+    for c in cells {
+        x[c.below] = c.top as f64;
+        if c.kind == StitchKind::Dec && c.below + 1 < n {
+            x[c.below + 1] = c.top as f64 + 0.5;
+        }
+    }
+    x[0] = 0.0;
+    x[n] = m as f64;
+    x
 }
 /// The most any cell of `cells` leans: how far (in stitches) its top is from where the
 /// correspondence `t` (to a round below of `n`) maps its bottom.
@@ -283,6 +340,10 @@ pub(crate) fn slant_of(t: &[f64], n: usize, cells: &[Cell]) -> f64 {
 /// a stitch either way.
 const FREE_SLANT: f64 = 0.75;
 /// Cost of a shaping stitch the plan did not ask for, against the squared excess slant.
+/// The most one cell's slant costs (a lean of 3.75 stitches): where the correspondence jumps
+/// (a fold, the seam of a tilted cut) every linking leans, and parting the shaping there
+/// should not cost more than leaning a little further.
+const MAX_SLANT_COST: f64 = 9.0;
 const UNPLANNED: f64 = 1.5;
 /// Cost of two incs (or decs) side by side where the round has room to part them: as much as
 /// a stitch leaning about 6 stitches (the group-cut Spot's and Teapot's junctions of contours
@@ -305,8 +366,9 @@ const BAND: f64 = 5.0;
 /// [`UNPLANNED`] for an inc or dec the plan does not have, [`SIDE_BY_SIDE`] for two shaping
 /// stitches together where the round has room, [`STACKED`] for one over a stitch of the round
 /// below that stands over the last shaping round's, [`COLUMN`] for one that would make a column
-/// taller than [`MAX_COLUMN`] (`marks`). Only the shaping the counts need: never an inc and a dec in one round.
-/// `None` when no linking stays within [`BAND`] of the correspondence.
+/// taller than [`MAX_COLUMN`] (`marks`). Only the shaping the counts need: never an inc and a
+/// dec in one round. `None` when no linking stays within [`BAND`] stitches of the
+/// correspondence.
 fn refine(
     x: &[f64],
     m: usize,
@@ -314,33 +376,6 @@ fn refine(
     plan_dec: &[bool],
     marks: &[Mark],
 ) -> Option<Vec<Cell>> {
-    // The round is a loop: its last stitch sits beside its first. Where the cheapest linking
-    // begins and ends with shaping, it is worked again as if a shaping stitch came before the
-    // first (so a first one pays for the pair), and the cheaper is kept.
-    let (cells, cost, side_cost) = refine_after(x, m, plan_inc, plan_dec, marks, false)?;
-    let shaping = |c: &Cell| c.kind != StitchKind::Sc;
-    if side_cost > 0.0
-        && cells.len() > 1
-        && cells.first().is_some_and(shaping)
-        && cells.last().is_some_and(shaping)
-        && let Some((again, k, _)) = refine_after(x, m, plan_inc, plan_dec, marks, true)
-        && k < cost + side_cost
-    {
-        return Some(again);
-    }
-    Some(cells)
-}
-
-/// [`refine`] from a first stitch worked after a shaping one (`after_shaping`) or after an sc,
-/// with the linking's cost and the cost of two shaping stitches side by side.
-fn refine_after(
-    x: &[f64],
-    m: usize,
-    plan_inc: &[bool],
-    plan_dec: &[bool],
-    marks: &[Mark],
-    after_shaping: bool,
-) -> Option<(Vec<Cell>, f64, f64)> {
     let n = x.len() - 1;
     let (may_inc, may_dec) = (m > n, m < n);
     let room = 2 * m.abs_diff(n) <= n.min(m);
@@ -357,7 +392,11 @@ fn refine_after(
     };
     let slant = |below: f64, top: f64| -> f64 {
         let s = (below - top).abs() - FREE_SLANT;
-        if s > 0.0 { s * s } else { 0.0 }
+        if s > 0.0 {
+            (s * s).min(MAX_SLANT_COST)
+        } else {
+            0.0
+        }
     };
     let at = |i: f64| -> f64 {
         let k = (i.floor() as usize).min(n.saturating_sub(1));
@@ -379,102 +418,124 @@ fn refine_after(
         offset.push(offset[offset.len() - 1] + w);
     }
     let size = offset[n + 1];
-    // State bit: whether the last cell was a shaping stitch.
-    let mut cost = vec![[f64::INFINITY; 2]; size];
-    let mut from = vec![[(0u8, 0u8); 2]; size];
+    // State bit: whether the last cell was a shaping stitch. `start`: the state before the
+    // first cell (1: as if the round's last cell, just before it round the loop, shaped).
     let idx = |i: usize, j: usize| -> Option<usize> {
         (j >= lo[i] && j <= hi[i]).then(|| offset[i] + j - lo[i])
     };
-    cost[idx(0, 0)?][usize::from(after_shaping)] = 0.0;
-    for i in 1..=n {
-        for j in lo[i]..=hi[i] {
-            let here = offset[i] + j - lo[i];
-            // sc
-            if j >= 1
-                && let Some(p) = idx(i - 1, j - 1)
-            {
-                let c = slant(x[i - 1], (j - 1) as f64);
-                for sb in 0..2 {
-                    let k = cost[p][sb] + c;
-                    if k < cost[here][0] {
-                        cost[here][0] = k;
-                        from[here][0] = (0, sb as u8);
+    type Back = Vec<[(u8, u8); 2]>;
+    let fill = |start: usize| -> Option<(Vec<[f64; 2]>, Back)> {
+        let mut cost = vec![[f64::INFINITY; 2]; size];
+        let mut from = vec![[(0u8, 0u8); 2]; size];
+        cost[idx(0, 0)?][start] = 0.0;
+        for i in 1..=n {
+            for j in lo[i]..=hi[i] {
+                let here = offset[i] + j - lo[i];
+                // sc
+                if j >= 1
+                    && let Some(p) = idx(i - 1, j - 1)
+                {
+                    let c = slant(x[i - 1], (j - 1) as f64);
+                    for sb in 0..2 {
+                        let k = cost[p][sb] + c;
+                        if k < cost[here][0] {
+                            cost[here][0] = k;
+                            from[here][0] = (0, sb as u8);
+                        }
                     }
                 }
-            }
-            if may_inc
-                && j >= 2
-                && let Some(p) = idx(i - 1, j - 2)
-            {
-                let extra = if plan_inc[i - 1] { 0.0 } else { UNPLANNED }
-                    + if marked(i - 1) { STACKED } else { 0.0 }
-                    + if tall(i - 1, false) { COLUMN } else { 0.0 };
-                let c = slant(x[i - 1], j as f64 - 1.5) + extra;
-                for sb in 0..2 {
-                    let k = cost[p][sb] + c + if sb == 1 { side_cost } else { 0.0 };
-                    if k < cost[here][1] {
-                        cost[here][1] = k;
-                        from[here][1] = (1, sb as u8);
+                if may_inc
+                    && j >= 2
+                    && let Some(p) = idx(i - 1, j - 2)
+                {
+                    let extra = if plan_inc[i - 1] { 0.0 } else { UNPLANNED }
+                        + if marked(i - 1) { STACKED } else { 0.0 }
+                        + if tall(i - 1, false) { COLUMN } else { 0.0 };
+                    let c = slant(x[i - 1], j as f64 - 1.5) + extra;
+                    for sb in 0..2 {
+                        let k = cost[p][sb] + c + if sb == 1 { side_cost } else { 0.0 };
+                        if k < cost[here][1] {
+                            cost[here][1] = k;
+                            from[here][1] = (1, sb as u8);
+                        }
                     }
                 }
-            }
-            if may_dec
-                && i >= 2
-                && j >= 1
-                && let Some(p) = idx(i - 2, j - 1)
-            {
-                let extra = if plan_dec[j - 1] { 0.0 } else { UNPLANNED }
-                    + if marked(i - 2) || marked(i - 1) {
-                        STACKED
-                    } else {
-                        0.0
-                    }
-                    + if tall(i - 2, true) || tall(i - 1, true) {
-                        COLUMN
-                    } else {
-                        0.0
-                    };
-                let c = slant(at(i as f64 - 1.5), (j - 1) as f64) + extra;
-                for sb in 0..2 {
-                    let k = cost[p][sb] + c + if sb == 1 { side_cost } else { 0.0 };
-                    if k < cost[here][1] {
-                        cost[here][1] = k;
-                        from[here][1] = (2, sb as u8);
+                if may_dec
+                    && i >= 2
+                    && j >= 1
+                    && let Some(p) = idx(i - 2, j - 1)
+                {
+                    let extra = if plan_dec[j - 1] { 0.0 } else { UNPLANNED }
+                        + if marked(i - 2) || marked(i - 1) {
+                            STACKED
+                        } else {
+                            0.0
+                        }
+                        + if tall(i - 2, true) || tall(i - 1, true) {
+                            COLUMN
+                        } else {
+                            0.0
+                        };
+                    let c = slant(at(i as f64 - 1.5), (j - 1) as f64) + extra;
+                    for sb in 0..2 {
+                        let k = cost[p][sb] + c + if sb == 1 { side_cost } else { 0.0 };
+                        if k < cost[here][1] {
+                            cost[here][1] = k;
+                            from[here][1] = (2, sb as u8);
+                        }
                     }
                 }
             }
         }
-    }
+        Some((cost, from))
+    };
     let end = idx(n, m)?;
-    let mut st = if cost[end][0] <= cost[end][1] { 0 } else { 1 };
-    let total = cost[end][st];
-    if !total.is_finite() {
+    let trace = |from: &Back, mut st: usize| -> Option<Vec<Cell>> {
+        let mut cells = Vec::with_capacity(n.max(m));
+        let (mut i, mut j) = (n, m);
+        while i > 0 || j > 0 {
+            let k = idx(i, j)?;
+            let (op, prev) = from[k][st];
+            let (kind, di, dj) = match op {
+                0 => (StitchKind::Sc, 1, 1),
+                1 => (StitchKind::Inc, 1, 2),
+                _ => (StitchKind::Dec, 2, 1),
+            };
+            if i < di || j < dj {
+                return None;
+            }
+            i -= di;
+            j -= dj;
+            st = prev as usize;
+            cells.push(Cell {
+                kind,
+                below: i,
+                top: j,
+            });
+        }
+        cells.reverse();
+        Some(cells)
+    };
+    // The round is a loop: its last cell sits beside its first. The first pass starts as if
+    // after an sc; when its best ends with a shaping stitch and begins with one, the two sit
+    // side by side across the round's start, and a second pass, started as if after a shaping
+    // stitch, prices the linkings that end shaping truly.
+    let (cost, from) = fill(0)?;
+    let st = if cost[end][0] <= cost[end][1] { 0 } else { 1 };
+    if !cost[end][st].is_finite() {
         return None;
     }
-    let mut cells = Vec::with_capacity(n.max(m));
-    let (mut i, mut j) = (n, m);
-    while i > 0 || j > 0 {
-        let k = idx(i, j)?;
-        let (op, prev) = from[k][st];
-        let (kind, di, dj) = match op {
-            0 => (StitchKind::Sc, 1, 1),
-            1 => (StitchKind::Inc, 1, 2),
-            _ => (StitchKind::Dec, 2, 1),
-        };
-        if i < di || j < dj {
-            return None;
+    let cells = trace(&from, st)?;
+    if st == 1 && side_cost > 0.0 && cells.first().is_some_and(|c| c.kind != StitchKind::Sc) {
+        let (cost2, from2) = fill(1)?;
+        if cost2[end][1] < cost[end][0] {
+            return trace(&from2, 1);
         }
-        i -= di;
-        j -= dj;
-        st = prev as usize;
-        cells.push(Cell {
-            kind,
-            below: i,
-            top: j,
-        });
+        if cost[end][0].is_finite() {
+            return trace(&from, 0);
+        }
     }
-    cells.reverse();
-    Some((cells, total, side_cost))
+    Some(cells)
 }
 
 /// For every stitch of the round below, how many stitches away (cyclically) the nearest one

@@ -368,3 +368,24 @@ pub fn bounds(mesh: &Mesh) -> (DVec3, DVec3) {
         |(lo, hi), &p| (lo.min(p), hi.max(p)),
     )
 }
+
+/// A random-looking closed shape for the property test: an ellipsoid with semi-axes `axes`,
+/// its radius modulated by `bumps` (amplitude, frequencies in x, y, z, phase), grouped by
+/// planes at heights `cuts` (ascending) tilted by `tilt` towards x.
+pub fn lumpy(axes: DVec3, bumps: &[(f64, [f64; 3], f64)], cuts: &[f64], tilt: f64) -> Mesh {
+    let bumps = bumps.to_vec();
+    let m = warp(sphere(1.0, 48, "lumpy"), move |p| {
+        let r = 1.0
+            + bumps
+                .iter()
+                .map(|(a, f, ph)| a * (f[0] * p.x + f[1] * p.y + f[2] * p.z + ph).sin())
+                .sum::<f64>();
+        p * r * axes
+    });
+    let names: Vec<String> = (0..=cuts.len()).map(|k| format!("part {k}")).collect();
+    let cuts = cuts.to_vec();
+    group_by(m, move |c| {
+        let y = c.y + tilt * c.x;
+        names[cuts.iter().filter(|&&h| y > h).count()].clone()
+    })
+}
