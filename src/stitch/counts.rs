@@ -20,6 +20,8 @@
 const CHANGE: f64 = 0.02;
 /// How much more the last round's count (the edge that is sewn on) keeps to its contour.
 const EDGE: f64 = 6.0;
+/// What round 1 round a chain costs when it is odd or fewer than the chain's loops.
+const UNEVEN_START: f64 = 1e3;
 /// The worth of a clean repeat, against the squared relative error of a count.
 const CLEAN: f64 = 1.05;
 
@@ -93,7 +95,15 @@ pub(crate) fn counts(
     };
     let mut cost: Vec<Vec<f64>> = Vec::with_capacity(len);
     let mut from: Vec<Vec<usize>> = Vec::with_capacity(len);
-    cost.push((lo[0]..=hi[0]).map(|c| fidelity(0, c)).collect());
+    // Round 1 round a foundation chain is worked as every published oval starts: an even
+    // count, no fewer than the chain's loops, so that its incs go alike at the chain's two
+    // ends (`[sc 2, inc x2] x2`, not `inc x3, sc, inc x2`). Another count only where the band
+    // leaves no such one.
+    let start = |c: usize| match chain {
+        Some(base) if c % 2 == 1 || c < base => UNEVEN_START,
+        _ => 0.0,
+    };
+    cost.push((lo[0]..=hi[0]).map(|c| fidelity(0, c) + start(c)).collect());
     from.push(vec![0; hi[0] - lo[0] + 1]);
     for r in 1..len {
         let mut row = Vec::with_capacity(hi[r] - lo[r] + 1);
@@ -216,5 +226,15 @@ mod tests {
         let c = counts(&want, Some(10), 6, 8, &[false; 3], 3);
         assert!(c[0] <= 20, "{c:?}");
         check(&c, Some(10), 6, 8);
+    }
+
+    #[test]
+    fn round_one_round_a_chain_is_even_and_never_fewer_than_its_loops() {
+        // The teddy's arm: a chain of 3 loops a side, its first contour 11 stitches long.
+        for (want, base) in [([11, 16, 18], 6), ([9, 14, 18], 10), ([27, 33, 38], 16)] {
+            let c = counts(&want, Some(base), 6, 8, &[false; 3], 3);
+            assert!(c[0] % 2 == 0 && c[0] >= base, "{want:?} {base}: {c:?}");
+            check(&c, Some(base), 6, 8);
+        }
     }
 }
