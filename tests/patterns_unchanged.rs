@@ -21,8 +21,8 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
     (
         "patterns/teddy.obj",
         "patterns/teddy.seams.ron",
-        1519,
-        "3c3d6b8a5d1cbdd9",
+        1521,
+        "9db17fb3e76124fb",
     ),
     (
         "patterns/ball.obj",
@@ -34,13 +34,13 @@ const PATTERNS: &[(&str, &str, usize, &str)] = &[
         "spot/spot.obj",
         "tests/fixtures/spot.seams.ron",
         1834,
-        "08cc12dbcf60560b",
+        "721f4bf4346e76a1",
     ),
     (
         "spot/spot_textured.obj",
         "tests/fixtures/spot.seams.ron",
         1938,
-        "4d44d25ee5d3e38d",
+        "01c34c52115e0339",
     ),
     (
         "stanford-bunny/stanford-bunny.obj",
@@ -63,10 +63,12 @@ const FIDELITY: &[(&str, &str, f64, f64)] = &[
     // pairs, clean repeats): ball 1.54/2.72 → 1.49/2.57, Spot 2.14/5.01 → 2.11/4.87, the
     // teddy 1.17/2.98 → 1.18/3.10; then round 1 drawn in where no round fits inside the
     // innermost contour (no nub at the pole: the teddy's head and the ball): the ball
-    // → 1.47/2.51, the teddy → 1.11/2.93.
+    // → 1.47/2.51, the teddy → 1.11/2.93; then round 1 round a chain even and no fewer than
+    // its loops (an oval started as published patterns do: Spot's muzzle 12, 18, 24): the
+    // teddy → 1.11/2.92, Spot → 2.12/4.94 (still nearer than before #11's 2.14/5.01).
     ("patterns/ball.obj", "patterns/ball.seams.ron", 1.47, 2.51),
-    ("patterns/teddy.obj", "patterns/teddy.seams.ron", 1.11, 2.93),
-    ("spot/spot.obj", "tests/fixtures/spot.seams.ron", 2.11, 4.87),
+    ("patterns/teddy.obj", "patterns/teddy.seams.ron", 1.11, 2.92),
+    ("spot/spot.obj", "tests/fixtures/spot.seams.ron", 2.12, 4.94),
 ];
 
 /// How much worse than the table a figure may measure (rounding, not regression).

@@ -250,7 +250,7 @@ fn assembly_checklist_100x30() {
     insta::assert_snapshot!(text(&a));
 }
 
-/// A twin piece at 80 columns: the status line (`left arm 1 of 2 … · light brown · V inc …`) is
+/// A twin piece at 80 columns: the status line (`left arm 1 of 2 … · light brown · X sc …`) is
 /// longer than the screen, so it breaks between its parts onto a second line, never cut off;
 /// so does a message longer than the hint line (marking a stitch out of order).
 #[test]
@@ -268,7 +268,7 @@ fn twin_piece_status_line_wraps_at_80x24() {
         .position(|l| l.contains("left arm 1 of 2  Round 2/"))
         .expect("the status line");
     assert!(
-        lines[status + 1].starts_with(" light brown · V inc"),
+        lines[status + 1].starts_with(" light brown · X sc"),
         "{screen}"
     );
     assert!(lines[status + 1].contains("% · toy "), "{screen}");
