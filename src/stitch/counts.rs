@@ -100,7 +100,7 @@ pub(crate) fn counts(
     // ends (`[sc 2, inc x2] x2`, not `inc x3, sc, inc x2`). Another count only where the band
     // leaves no such one.
     let start = |c: usize| match chain {
-        Some(base) if c % 2 == 1 || c < base => UNEVEN_START,
+        Some(base) if !c.is_multiple_of(2) || c < base => UNEVEN_START,
         _ => 0.0,
     };
     cost.push((lo[0]..=hi[0]).map(|c| fidelity(0, c) + start(c)).collect());
@@ -233,7 +233,7 @@ mod tests {
         // The teddy's arm: a chain of 3 loops a side, its first contour 11 stitches long.
         for (want, base) in [([11, 16, 18], 6), ([9, 14, 18], 10), ([27, 33, 38], 16)] {
             let c = counts(&want, Some(base), 6, 8, &[false; 3], 3);
-            assert!(c[0] % 2 == 0 && c[0] >= base, "{want:?} {base}: {c:?}");
+            assert!(c[0].is_multiple_of(2) && c[0] >= base, "{want:?} {base}: {c:?}");
             check(&c, Some(base), 6, 8);
         }
     }
