@@ -233,7 +233,10 @@ mod tests {
         // The teddy's arm: a chain of 3 loops a side, its first contour 11 stitches long.
         for (want, base) in [([11, 16, 18], 6), ([9, 14, 18], 10), ([27, 33, 38], 16)] {
             let c = counts(&want, Some(base), 6, 8, &[false; 3], 3);
-            assert!(c[0].is_multiple_of(2) && c[0] >= base, "{want:?} {base}: {c:?}");
+            assert!(
+                c[0].is_multiple_of(2) && c[0] >= base,
+                "{want:?} {base}: {c:?}"
+            );
             check(&c, Some(base), 6, 8);
         }
     }
