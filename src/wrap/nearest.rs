@@ -147,26 +147,9 @@ impl<'a> PolylineDistance<'a> {
             return (f64::INFINITY, 0);
         }
         let hint = Some(hint).filter(|&h| (h as usize) < n);
-        let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
-        let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
-        let at = |i: usize| self.points[i].distance_squared(q);
-        let mut i = warm as usize % n;
-        let mut d2 = at(i);
-        let (mut l, mut r) = (prev(i), next(i));
-        let (mut dl, mut dr) = (at(l), at(r));
-        for _ in 0..32 {
-            if dl < d2 && dl <= dr {
-                (r, dr, i, d2) = (i, d2, l, dl);
-                l = prev(i);
-                dl = at(l);
-            } else if dr < d2 {
-                (l, dl, i, d2) = (i, d2, r, dr);
-                r = next(i);
-                dr = at(r);
-            } else {
-                break;
-            }
-        }
+        let (i, d2) = walk_down(n, warm as usize % n, 32, |i| {
+            self.points[i].distance_squared(q)
+        });
         let found = Nearest {
             d2,
             index: i as u32,
@@ -185,32 +168,12 @@ impl<'a> PolylineDistance<'a> {
         if n < 2 {
             return self.distance(q, Some(hint));
         }
-        let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
-        let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
-        let seg = |i: usize| self.segment2(q, i);
-        let mut i = hint as usize % n;
-        let mut best = seg(i);
-        // The segments either side, each measured once as the walk moves.
-        let (mut l, mut r) = (prev(i), next(i));
-        let (mut dl, mut dr) = (seg(l), seg(r));
-        for _ in 0..64 {
-            if dl < best && dl <= dr {
-                (r, dr, i, best) = (i, best, l, dl);
-                l = prev(i);
-                dl = seg(l);
-            } else if dr < best {
-                (l, dl, i, best) = (i, best, r, dr);
-                r = next(i);
-                dr = seg(r);
-            } else {
-                break;
-            }
-        }
+        let (i, best) = walk_down(n, hint as usize % n, 64, |i| self.segment2(q, i));
         if best < threshold * threshold {
             return (best.sqrt(), i as u32);
         }
         // Start the tree search from the nearer end of the segment found.
-        let (a, b) = (i, next(i));
+        let (a, b) = (i, if i + 1 == n { 0 } else { i + 1 });
         let start = if self.points[a].distance_squared(q) <= self.points[b].distance_squared(q) {
             a
         } else {
@@ -413,6 +376,33 @@ fn kd_build(points: &[DVec3], order: &mut [u32], axis: &mut [u8]) {
     let (al, ar) = axis.split_at_mut(mid);
     kd_build(points, left, al);
     kd_build(points, &mut right[1..], &mut ar[1..]);
+}
+
+/// Walks round a closed polyline's `n` indices from `start` to a local minimum of `f`, at
+/// most `steps` moves, measuring each index once (the two either side are kept as the walk
+/// moves); a tie between the sides goes left. Returns the index and its value.
+#[inline(always)]
+fn walk_down(n: usize, start: usize, steps: usize, f: impl Fn(usize) -> f64) -> (usize, f64) {
+    let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+    let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
+    let mut i = start;
+    let mut best = f(i);
+    let (mut l, mut r) = (prev(i), next(i));
+    let (mut dl, mut dr) = (f(l), f(r));
+    for _ in 0..steps {
+        if dl < best && dl <= dr {
+            (r, dr, i, best) = (i, best, l, dl);
+            l = prev(i);
+            dl = f(l);
+        } else if dr < best {
+            (l, dl, i, best) = (i, best, r, dr);
+            r = next(i);
+            dr = f(r);
+        } else {
+            break;
+        }
+    }
+    (i, best)
 }
 
 /// Squared distance from `q` to the segment `a`–`b`.
