@@ -231,11 +231,10 @@ pub fn generate(
     let mut pattern_faces: Vec<Vec<u32>> = Vec::new();
     // Where every branch cut off a patch is sewn back on.
     let mut branch_seams: Vec<project::Seam> = Vec::new();
-    for (index, patch) in patches.iter().enumerate() {
-        progress(Stage::Patch {
-            index,
-            count: patches.len(),
-        });
+    // The patches are wrapped and stitched side by side (each alone: the results do not
+    // depend on the order or the thread), then taken in order.
+    let worked = work_patches(&patches, &input.settings, progress);
+    for (patch, worked) in patches.iter().zip(worked) {
         if !patch.topology.is_workable() {
             rows.push(PatchRow {
                 name: patch.name.clone(),
@@ -271,31 +270,22 @@ pub fn generate(
             }
             continue;
         }
-        let clock = Instant::now();
-        let pieces = wrap::wrap_pieces(
-            patch,
-            input.settings.row_height_mm,
-            input.settings.stitch_width_mm,
-        );
-        wrapping += clock.elapsed().as_secs_f64();
-        let names = piece_names(&patch.name, &pieces);
-        for (k, piece) in pieces.iter().enumerate() {
+        let Some(Worked {
+            pieces,
+            names,
+            stitched,
+            wrap_seconds,
+            mesh_seconds,
+        }) = worked
+        else {
+            continue;
+        };
+        wrapping += wrap_seconds;
+        meshing += mesh_seconds;
+        for (k, (piece, (stitch_warnings, pattern))) in pieces.iter().zip(stitched).enumerate() {
             let contours = &piece.contours;
             warnings.extend(contours.warnings.iter().cloned());
-            let clock = Instant::now();
-            let stitch_mesh = stitch::stitch(
-                contours,
-                input.settings.stitch_width_mm,
-                input.settings.row_height_mm,
-                input.settings.seed,
-            );
-            // The stitch stage does not know which patch it is working on.
-            warnings.extend(stitch_mesh.warnings.iter().map(|w| Warning {
-                patch: Some(names[k].clone()),
-                ..w.clone()
-            }));
-            let pattern = pattern::build(&stitch_mesh, &names[k]);
-            meshing += clock.elapsed().as_secs_f64();
+            warnings.extend(stitch_warnings);
             rows.push(PatchRow {
                 name: names[k].clone(),
                 faces: if k == 0 { patch.faces } else { 0 },
@@ -422,6 +412,107 @@ pub fn generate(
 
 /// The names of a patch's pieces: its own name, then `NAME branch 1`, `NAME branch 2`, … for
 /// the branches in the order the wrapping found them.
+/// A workable patch wrapped into pieces, each stitched and built into its pattern.
+struct Worked {
+    pieces: Vec<wrap::WrappedPiece>,
+    names: Vec<String>,
+    /// Per piece: the stitch stage's warnings (named for the piece) and the pattern.
+    stitched: Vec<(Vec<Warning>, PatchPattern)>,
+    wrap_seconds: f64,
+    mesh_seconds: f64,
+}
+
+/// Wraps and stitches one patch (`None` for one that cannot be worked).
+fn work_patch(patch: &segment::Patch, settings: &Settings) -> Option<Worked> {
+    if !patch.topology.is_workable() {
+        return None;
+    }
+    let clock = Instant::now();
+    let pieces = wrap::wrap_pieces(patch, settings.row_height_mm, settings.stitch_width_mm);
+    let wrap_seconds = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let names = piece_names(&patch.name, &pieces);
+    let stitched = pieces
+        .iter()
+        .zip(&names)
+        .map(|(piece, name)| {
+            let stitch_mesh = stitch::stitch(
+                &piece.contours,
+                settings.stitch_width_mm,
+                settings.row_height_mm,
+                settings.seed,
+            );
+            // The stitch stage does not know which patch it is working on.
+            let warnings = stitch_mesh
+                .warnings
+                .iter()
+                .map(|w| Warning {
+                    patch: Some(name.clone()),
+                    ..w.clone()
+                })
+                .collect();
+            (warnings, pattern::build(&stitch_mesh, name))
+        })
+        .collect();
+    Some(Worked {
+        pieces,
+        names,
+        stitched,
+        wrap_seconds,
+        mesh_seconds: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// [`work_patch`] of every patch, in order, shared out over the machine's cores (the largest
+/// patches first, so that one big patch does not start last). `progress` hears each patch as
+/// it is done, on the calling thread.
+///
+/// By hand rather than with `rayon`: one scoped pool over a dozen items, results in order and
+/// the progress callback kept on this thread are a few lines of `std`.
+fn work_patches(
+    patches: &[segment::Patch],
+    settings: &Settings,
+    progress: &mut dyn FnMut(Stage),
+) -> Vec<Option<Worked>> {
+    let count = patches.len();
+    let mut order: Vec<usize> = (0..count).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(patches[i].triangles.len()));
+    let threads = std::thread::available_parallelism()
+        .map_or(1, std::num::NonZero::get)
+        .min(count);
+    let mut results: Vec<Option<Worked>> = (0..count).map(|_| None).collect();
+    if threads <= 1 {
+        for (done, &i) in order.iter().enumerate() {
+            progress(Stage::Patch { index: done, count });
+            results[i] = work_patch(&patches[i], settings);
+        }
+        return results;
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            let send = send.clone();
+            let (next, order) = (&next, &order);
+            scope.spawn(move || {
+                loop {
+                    let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(&i) = order.get(k) else { break };
+                    if send.send((i, work_patch(&patches[i], settings))).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop(send);
+        for (done, (i, worked)) in receive.iter().enumerate() {
+            progress(Stage::Patch { index: done, count });
+            results[i] = worked;
+        }
+    });
+    results
+}
+
 fn piece_names(name: &str, pieces: &[wrap::WrappedPiece]) -> Vec<String> {
     (0..pieces.len())
         .map(|k| {
