@@ -318,11 +318,12 @@ pub fn name_problem(name: &str) -> Option<String> {
 mod tests {
     use super::*;
 
-    fn dir(name: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("knit3d-files-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        d
+    /// A fresh directory, removed when dropped (derefs to its path through `TempDir::path`).
+    fn dir(name: &str) -> tempfile::TempDir {
+        tempfile::Builder::new()
+            .prefix(&format!("knit3d-files-{name}-"))
+            .tempdir()
+            .unwrap()
     }
 
     #[test]
@@ -344,7 +345,8 @@ mod tests {
 
     #[test]
     fn a_fifo_is_refused_without_waiting_for_a_writer() {
-        let d = dir("fifo");
+        let tmp = dir("fifo");
+        let d = tmp.path();
         let fifo = d.join("model.obj");
         let ok = std::process::Command::new("mkfifo")
             .arg(&fifo)
@@ -368,7 +370,8 @@ mod tests {
 
     #[test]
     fn size_cap() {
-        let d = dir("cap");
+        let tmp = dir("cap");
+        let d = tmp.path();
         let f = d.join("big.ron");
         std::fs::write(&f, vec![b' '; 2048]).unwrap();
         assert!(read(&f, 4096, "project").is_ok());
@@ -378,7 +381,8 @@ mod tests {
 
     #[test]
     fn text_without_bom_and_crs() {
-        let d = dir("bom");
+        let tmp = dir("bom");
+        let d = tmp.path();
         let f = d.join("s.ron");
         std::fs::write(&f, "\u{feff}(\r\n seams: [],\r\n)\r\n").unwrap();
         assert_eq!(read_text(&f, 100, "seam").unwrap(), "(\n seams: [],\n)\n");
@@ -392,7 +396,8 @@ mod tests {
 
     #[test]
     fn write_replaces_a_file_and_keeps_its_mode() {
-        let d = dir("replace");
+        let tmp = dir("replace");
+        let d = tmp.path();
         let f = d.join("p.knit.ron");
         std::fs::write(&f, "old").unwrap();
         std::fs::set_permissions(&f, std::fs::Permissions::from_mode(0o640)).unwrap();
@@ -406,7 +411,8 @@ mod tests {
 
     #[test]
     fn write_goes_through_a_link_and_keeps_it() {
-        let d = dir("link");
+        let tmp = dir("link");
+        let d = tmp.path();
         let real = d.join("real.knit.ron");
         let link = d.join("link.knit.ron");
         std::fs::write(&real, "old").unwrap();
@@ -439,7 +445,8 @@ mod tests {
 
     #[test]
     fn stale_temporary_files_are_removed_by_the_next_save() {
-        let d = dir("stale");
+        let tmp = dir("stale");
+        let d = tmp.path();
         let f = d.join("p.knit.ron");
         let stale = d.join(".p.knit.ron.knit3d-tmp.AbCdEfGh");
         let fresh = d.join(".p.knit.ron.knit3d-tmp.12345678");
@@ -467,7 +474,8 @@ mod tests {
 
     #[test]
     fn an_output_that_is_an_input_is_refused() {
-        let d = dir("inputs");
+        let tmp = dir("inputs");
+        let d = tmp.path();
         let model = d.join("m.obj");
         std::fs::write(&model, "v 0 0 0").unwrap();
         let link = d.join("link.obj");

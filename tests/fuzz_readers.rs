@@ -10,6 +10,8 @@
 //! `KNIT3D_FUZZ_CASES` sets the cases per reader (default 200, kept fast for CI), e.g.
 //! `KNIT3D_FUZZ_CASES=20000 cargo test --release --test fuzz_readers` for a longer run.
 
+mod support;
+
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -177,11 +179,9 @@ fn fuzz(
     );
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("knit3d-fuzz-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh, empty directory for one test (removed when dropped).
+fn scratch(name: &str) -> support::Scratch {
+    support::scratch(&format!("fuzz-{name}"))
 }
 
 /// A small OBJ with what the reader handles beyond triangles: groups, quads and an N-gon,

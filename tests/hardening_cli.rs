@@ -17,11 +17,10 @@ fn patterns() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("patterns")
 }
 
-/// A fresh directory holding copies of the ball's model, seams and project.
-fn workdir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("knit3d-harden-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+/// A fresh directory holding copies of the ball's model, seams and project (removed when
+/// dropped).
+fn workdir(name: &str) -> support::Scratch {
+    let dir = support::scratch(&format!("harden-{name}"));
     for f in ["ball.obj", "ball.seams.ron", "ball.knit.ron"] {
         std::fs::copy(patterns().join(f), dir.join(f)).unwrap();
     }

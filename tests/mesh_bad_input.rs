@@ -2,28 +2,39 @@
 //! there is one), never a panic. The bad files are written here, in a temporary directory.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+
+mod support;
 
 use knit3d::Error;
 use knit3d::mesh::load_obj;
 
-/// A fresh, empty directory for one test.
-fn temp_dir(name: &str) -> PathBuf {
-    static NEXT: AtomicUsize = AtomicUsize::new(0);
-    let dir = std::env::temp_dir().join(format!(
-        "knit3d-mesh-bad-{}-{}-{name}",
-        std::process::id(),
-        NEXT.fetch_add(1, Ordering::Relaxed)
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+use support::{Scratch, scratch};
+
+/// A fresh, empty directory for one test (removed when dropped).
+fn temp_dir(name: &str) -> Scratch {
+    scratch(&format!("mesh-bad-{name}"))
 }
 
-fn write(name: &str, bytes: &[u8]) -> PathBuf {
-    let path = temp_dir(name).join(format!("{name}.obj"));
+/// A file written into a directory of its own, both removed when it is dropped; it derefs to
+/// the file's path.
+struct Written {
+    _dir: Scratch,
+    path: PathBuf,
+}
+
+impl std::ops::Deref for Written {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        &self.path
+    }
+}
+
+fn write(name: &str, bytes: &[u8]) -> Written {
+    let dir = temp_dir(name);
+    let path = dir.join(format!("{name}.obj"));
     std::fs::write(&path, bytes).unwrap();
-    path
+    Written { _dir: dir, path }
 }
 
 /// Loads `path`, expects a bad-input error there at `line`, and returns its one-line message.
@@ -329,7 +340,8 @@ fn binary_and_empty_files() {
     let path = write("junk", &junk);
     assert!(refused(&path, Some(1)).contains("binary"));
     // A PNG is not a model.
-    let png = temp_dir("png").join("texture.png");
+    let png_dir = temp_dir("png");
+    let png = png_dir.join("texture.png");
     image::RgbImage::from_pixel(16, 16, image::Rgb([200, 120, 40]))
         .save(&png)
         .unwrap();

@@ -4,20 +4,12 @@
 mod support;
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use knit3d::mesh::load_obj;
 
-fn temp_dir(name: &str) -> PathBuf {
-    static NEXT: AtomicUsize = AtomicUsize::new(0);
-    let dir = std::env::temp_dir().join(format!(
-        "knit3d-mesh-input-{}-{}-{name}",
-        std::process::id(),
-        NEXT.fetch_add(1, Ordering::Relaxed)
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh, empty directory for one test (removed when dropped).
+fn temp_dir(name: &str) -> support::Scratch {
+    support::scratch(&format!("mesh-input-{name}"))
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {

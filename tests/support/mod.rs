@@ -94,3 +94,32 @@ pub fn distance_to_loop(p: glam::DVec3, l: &[glam::DVec3]) -> f64 {
         .map(|i| knit3d::geom::closest_on_segment(p, l[i], l[(i + 1) % l.len()]).distance(p))
         .fold(f64::INFINITY, f64::min)
 }
+
+/// A fresh directory for one test, removed with everything in it when it is dropped (even when
+/// the test fails), so the suite leaves nothing behind in the temporary directory. It derefs to
+/// its path: `dir.join("ball.obj")`.
+pub struct Scratch(tempfile::TempDir);
+
+/// A [`Scratch`] directory named `knit3d-<name>-…`.
+pub fn scratch(name: &str) -> Scratch {
+    Scratch(
+        tempfile::Builder::new()
+            .prefix(&format!("knit3d-{name}-"))
+            .tempdir()
+            .expect("a temporary directory"),
+    )
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        self.0.path()
+    }
+}
