@@ -351,7 +351,9 @@ fn generate(args: GenerateArgs) -> Result<()> {
             bar.set_message(match stage {
                 Stage::Load => "loading the model".to_string(),
                 Stage::Segmentation => "cutting along the seams".to_string(),
-                Stage::Patch { index, count } => format!("wrapping patch {}/{count}", index + 1),
+                Stage::Patches { done, count } => {
+                    format!("wrapping and stitching the patches ({done}/{count} done)")
+                }
                 Stage::Colour => "choosing yarn colours".to_string(),
             });
             bar.tick();

@@ -26,9 +26,10 @@ pub struct Input<'a> {
 pub enum Stage {
     Load,
     Segmentation,
-    /// Wrapping and meshing patch `index` of `count`.
-    Patch {
-        index: usize,
+    /// Wrapping and stitching the patches: `done` of the `count` are done so far (heard
+    /// first with 0, then as each is done).
+    Patches {
+        done: usize,
         count: usize,
     },
     Colour,
@@ -464,8 +465,8 @@ fn work_patch(patch: &segment::Patch, settings: &Settings) -> Option<Worked> {
 }
 
 /// [`work_patch`] of every patch, in order, shared out over the machine's cores (the largest
-/// patches first, so that one big patch does not start last). `progress` hears each patch as
-/// it is done, on the calling thread.
+/// patches first, so that one big patch does not start last). `progress` hears how many are
+/// done, on the calling thread.
 ///
 /// By hand rather than with `rayon`: one scoped pool over a dozen items, results in order and
 /// the progress callback kept on this thread are a few lines of `std`.
@@ -481,10 +482,14 @@ fn work_patches(
         .map_or(1, std::num::NonZero::get)
         .min(count);
     let mut results: Vec<Option<Worked>> = (0..count).map(|_| None).collect();
+    progress(Stage::Patches { done: 0, count });
     if threads <= 1 {
         for (done, &i) in order.iter().enumerate() {
-            progress(Stage::Patch { index: done, count });
             results[i] = work_patch(&patches[i], settings);
+            progress(Stage::Patches {
+                done: done + 1,
+                count,
+            });
         }
         return results;
     }
@@ -506,8 +511,11 @@ fn work_patches(
         }
         drop(send);
         for (done, (i, worked)) in receive.iter().enumerate() {
-            progress(Stage::Patch { index: done, count });
             results[i] = worked;
+            progress(Stage::Patches {
+                done: done + 1,
+                count,
+            });
         }
     });
     results
