@@ -15,26 +15,68 @@ pub(crate) struct EdgePoint {
     pub pos: DVec3,
 }
 
+/// Buffers [`trace`] works in, kept from one call to the next.
+#[derive(Default)]
+pub(crate) struct Scratch {
+    /// One entry per surface edge, all `u32::MAX` between calls: the point on each edge.
+    edge_point: Vec<u32>,
+    points: Vec<EdgePoint>,
+    used_edges: Vec<u32>,
+    /// Up to two segments meet at a point; `links[p]` are the points joined to it.
+    links: Vec<[u32; 2]>,
+    segments: Vec<(u32, u32)>,
+    visited: Vec<bool>,
+    starts: Vec<usize>,
+    /// The loops' points one after the other, loop `l` at `walks[walk_start[l]..walk_start[l + 1]]`.
+    walks: Vec<u32>,
+    walk_start: Vec<usize>,
+    at: Vec<u32>,
+    which: Vec<u32>,
+    votes: Vec<i64>,
+}
+
+impl Scratch {
+    pub fn new(edge_count: usize) -> Scratch {
+        Scratch {
+            edge_point: vec![u32::MAX; edge_count],
+            ..Scratch::default()
+        }
+    }
+}
+
 /// Traces the iso-line between the vertices for which `inside` holds and the others, through
 /// the triangles `candidates` (every triangle with vertices on both sides must be among them).
 /// `crossing(out, inn)` places the iso-line's point on the edge from an outside to an inside
 /// vertex.
 ///
 /// Returns closed loops, each running with the inside to its left seen from the side the
-/// triangles' winding faces (the convention of a patch's boundary). `edge_point` is scratch of
-/// one entry per surface edge, all `u32::MAX`, and is left so.
+/// triangles' winding faces (the convention of a patch's boundary). `scratch` was made for
+/// this surface.
 pub(crate) fn trace(
     surface: &Surface,
     candidates: &[u32],
     inside: impl Fn(u32) -> bool,
     crossing: impl Fn(u32, u32) -> DVec3,
-    edge_point: &mut [u32],
+    scratch: &mut Scratch,
 ) -> Vec<Vec<EdgePoint>> {
-    let mut points: Vec<EdgePoint> = Vec::new();
-    let mut used_edges: Vec<u32> = Vec::new();
-    // Up to two segments meet at a point; `links[p]` are the points joined to it.
-    let mut links: Vec<[u32; 2]> = Vec::new();
-    let mut segments: Vec<(u32, u32)> = Vec::new();
+    let Scratch {
+        edge_point,
+        points,
+        used_edges,
+        links,
+        segments,
+        visited,
+        starts,
+        walks,
+        walk_start,
+        at,
+        which,
+        votes,
+    } = scratch;
+    points.clear();
+    used_edges.clear();
+    links.clear();
+    segments.clear();
 
     let mut point_on = |a: u32, b: u32, points: &mut Vec<EdgePoint>, links: &mut Vec<[u32; 2]>| {
         let Some(e) = surface.edge(a, b) else {
@@ -57,7 +99,7 @@ pub(crate) fn trace(
 
     for &t in candidates {
         let v = surface.triangles[t as usize];
-        let ins = v.map(&inside);
+        let ins = [inside(v[0]), inside(v[1]), inside(v[2])];
         let count = ins.iter().filter(|&&x| x).count();
         if count == 0 || count == 3 {
             continue;
@@ -68,8 +110,8 @@ pub(crate) fn trace(
         } else {
             ins.iter().position(|&x| !x).unwrap_or(0)
         };
-        let next = point_on(v[i], v[(i + 1) % 3], &mut points, &mut links);
-        let prev = point_on(v[(i + 2) % 3], v[i], &mut points, &mut links);
+        let next = point_on(v[i], v[(i + 1) % 3], points, links);
+        let prev = point_on(v[(i + 2) % 3], v[i], points, links);
         if next == u32::MAX || prev == u32::MAX || next == prev {
             continue;
         }
@@ -90,29 +132,30 @@ pub(crate) fn trace(
             }
         }
     }
-    for e in used_edges {
+    for &e in used_edges.iter() {
         edge_point[e as usize] = u32::MAX;
     }
 
     // Walk the links: open chains (only where a contour meets a mesh border, which a filled
     // patch does not have) from their ends first, then the cycles.
     let n = points.len();
-    let mut visited = vec![false; n];
-    let mut loops: Vec<Vec<u32>> = Vec::new();
+    visited.clear();
+    visited.resize(n, false);
     let degree = |p: usize| links[p].iter().filter(|&&x| x != u32::MAX).count();
-    let starts: Vec<usize> = (0..n)
-        .filter(|&p| degree(p) == 1)
-        .chain((0..n).filter(|&p| degree(p) == 2))
-        .collect();
-    for s in starts {
+    starts.clear();
+    starts.extend((0..n).filter(|&p| degree(p) == 1));
+    starts.extend((0..n).filter(|&p| degree(p) == 2));
+    walks.clear();
+    walk_start.clear();
+    walk_start.push(0);
+    for &s in starts.iter() {
         if visited[s] {
             continue;
         }
-        let mut walk = Vec::new();
         let (mut prev, mut cur) = (u32::MAX, s as u32);
         loop {
             visited[cur as usize] = true;
-            walk.push(cur);
+            walks.push(cur);
             let [a, b] = links[cur as usize];
             let next = if a != u32::MAX && a != prev && !visited[a as usize] {
                 a
@@ -124,25 +167,30 @@ pub(crate) fn trace(
             prev = cur;
             cur = next;
         }
-        loops.push(walk);
+        walk_start.push(walks.len());
     }
+    let loops = walk_start.len() - 1;
+    let walk = |l: usize| &walks[walk_start[l]..walk_start[l + 1]];
 
     // Orient each loop by the majority of its segments' own directions.
-    let mut at = vec![u32::MAX; n];
-    let mut which = vec![u32::MAX; n];
-    for (li, l) in loops.iter().enumerate() {
-        for (k, &p) in l.iter().enumerate() {
+    at.clear();
+    at.resize(n, u32::MAX);
+    which.clear();
+    which.resize(n, u32::MAX);
+    for li in 0..loops {
+        for (k, &p) in walk(li).iter().enumerate() {
             at[p as usize] = k as u32;
             which[p as usize] = li as u32;
         }
     }
-    let mut votes = vec![0i64; loops.len()];
-    for &(p, q) in &segments {
+    votes.clear();
+    votes.resize(loops, 0);
+    for &(p, q) in segments.iter() {
         let li = which[p as usize];
         if li == u32::MAX || li != which[q as usize] {
             continue;
         }
-        let len = loops[li as usize].len() as u32;
+        let len = walk(li as usize).len() as u32;
         let (kp, kq) = (at[p as usize], at[q as usize]);
         if (kp + 1) % len == kq {
             votes[li as usize] += 1;
@@ -150,12 +198,10 @@ pub(crate) fn trace(
             votes[li as usize] -= 1;
         }
     }
-    loops
-        .into_iter()
-        .zip(votes)
-        .map(|(l, vote)| {
-            let mut l: Vec<EdgePoint> = l.into_iter().map(|p| points[p as usize]).collect();
-            if vote < 0 {
+    (0..loops)
+        .map(|li| {
+            let mut l: Vec<EdgePoint> = walk(li).iter().map(|&p| points[p as usize]).collect();
+            if votes[li] < 0 {
                 l.reverse();
             }
             l

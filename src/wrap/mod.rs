@@ -257,7 +257,7 @@ fn wrap_fronts(
                     prev = kept;
                 }
                 None => {
-                    region = step
+                    region = wrapper
                         .band
                         .iter()
                         .map(|&v| (surface.positions[v as usize], wrapper.d[v as usize]))
@@ -314,14 +314,10 @@ fn dedup(mut points: Vec<DVec3>) -> Vec<DVec3> {
     points
 }
 
-/// The outcome of one round.
+/// The outcome of one round (its band stays in `Wrapper::band` until the next).
 struct Step {
     /// The loops of the new iso-line.
     loops: Vec<Vec<EdgePoint>>,
-    /// The vertices that were inside the previous contour and are closer to it than a row
-    /// (their distances stay in `Wrapper::d` until the next round): what the centre is made
-    /// of when no loop is left.
-    band: Vec<u32>,
     /// The area of the vertices the round covered.
     area: f64,
 }
@@ -349,7 +345,15 @@ struct Wrapper<'a> {
     /// The nearest contour vertex found for each vertex: the next query's head start.
     hint: Vec<u32>,
     tri_stamp: Vec<u32>,
-    edge_point: Vec<u32>,
+    /// The last round's band: the vertices that were inside the previous contour and are
+    /// closer to it than a row (their distances stay in `d` until the next round), what the
+    /// centre is made of when no loop is left.
+    band: Vec<u32>,
+    /// Buffers kept from round to round.
+    outside_seeds: Vec<u32>,
+    candidates: Vec<u32>,
+    prev_pos: Vec<DVec3>,
+    trace: march::Scratch,
     /// Flood-fill labels for splitting the region into components.
     label_round: Vec<u32>,
     label: Vec<u32>,
@@ -366,7 +370,11 @@ impl<'a> Wrapper<'a> {
             stamp: vec![0; nv],
             hint: vec![0; nv],
             tri_stamp: vec![0; s.triangles.len()],
-            edge_point: vec![u32::MAX; s.edge_count],
+            band: Vec::new(),
+            outside_seeds: Vec::new(),
+            candidates: Vec::new(),
+            prev_pos: Vec::new(),
+            trace: march::Scratch::new(s.edge_count),
             label_round: vec![0; nv],
             label: vec![0; nv],
         }
@@ -377,10 +385,14 @@ impl<'a> Wrapper<'a> {
     fn step(&mut self, prev: &[EdgePoint], round: u32) -> Step {
         let s = self.s;
         let h = self.h;
-        let prev_pos: Vec<DVec3> = prev.iter().map(|p| p.pos).collect();
+        let mut prev_pos = std::mem::take(&mut self.prev_pos);
+        prev_pos.clear();
+        prev_pos.extend(prev.iter().map(|p| p.pos));
         let tree = PolylineDistance::new(&prev_pos);
-        let mut queue: Vec<u32> = Vec::new();
-        let mut outside_seeds: Vec<u32> = Vec::new();
+        let mut queue = std::mem::take(&mut self.band);
+        queue.clear();
+        let mut outside_seeds = std::mem::take(&mut self.outside_seeds);
+        outside_seeds.clear();
         for (k, p) in prev.iter().enumerate() {
             for v in [p.inn, p.out] {
                 if self.stamp[v as usize] == round {
@@ -428,7 +440,8 @@ impl<'a> Wrapper<'a> {
             }
         }
 
-        let mut candidates: Vec<u32> = Vec::new();
+        let mut candidates = std::mem::take(&mut self.candidates);
+        candidates.clear();
         for &v in queue.iter().chain(&outside_seeds) {
             for &t in s.triangles_of(v) {
                 if self.tri_stamp[t as usize] != round {
@@ -506,18 +519,19 @@ impl<'a> Wrapper<'a> {
                 }
                 po.lerp(pi, t.clamp(0.0, 1.0))
             };
-            march::trace(s, &candidates, inside, crossing, &mut self.edge_point)
+            march::trace(s, &candidates, inside, crossing, &mut self.trace)
         };
+        drop(tree);
         let mut area = 0.0;
         for &v in &queue {
             self.covered[v as usize] = true;
             area += s.vertex_area[v as usize];
         }
-        Step {
-            loops,
-            band: queue,
-            area,
-        }
+        self.band = queue;
+        self.outside_seeds = outside_seeds;
+        self.candidates = candidates;
+        self.prev_pos = prev_pos;
+        Step { loops, area }
     }
 
     /// Picks the loop to go on with from a round's loops: the one around the largest remaining

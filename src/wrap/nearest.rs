@@ -26,6 +26,9 @@ const KD_LEAF: usize = 8;
 /// A closed polyline with a box tree over its runs of vertices.
 pub(crate) struct PolylineDistance<'a> {
     points: &'a [DVec3],
+    /// The segment from each vertex to the next, its direction and squared length worked out
+    /// once (the same values the distance to it would compute each time).
+    segments: Vec<Segment>,
     /// A complete binary tree in an array: node `k`'s children are `2k + 1` and `2k + 2`, and
     /// the leaves, from `first_leaf` on, hold `LEAF` consecutive vertices each (those past
     /// the polyline's end an empty box, infinitely far).
@@ -33,6 +36,38 @@ pub(crate) struct PolylineDistance<'a> {
     first_leaf: usize,
     /// The kd-tree over the vertices that breaks ties as the wrapping always has.
     kd: OnceCell<KdTree>,
+}
+
+/// The segment from a vertex `a` to the next, `a + ab`.
+#[derive(Clone, Copy)]
+struct Segment {
+    a: DVec3,
+    ab: DVec3,
+    /// `ab.length_squared()`.
+    l2: f64,
+}
+
+impl Segment {
+    fn new(a: DVec3, b: DVec3) -> Segment {
+        let ab = b - a;
+        Segment {
+            a,
+            ab,
+            l2: ab.length_squared(),
+        }
+    }
+
+    /// The squared distance from `q`: [`segment_distance_squared`] to the same ends, bit for
+    /// bit (the same operations on the same values, `b - a` and its squared length kept).
+    #[inline(always)]
+    fn distance2(&self, q: DVec3) -> f64 {
+        let t = if self.l2 > 0.0 {
+            ((q - self.a).dot(self.ab) / self.l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (self.a + self.ab * t).distance_squared(q)
+    }
 }
 
 /// An axis-aligned box.
@@ -106,8 +141,13 @@ impl<'a> PolylineDistance<'a> {
         for k in (0..first_leaf).rev() {
             boxes[k] = boxes[2 * k + 1].union(boxes[2 * k + 2]);
         }
+        let n = points.len();
+        let segments = (0..n)
+            .map(|i| Segment::new(points[i], points[if i + 1 == n { 0 } else { i + 1 }]))
+            .collect();
         PolylineDistance {
             points,
+            segments,
             boxes,
             first_leaf,
             kd: OnceCell::new(),
@@ -185,8 +225,7 @@ impl<'a> PolylineDistance<'a> {
     /// The squared distance from `q` to the segment from vertex `i` to the next.
     #[inline(always)]
     fn segment2(&self, q: DVec3, i: usize) -> f64 {
-        let j = if i + 1 == self.points.len() { 0 } else { i + 1 };
-        segment_distance_squared(q, self.points[i], self.points[j])
+        self.segments[i].distance2(q)
     }
 
     /// The distance from the vertex nearest `q`, the search started from `found`: a tie goes
@@ -214,12 +253,10 @@ impl<'a> PolylineDistance<'a> {
         if n >= 2 {
             // The segments on either side of the nearest vertex, and one more each way, so a
             // nearest vertex just past the nearest segment's end still finds it.
-            let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
             let mut a = (j as usize + n - 2) % n;
             for _ in 0..4 {
-                let b = next(a);
-                d2 = d2.min(segment_distance_squared(q, self.points[a], self.points[b]));
-                a = b;
+                d2 = d2.min(self.segments[a].distance2(q));
+                a = if a + 1 == n { 0 } else { a + 1 };
             }
         }
         (d2.sqrt(), j)
@@ -406,7 +443,8 @@ fn walk_down(n: usize, start: usize, steps: usize, f: impl Fn(usize) -> f64) -> 
 }
 
 /// Squared distance from `q` to the segment `a`–`b`.
-pub(crate) fn segment_distance_squared(q: DVec3, a: DVec3, b: DVec3) -> f64 {
+#[cfg(test)]
+fn segment_distance_squared(q: DVec3, a: DVec3, b: DVec3) -> f64 {
     crate::geom::closest_on_segment(q, a, b).distance_squared(q)
 }
 

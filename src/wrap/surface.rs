@@ -125,9 +125,10 @@ impl Surface {
         let (a, b) = if a < b { (a, b) } else { (b, a) };
         let lo = self.nbr_start[a as usize] as usize;
         let hi = self.nbr_start[a as usize + 1] as usize;
+        // A list is a handful long: a scan beats halving.
         self.nbr[lo..hi]
-            .binary_search(&b)
-            .ok()
+            .iter()
+            .position(|&x| x == b)
             .map(|k| (lo + k) as u32)
     }
 }
