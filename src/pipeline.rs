@@ -493,16 +493,20 @@ fn work_patches(
         }
         return results;
     }
+    // This thread works too (one more thread, and one more malloc arena, than it must have
+    // would cost more page faults than it saves), taking what the others finished between its
+    // own patches.
     let next = std::sync::atomic::AtomicUsize::new(0);
+    let take = || {
+        let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        order.get(k).copied()
+    };
     let (send, receive) = std::sync::mpsc::channel();
     std::thread::scope(|scope| {
-        for _ in 0..threads {
+        for _ in 1..threads {
             let send = send.clone();
-            let (next, order) = (&next, &order);
             scope.spawn(move || {
-                loop {
-                    let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some(&i) = order.get(k) else { break };
+                while let Some(i) = take() {
                     if send.send((i, work_patch(&patches[i], settings))).is_err() {
                         break;
                     }
@@ -510,12 +514,21 @@ fn work_patches(
             });
         }
         drop(send);
-        for (done, (i, worked)) in receive.iter().enumerate() {
+        let mut done = 0;
+        let mut finish = |i: usize, worked, progress: &mut dyn FnMut(Stage)| {
             results[i] = worked;
-            progress(Stage::Patches {
-                done: done + 1,
-                count,
-            });
+            done += 1;
+            progress(Stage::Patches { done, count });
+        };
+        while let Some(i) = take() {
+            let worked = work_patch(&patches[i], settings);
+            finish(i, worked, progress);
+            for (i, worked) in receive.try_iter() {
+                finish(i, worked, progress);
+            }
+        }
+        for (i, worked) in receive.iter() {
+            finish(i, worked, progress);
         }
     });
     results
