@@ -4,12 +4,23 @@ use glam::DVec3;
 
 use crate::geom::segment_param;
 
+/// Segments of a closed polyline under one bounding box of [`Closed::project`]'s search.
+const CHUNK: usize = 16;
+
 /// A closed polyline (first point not repeated) with its cumulative arc length.
 #[derive(Clone, Debug)]
 pub(crate) struct Closed {
     pub points: Vec<DVec3>,
     /// `cum[i]` is the arc length from `points[0]` to `points[i]`; `cum[n]` the whole length.
     cum: Vec<f64>,
+    /// Whether `cum` rises strictly (so the segment at an arc length is one and only one, and a
+    /// walk along the loop finds the one a binary search does).
+    rising: bool,
+    /// `boxes[c]`: the least and greatest coordinates of the points of segments
+    /// `c · CHUNK .. (c + 1) · CHUNK` (both ends of each).
+    boxes: Vec<(DVec3, DVec3)>,
+    /// The largest magnitude of any coordinate, for the rounding margin of the boxes' bounds.
+    scale: f64,
 }
 
 impl Closed {
@@ -48,7 +59,26 @@ impl Closed {
             s += points[i].distance(points[(i + 1) % n]);
             cum.push(s);
         }
-        Closed { points, cum }
+        let rising = cum.windows(2).all(|w| w[0] < w[1]);
+        let boxes = (0..n.div_ceil(CHUNK))
+            .map(|c| {
+                let first = points[c * CHUNK];
+                (c * CHUNK + 1..=((c + 1) * CHUNK).min(n))
+                    .map(|i| points[i % n])
+                    .fold((first, first), |(lo, hi), q| (lo.min(q), hi.max(q)))
+            })
+            .collect();
+        let scale = points
+            .iter()
+            .map(|q| q.abs().max_element())
+            .fold(0.0, f64::max);
+        Closed {
+            points,
+            cum,
+            rising,
+            boxes,
+            scale,
+        }
     }
 
     pub fn length(&self) -> f64 {
@@ -74,14 +104,37 @@ impl Closed {
 
     /// The point at arc length `s` (taken modulo the length).
     pub fn at(&self, s: f64) -> DVec3 {
-        let len = self.length();
-        let s = s.rem_euclid(len);
+        let s = s.rem_euclid(self.length());
+        let i = self.segment_at(s);
+        self.point_on(i, s)
+    }
+
+    /// The segment i with `cum[i] <= s < cum[i + 1]` (the last for `s` at the whole length).
+    fn segment_at(&self, s: f64) -> usize {
         let n = self.points.len();
-        // The segment i with cum[i] <= s < cum[i + 1].
-        let i = match self.cum.binary_search_by(|c| c.total_cmp(&s)) {
+        match self.cum.binary_search_by(|c| c.total_cmp(&s)) {
             Ok(i) => i.min(n - 1),
             Err(i) => i.saturating_sub(1).min(n - 1),
-        };
+        }
+    }
+
+    /// [`Closed::segment_at`] found walking on from segment `i` (back to the start when `s`
+    /// lies before it): the same segment, where arc lengths rise strictly and `s` is a number.
+    fn segment_from(&self, i: usize, s: f64) -> usize {
+        if !self.rising || s.is_nan() {
+            return self.segment_at(s);
+        }
+        let n = self.points.len();
+        let mut i = if self.cum[i] <= s { i } else { 0 };
+        while i + 1 < n && self.cum[i + 1] <= s {
+            i += 1;
+        }
+        i
+    }
+
+    /// The point at arc length `s` (in `0..=length`) on segment `i`.
+    fn point_on(&self, i: usize, s: f64) -> DVec3 {
+        let n = self.points.len();
         let seg = self.cum[i + 1] - self.cum[i];
         let t = if seg > 0.0 {
             ((s - self.cum[i]) / seg).clamp(0.0, 1.0)
@@ -91,8 +144,53 @@ impl Closed {
         self.points[i].lerp(self.points[(i + 1) % n], t)
     }
 
-    /// Arc length of the point of the loop nearest to `p`.
+    /// Arc length of the point of the loop nearest to `p`: of its segment nearest to `p`, the
+    /// first of equally near ones (0 when none is at a finite distance).
+    ///
+    /// The same number as [`Closed::project_every`], which measures every segment: the
+    /// segments are measured box by box ([`CHUNK`] segments a box), the nearest box first, and
+    /// a box is passed over when it is farther from `p` than the nearest segment so far, by
+    /// more than rounding could make up (so none of its segments could have been chosen).
     pub fn project(&self, p: DVec3) -> f64 {
+        if !p.is_finite() {
+            return self.project_every(p);
+        }
+        // Every coordinate of a segment's nearest point, as computed, lies within a few
+        // rounding errors of its box; `tol` is many times that.
+        let tol = 1e-12 * (self.scale + p.abs().max_element());
+        let bound = |(lo, hi): (DVec3, DVec3)| -> f64 {
+            let gap = (lo - p).max(p - hi).max(DVec3::ZERO) - DVec3::splat(tol);
+            gap.max(DVec3::ZERO).length_squared() * (1.0 - 1e-12)
+        };
+        let nearest_box = (0..self.boxes.len())
+            .map(|c| (bound(self.boxes[c]), c))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map_or(0, |(_, c)| c);
+        let n = self.points.len();
+        // (squared distance, segment, arc length); segment n: none yet.
+        let mut best = (f64::INFINITY, n, 0.0);
+        let scan = |c: usize, best: &mut (f64, usize, f64)| {
+            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                let a = self.points[i];
+                let b = self.points[(i + 1) % n];
+                let t = segment_param(p, a, b);
+                let d = p.distance_squared(a + (b - a) * t);
+                if d < best.0 || (d == best.0 && i < best.1 && best.1 < n) {
+                    *best = (d, i, self.cum[i] + t * (self.cum[i + 1] - self.cum[i]));
+                }
+            }
+        };
+        scan(nearest_box, &mut best);
+        for c in 0..self.boxes.len() {
+            if c != nearest_box && bound(self.boxes[c]) <= best.0 {
+                scan(c, &mut best);
+            }
+        }
+        best.2
+    }
+
+    /// [`Closed::project`] measuring every segment, in order.
+    fn project_every(&self, p: DVec3) -> f64 {
         let n = self.points.len();
         let mut best = (f64::INFINITY, 0.0);
         for i in 0..n {
@@ -108,14 +206,22 @@ impl Closed {
     }
 
     /// `count` points evenly spaced by arc length from arc length `s0`, and the points halfway
-    /// between each and the next.
+    /// between each and the next: each [`Closed::at`], its segment found walking on from the
+    /// last one's.
     pub fn resample(&self, s0: f64, count: usize) -> (Vec<DVec3>, Vec<DVec3>) {
         let step = self.length() / count as f64;
-        let points = (0..count).map(|j| self.at(s0 + j as f64 * step)).collect();
-        let mids = (0..count)
-            .map(|j| self.at(s0 + (j as f64 + 0.5) * step))
-            .collect();
-        (points, mids)
+        let len = self.length();
+        let along = |offset: f64| -> Vec<DVec3> {
+            let mut i = 0;
+            (0..count)
+                .map(|j| {
+                    let s = (s0 + (j as f64 + offset) * step).rem_euclid(len);
+                    i = self.segment_from(i, s);
+                    self.point_on(i, s)
+                })
+                .collect()
+        };
+        (along(0.0), along(0.5))
     }
 
     /// The centroid of the vertices.
@@ -252,6 +358,58 @@ mod tests {
         s.push(DVec3::new(f64::INFINITY, 0.0, 0.0));
         s.push(s[0]);
         assert_eq!(Closed::new(&s).unwrap().points.len(), 4);
+    }
+
+    /// A wobbly loop of `n` points round the origin, from a reproducible stream of numbers.
+    fn wobbly(n: usize, seed: u64) -> Closed {
+        let mut z = seed;
+        let mut next = move || {
+            z = z
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (z >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let points: Vec<DVec3> = (0..n)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / n as f64;
+                let r = 40.0 + 10.0 * next();
+                DVec3::new(r * a.cos(), 5.0 * next() - 2.5, r * a.sin())
+            })
+            .collect();
+        Closed::new(&points).unwrap()
+    }
+
+    #[test]
+    fn boxed_projection_is_the_plain_scan_bit_for_bit() {
+        for (n, seed) in [(3, 1), (17, 2), (40, 3), (333, 4), (1000, 5)] {
+            let c = wobbly(n, seed);
+            for k in 0..500 {
+                let a = 0.37 * k as f64;
+                let r = 1.0 + 0.15 * k as f64;
+                let p = DVec3::new(r * a.cos(), (k % 7) as f64 - 3.0, r * a.sin());
+                assert_eq!(c.project(p).to_bits(), c.project_every(p).to_bits());
+                // A point on the loop itself (ties between neighbouring segments).
+                let q = c.points[k % n];
+                assert_eq!(c.project(q).to_bits(), c.project_every(q).to_bits());
+            }
+            let p = DVec3::new(f64::NAN, 0.0, 0.0);
+            assert_eq!(c.project(p).to_bits(), c.project_every(p).to_bits());
+        }
+    }
+
+    #[test]
+    fn resampling_walks_to_the_points_at_finds() {
+        for (n, seed) in [(3, 1), (40, 3), (333, 4)] {
+            let c = wobbly(n, seed);
+            for (s0, count) in [(0.0, 7), (12.3, 50), (-4.0, 91), (1e3, 333), (0.0, 1000)] {
+                let (points, mids) = c.resample(s0, count);
+                let step = c.length() / count as f64;
+                for j in 0..count {
+                    assert_eq!(points[j], c.at(s0 + j as f64 * step));
+                    assert_eq!(mids[j], c.at(s0 + (j as f64 + 0.5) * step));
+                }
+            }
+        }
     }
 
     #[test]
