@@ -3,6 +3,8 @@
 
 use std::collections::BTreeMap;
 
+use glam::Vec3;
+
 use crate::pattern::PatchPattern;
 
 /// Connected areas of one yarn with fewer stitches than this merge into the yarn around them:
@@ -12,60 +14,161 @@ pub const MIN_SPECK: usize = 4;
 
 /// Each stitch's neighbours (flat stitch indices in working order): the stitches before and
 /// after it in its round, and the nearest stitch (by position) in the rounds below and above,
-/// both ways, so the graph is symmetric.
+/// both ways, so the graph is symmetric. Each list is sorted, without repeats.
 pub(super) fn neighbours(pattern: &PatchPattern) -> Vec<Vec<usize>> {
-    let mut offsets = Vec::with_capacity(pattern.rounds.len());
+    let mut offsets = Vec::with_capacity(pattern.rounds.len() + 1);
     let mut n = 0;
     for r in &pattern.rounds {
         offsets.push(n);
         n += r.stitches.len();
     }
-    let mut edges: Vec<Vec<usize>> = vec![Vec::new(); n];
-    let link = |a: usize, b: usize, edges: &mut Vec<Vec<usize>>| {
-        if a != b {
-            edges[a].push(b);
-            edges[b].push(a);
+    offsets.push(n);
+    let pos: Vec<Vec3> = pattern
+        .rounds
+        .iter()
+        .flat_map(|r| &r.stitches)
+        .map(|s| Vec3::from_array(s.pos))
+        .collect();
+    let rounds: Vec<Round<'_>> = offsets
+        .windows(2)
+        .map(|w| Round::new(&pos[w[0]..w[1]]))
+        .collect();
+    // Every link (a, b), a != b, each way round; repeats are dropped below.
+    let mut links: Vec<(u32, u32)> = Vec::with_capacity(4 * n);
+    for (r, round) in rounds.iter().enumerate() {
+        let (here, len) = (offsets[r], round.points.len());
+        if len > 1 {
+            links.extend((0..len).map(|i| ((here + i) as u32, (here + (i + 1) % len) as u32)));
         }
-    };
-    let pos = |s: &crate::pattern::Stitch| glam::Vec3::from_array(s.pos);
-    for (r, round) in pattern.rounds.iter().enumerate() {
-        let len = round.stitches.len();
-        for i in 0..len {
-            if len > 1 {
-                link(offsets[r] + i, offsets[r] + (i + 1) % len, &mut edges);
-            }
-        }
-        let Some(next) = pattern.rounds.get(r + 1) else {
+        let Some(next) = rounds.get(r + 1) else {
             continue;
         };
-        if next.stitches.is_empty() || len == 0 {
+        if next.points.is_empty() || len == 0 {
             continue;
         }
-        // Brute force: rounds have at most a few hundred stitches.
-        let nearest_in = |p: glam::Vec3, round: &crate::pattern::Round| {
+        let above = offsets[r + 1];
+        let mut hint = 0;
+        for (i, &p) in round.points.iter().enumerate() {
+            hint = next.nearest(p, hint);
+            links.push(((here + i) as u32, (above + hint) as u32));
+        }
+        let mut hint = 0;
+        for (j, &p) in next.points.iter().enumerate() {
+            hint = round.nearest(p, hint);
+            links.push(((here + hint) as u32, (above + j) as u32));
+        }
+    }
+    // Gathered by stitch (counting how many links each has), then sorted and deduplicated.
+    let mut start = vec![0usize; n + 1];
+    for &(a, b) in &links {
+        if a != b {
+            start[a as usize + 1] += 1;
+            start[b as usize + 1] += 1;
+        }
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut flat = vec![0usize; start[n]];
+    for &(a, b) in &links {
+        if a != b {
+            let (a, b) = (a as usize, b as usize);
+            flat[fill[a]] = b;
+            fill[a] += 1;
+            flat[fill[b]] = a;
+            fill[b] += 1;
+        }
+    }
+    (0..n)
+        .map(|i| {
+            let list = &mut flat[start[i]..start[i + 1]];
+            list.sort_unstable();
+            let mut out = list.to_vec();
+            out.dedup();
+            out
+        })
+        .collect()
+}
+
+/// One round's stitch positions, with the finite ones in order along the axis the round
+/// spreads most along, for [`Round::nearest`].
+struct Round<'a> {
+    points: &'a [Vec3],
+    /// The axis (0, 1, 2: x, y, z).
+    axis: usize,
+    /// (coordinate along the axis, index) of every finite stitch, in order.
+    sorted: Vec<(f32, u32)>,
+}
+
+impl<'a> Round<'a> {
+    fn new(points: &'a [Vec3]) -> Round<'a> {
+        let finite = || points.iter().enumerate().filter(|(_, p)| p.is_finite());
+        let (lo, hi) = finite().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), (_, p)| {
+            (lo.min(*p), hi.max(*p))
+        });
+        let spread = hi - lo;
+        let axis = if spread.x >= spread.y && spread.x >= spread.z {
+            0
+        } else if spread.y >= spread.z {
+            1
+        } else {
+            2
+        };
+        let mut sorted: Vec<(f32, u32)> = finite().map(|(j, p)| (p[axis], j as u32)).collect();
+        sorted.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        Round {
+            points,
+            axis,
+            sorted,
+        }
+    }
+
+    /// The index of the stitch nearest to `p`, the first of equally near ones (0 when none is
+    /// at a finite distance): what a scan of every stitch finds. `hint` (the answer for the
+    /// stitch before, say) is measured first; the walk then goes out from `p` both ways along
+    /// the axis and stops where the distance along it alone is farther than the best (a
+    /// rounded sum of squares is never less than one of its terms). A stitch that is not
+    /// finite is never nearest.
+    fn nearest(&self, p: Vec3, hint: usize) -> usize {
+        if !p.is_finite() {
             let mut best = (0, f32::INFINITY);
-            for (j, s) in round.stitches.iter().enumerate() {
-                let d = pos(s).distance_squared(p);
+            for (j, q) in self.points.iter().enumerate() {
+                let d = q.distance_squared(p);
                 if d < best.1 {
                     best = (j, d);
                 }
             }
-            best.0
+            return best.0;
+        }
+        let mut best = (0usize, f32::INFINITY);
+        let consider = |j: usize, best: &mut (usize, f32)| {
+            let d = self.points[j].distance_squared(p);
+            if d < best.1 || (d == best.1 && j < best.0) {
+                *best = (j, d);
+            }
         };
-        for (i, s) in round.stitches.iter().enumerate() {
-            let j = nearest_in(pos(s), next);
-            link(offsets[r] + i, offsets[r + 1] + j, &mut edges);
+        if hint < self.points.len() {
+            consider(hint, &mut best);
         }
-        for (j, s) in next.stitches.iter().enumerate() {
-            let i = nearest_in(pos(s), round);
-            link(offsets[r] + i, offsets[r + 1] + j, &mut edges);
+        let at = p[self.axis];
+        let from = self.sorted.partition_point(|&(x, _)| x < at);
+        for &(x, j) in &self.sorted[from..] {
+            let dx = x - at;
+            if dx * dx > best.1 {
+                break;
+            }
+            consider(j as usize, &mut best);
         }
+        for &(x, j) in self.sorted[..from].iter().rev() {
+            let dx = x - at;
+            if dx * dx > best.1 {
+                break;
+            }
+            consider(j as usize, &mut best);
+        }
+        best.0
     }
-    for e in &mut edges {
-        e.sort_unstable();
-        e.dedup();
-    }
-    edges
 }
 
 /// Recolours every connected area of one colour smaller than `min_size` stitches with the
@@ -124,6 +227,44 @@ pub(super) fn merge_specks(colours: &mut [u16], neighbours: &[Vec<usize>], min_s
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn nearest_by_x_is_the_first_nearest_of_a_scan() {
+        let mut z = 7u64;
+        let mut next = move || {
+            z = z
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((z >> 40) as f32 / (1u64 << 24) as f32) * 20.0 - 10.0
+        };
+        for len in [1, 2, 5, 40, 300] {
+            let mut points: Vec<Vec3> = (0..len)
+                .map(|_| Vec3::new(next().round(), next(), next().round() * 0.5))
+                .collect();
+            // Repeated points (ties) and a point that is not finite.
+            if len > 4 {
+                points[3] = points[1];
+                points[4] = Vec3::new(f32::NAN, 0.0, 0.0);
+            }
+            let round = Round::new(&points);
+            for k in 0..400 {
+                let p = if k % 5 == 0 {
+                    points[k % len]
+                } else {
+                    Vec3::new(next().round(), next(), next())
+                };
+                let mut scan = (0, f32::INFINITY);
+                for (j, q) in points.iter().enumerate() {
+                    let d = q.distance_squared(p);
+                    if d < scan.1 {
+                        scan = (j, d);
+                    }
+                }
+                assert_eq!(round.nearest(p, k % (len + 1)), scan.0);
+            }
+            assert_eq!(round.nearest(Vec3::NAN, 1), 0);
+        }
+    }
 
     #[test]
     fn specks_merge_into_their_surroundings() {

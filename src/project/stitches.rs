@@ -83,11 +83,14 @@ fn write_stitch(out: &mut String, s: &Stitch) {
         StitchKind::Inc => "(kind: inc, into: ",
         StitchKind::Dec => "(kind: dec, into: ",
     });
-    let _ = write!(
-        out,
-        "{}, makes: {}, colour: {}, pos: (",
-        s.into, s.makes, s.colour
-    );
+    let mut digits = itoa::Buffer::new();
+    out.push_str(digits.format(s.into));
+    out.push_str(", makes: ");
+    out.push_str(digits.format(s.makes));
+    out.push_str(", colour: ");
+    out.push_str(digits.format(s.colour));
+    out.push_str(", pos: (");
+    let mut shortest = zmij::Buffer::new();
     for (k, &v) in s.pos.iter().enumerate() {
         if k > 0 {
             out.push_str(", ");
@@ -96,9 +99,41 @@ fn write_stitch(out: &mut String, s: &Stitch) {
         if v.is_nan() && v.is_sign_negative() {
             out.push('-');
         }
-        let _ = write!(out, "{v:?}");
+        match debug_text(v, &mut shortest) {
+            Some(text) => out.push_str(text),
+            None => {
+                let _ = write!(out, "{v:?}");
+            }
+        }
     }
     out.push_str("))");
+}
+
+/// `v` as `{:?}` writes it, from zmij's shortest digits, where they are provably the same
+/// text; `None` elsewhere (for `{:?}` to write it). Both write the fewest digits that read
+/// back as `v`, as a plain decimal for `1e-4 <= |v| < 2²³` (there every `f32` has a binary
+/// point: `v = m · 2^e`, `e < 0`); they part only where two such decimals are equally near `v`
+/// (zmij takes the even one, `{:?}` the one away from zero). With `d` decimals written, `v`
+/// lies halfway between two of them exactly when `2 v · 10^d` is an odd whole number, that
+/// is when `m · 5^d · 2^(e + 1 + d)` is, so when the power of two in `m` is `2^(−e − 1 − d)`.
+/// (Checked for every `f32` in the range, both signs, when this was written.)
+fn debug_text(v: f32, shortest: &mut zmij::Buffer) -> Option<&str> {
+    if v == 0.0 {
+        return Some(if v.is_sign_negative() { "-0.0" } else { "0.0" });
+    }
+    if !(1e-4..8_388_608.0).contains(&v.abs()) {
+        return None;
+    }
+    let bits = v.to_bits();
+    let m = (bits & 0x7f_ffff) | 0x80_0000;
+    let e = ((bits >> 23) & 0xff) as i32 - 150;
+    let text = shortest.format_finite(v);
+    // A whole number is written `N.0`: no decimal digits, and never halfway.
+    let d = match text.find('.') {
+        Some(dot) if !text.ends_with(".0") => (text.len() - dot - 1) as i32,
+        _ => 0,
+    };
+    (m.trailing_zeros() as i32 + e + 1 + d != 0).then_some(text)
 }
 
 /// How every round's list begins in the written text.
@@ -275,6 +310,35 @@ mod tests {
             let fast = write(&project).expect("the lists are found");
             assert_eq!(fast, super::super::ron_text(&project));
         }
+    }
+
+    #[test]
+    fn floats_are_written_as_debug_writes_them() {
+        let mut shortest = zmij::Buffer::new();
+        let mut check = |v: f32| {
+            if let Some(text) = debug_text(v, &mut shortest) {
+                assert_eq!(text, format!("{v:?}"), "{:#x}", v.to_bits());
+            }
+        };
+        // Every 4099th f32 (both signs, all ranges), and ties: 16385.8125 is halfway between
+        // 16385.812 and 16385.813 (`{:?}` writes the latter).
+        for bits in (0..=u32::MAX).step_by(4099) {
+            check(f32::from_bits(bits));
+        }
+        for v in [
+            16385.8125,
+            -16385.8125,
+            0.000244140625,
+            1048583.25,
+            0.0,
+            -0.0,
+            1e-4,
+            8388607.5,
+        ] {
+            check(v);
+        }
+        assert_eq!(debug_text(16385.8125, &mut shortest), None);
+        assert_eq!(debug_text(-31.7, &mut shortest), Some("-31.7"));
     }
 
     #[test]
