@@ -315,29 +315,25 @@ mod tests {
     #[test]
     fn floats_are_written_as_debug_writes_them() {
         let mut shortest = zmij::Buffer::new();
-        let mut check = |v: f32| {
-            if let Some(text) = debug_text(v, &mut shortest) {
+        let check = |v: f32, shortest: &mut zmij::Buffer| {
+            if let Some(text) = debug_text(v, shortest) {
                 assert_eq!(text, format!("{v:?}"), "{:#x}", v.to_bits());
             }
         };
-        // Every 4099th f32 (both signs, all ranges), and ties: 16385.8125 is halfway between
-        // 16385.812 and 16385.813 (`{:?}` writes the latter).
+        // Every 4099th f32 (both signs, all ranges), and ties: 16385.8125 (0x468003a0) is
+        // halfway between 16385.812 and 16385.813 (`{:?}` writes the latter).
         for bits in (0..=u32::MAX).step_by(4099) {
-            check(f32::from_bits(bits));
+            check(f32::from_bits(bits), &mut shortest);
         }
-        for v in [
-            16385.8125,
-            -16385.8125,
-            0.000244140625,
-            1048583.25,
-            0.0,
-            -0.0,
-            1e-4,
-            8388607.5,
-        ] {
-            check(v);
+        let ties = [0x468003a0, 0x39800000, 0x49800042].map(f32::from_bits);
+        for v in ties {
+            check(v, &mut shortest);
+            check(-v, &mut shortest);
+            assert_eq!(debug_text(v, &mut shortest), None);
         }
-        assert_eq!(debug_text(16385.8125, &mut shortest), None);
+        for v in [0.0, -0.0, 1e-4, 8388607.5] {
+            check(v, &mut shortest);
+        }
         assert_eq!(debug_text(-31.7, &mut shortest), Some("-31.7"));
     }
 
