@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::cut::{CutMesh, EdgeMap, FastMap, NON_MANIFOLD, UnionFind, key};
+use super::cut::{BOUNDARY, CutMesh, EdgeMap, NON_MANIFOLD, UnionFind, key};
 use super::{Boundary, Patch, SeamJoin, Topology};
 
 /// A patch before it is named.
@@ -19,99 +19,267 @@ pub(crate) struct Piece {
 /// Splits `mesh` into pieces along its cut edges (and its boundary and non-manifold edges).
 /// Returns the pieces in order of their first triangle and, for every cut-mesh triangle,
 /// its piece.
+///
+/// Flat arrays and flood fills with one reused stack throughout: two triangles are in one
+/// piece, and two corners of one vertex are one vertex of the patch (a wedge), when a chain
+/// of joined sides links them.
 pub(crate) fn pieces(mesh: &CutMesh) -> (Vec<Piece>, Vec<usize>) {
     let tris = &mesh.triangles;
     let nt = tris.len();
-    let across = EdgeMap::new(tris).across(tris);
-    // Two triangles are joined across an edge they alone share, unless it is cut.
-    let joined: Vec<[bool; 3]> = tris
+    let degenerate = tris
         .iter()
-        .zip(&across)
-        .map(|(tri, acr)| {
-            [0, 1, 2].map(|i| {
-                acr[i] < NON_MANIFOLD && !mesh.cut.contains(&key(tri[i], tri[(i + 1) % 3]))
-            })
-        })
-        .collect();
-    let mut faces_uf = UnionFind::new(nt);
-    // Corners (3 t + i) that are the same vertex of the same patch: wedges.
-    let mut corner_uf = UnionFind::new(3 * nt);
-    for (t, tri) in tris.iter().enumerate() {
-        for i in 0..3 {
-            let (a, b) = (tri[i], tri[(i + 1) % 3]);
-            if a > b || !joined[t][i] {
-                continue;
-            }
-            let (t1, t2) = (t as u32, across[t][i]);
-            {
-                faces_uf.union(t1, t2);
-                let corner = |t: u32, v: u32| -> Option<u32> {
-                    (0..3)
-                        .find(|&j| tris[t as usize][j] == v)
-                        .map(|j| 3 * t + j as u32)
-                };
-                for v in [a, b] {
-                    if let (Some(c1), Some(c2)) = (corner(t1, v), corner(t2, v)) {
-                        corner_uf.union(c1, c2);
-                    }
-                }
+        .any(|t| t[0] == t[1] || t[1] == t[2] || t[2] == t[0]);
+    let (across, up) = if degenerate {
+        // A side from a vertex to itself: the general map's answers, whatever they are.
+        (EdgeMap::new(tris).across(tris), Vec::new())
+    } else {
+        sides_across(tris)
+    };
+    // Only an edge between two vertices that both lie on a cut can be cut: the set is asked
+    // about those alone.
+    let mut on_cut = vec![false; mesh.positions.len()];
+    for &k in &mesh.cut {
+        for v in [k >> 32, k & 0xffff_ffff] {
+            if let Some(flag) = on_cut.get_mut(v as usize) {
+                *flag = true;
             }
         }
     }
+    // Per triangle, bit i: side i is joined (two triangles are joined across an edge they
+    // alone share, unless it is cut); bit 3 + i: it links them (see [`links`]).
+    let mut sides = vec![0u8; nt];
+    for t in 0..nt {
+        let tri = tris[t];
+        let mut bits = 0u8;
+        for i in 0..3 {
+            let (a, b) = (tri[i], tri[(i + 1) % 3]);
+            if across[t][i] < NON_MANIFOLD
+                && !(on_cut[a as usize] && on_cut[b as usize] && mesh.cut.contains(&key(a, b)))
+            {
+                bits |= 1 << i;
+                if !degenerate && up[t] & (1 << i) != 0 {
+                    bits |= 8 << i;
+                }
+            }
+        }
+        sides[t] = bits;
+    }
+    let (face_of, wedge_of) = if degenerate {
+        links_by_union_find(tris, &across, &sides)
+    } else {
+        links(tris, &across, &sides)
+    };
     // Pieces in order of their first triangle.
     let mut piece_of_root = vec![usize::MAX; nt];
     let mut piece_of = vec![0usize; nt];
     let mut members: Vec<Vec<u32>> = Vec::new();
-    for t in 0..nt as u32 {
-        let r = faces_uf.find(t) as usize;
+    for t in 0..nt {
+        let r = face_of[t] as usize;
         if piece_of_root[r] == usize::MAX {
             members.push(Vec::new());
             piece_of_root[r] = members.len() - 1;
         }
         let p = piece_of_root[r];
-        piece_of[t as usize] = p;
-        members[p].push(t);
+        piece_of[t] = p;
+        members[p].push(t as u32);
     }
     let mut out = Vec::with_capacity(members.len());
     let mut local_of_wedge = vec![u32::MAX; 3 * nt];
     let sides = Sides {
         mesh,
         across: &across,
-        joined: &joined,
+        joined: &sides,
         piece_of: &piece_of,
+        wedge_of: &wedge_of,
     };
     for (pi, mem) in members.into_iter().enumerate() {
-        out.push(build_piece(
-            &sides,
-            &mut corner_uf,
-            &mut local_of_wedge,
-            pi,
-            mem,
-        ));
+        out.push(build_piece(&sides, &mut local_of_wedge, pi, mem));
     }
     (out, piece_of)
+}
+
+/// What joined sides link: for every triangle, a triangle standing for its piece, and for
+/// every corner (3 t + i), a corner standing for its wedge (the corners that are one vertex
+/// of one patch). A joined side links its two triangles, and their corners at its ends, when
+/// it is looked at from a triangle in which it runs up (`a <= b`): always on a consistently
+/// oriented mesh, never when both triangles run down it the same way. For triangles with
+/// three distinct corners, whose `sides` say which sides link (bit 3 + i), by flood fills.
+fn links(tris: &[[u32; 3]], across: &[[u32; 3]], sides: &[u8]) -> (Vec<u32>, Vec<u32>) {
+    let nt = tris.len();
+    const NONE: u32 = u32::MAX;
+    let mut face_of = vec![NONE; nt];
+    let mut stack: Vec<u32> = Vec::new();
+    for seed in 0..nt as u32 {
+        if face_of[seed as usize] != NONE {
+            continue;
+        }
+        face_of[seed as usize] = seed;
+        stack.push(seed);
+        while let Some(t) = stack.pop() {
+            let bits = sides[t as usize];
+            for (i, &o) in across[t as usize].iter().enumerate() {
+                if bits & (8 << i) != 0 && face_of[o as usize] == NONE {
+                    face_of[o as usize] = seed;
+                    stack.push(o);
+                }
+            }
+        }
+    }
+    // Round each vertex across linked sides: the sides at corner j are j and j + 2.
+    let mut wedge_of = vec![NONE; 3 * nt];
+    for seed in 0..3 * nt as u32 {
+        if wedge_of[seed as usize] != NONE {
+            continue;
+        }
+        wedge_of[seed as usize] = seed;
+        stack.push(seed);
+        while let Some(c) = stack.pop() {
+            let (t, j) = ((c / 3) as usize, (c % 3) as usize);
+            let v = tris[t][j];
+            let bits = sides[t];
+            for side in [j, (j + 2) % 3] {
+                if bits & (8 << side) == 0 {
+                    continue;
+                }
+                let o = across[t][side];
+                let other = tris[o as usize];
+                let k = if other[0] == v {
+                    0
+                } else if other[1] == v {
+                    1
+                } else {
+                    2
+                };
+                let oc = 3 * o + k;
+                if wedge_of[oc as usize] == NONE {
+                    wedge_of[oc as usize] = seed;
+                    stack.push(oc);
+                }
+            }
+        }
+    }
+    (face_of, wedge_of)
+}
+
+/// [`links`] for any triangles, a corner repeated or not: union-find over the joined sides
+/// that run up, as they are.
+fn links_by_union_find(
+    tris: &[[u32; 3]],
+    across: &[[u32; 3]],
+    sides: &[u8],
+) -> (Vec<u32>, Vec<u32>) {
+    let nt = tris.len();
+    let corner = |t: u32, v: u32| -> Option<u32> {
+        (0..3)
+            .find(|&j| tris[t as usize][j] == v)
+            .map(|j| 3 * t + j as u32)
+    };
+    let mut faces_uf = UnionFind::new(nt);
+    let mut corner_uf = UnionFind::new(3 * nt);
+    for (t, tri) in tris.iter().enumerate() {
+        for i in 0..3 {
+            let (a, b) = (tri[i], tri[(i + 1) % 3]);
+            if a > b || sides[t] & (1 << i) == 0 {
+                continue;
+            }
+            let (t1, t2) = (t as u32, across[t][i]);
+            faces_uf.union(t1, t2);
+            for v in [a, b] {
+                if let (Some(c1), Some(c2)) = (corner(t1, v), corner(t2, v)) {
+                    corner_uf.union(c1, c2);
+                }
+            }
+        }
+    }
+    (
+        (0..nt as u32).map(|t| faces_uf.find(t)).collect(),
+        (0..3 * nt as u32).map(|c| corner_uf.find(c)).collect(),
+    )
+}
+
+/// For triangles with three distinct corners: for every side `i` (from corner `i` to corner
+/// `i + 1`), the triangle across it, or [`BOUNDARY`] or [`NON_MANIFOLD`] (the same answers
+/// as [`EdgeMap::across`]); and per triangle, bit i: the edge of side i has two triangles and
+/// runs up (`a < b`) in one of them. Found among the few sides at each edge's smaller vertex,
+/// in linear time.
+fn sides_across(tris: &[[u32; 3]]) -> (Vec<[u32; 3]>, Vec<u8>) {
+    let nv = tris.iter().flatten().max().map_or(0, |&v| v as usize + 1);
+    let mut start = vec![0u32; nv + 1];
+    for t in tris {
+        for i in 0..3 {
+            start[t[i].min(t[(i + 1) % 3]) as usize + 1] += 1;
+        }
+    }
+    for v in 0..nv {
+        start[v + 1] += start[v];
+    }
+    // Per side at its smaller vertex: (the larger vertex, 8 × triangle + 4 × runs up + side).
+    let mut fill = start.clone();
+    let mut entries = vec![(0u32, 0u32); 3 * tris.len()];
+    for (t, tri) in tris.iter().enumerate() {
+        for i in 0..3 {
+            let (a, b) = (tri[i], tri[(i + 1) % 3]);
+            let slot = &mut fill[a.min(b) as usize];
+            entries[*slot as usize] = (a.max(b), 8 * t as u32 + 4 * u32::from(a < b) + i as u32);
+            *slot += 1;
+        }
+    }
+    drop(fill);
+    let mut across = vec![[BOUNDARY; 3]; tris.len()];
+    let mut up = vec![0u8; tris.len()];
+    // Per larger vertex, while the sides at one smaller vertex are looked at: that smaller
+    // vertex (marking the entry as current), the first two sides seen and how many.
+    let mut seen = vec![(u32::MAX, 0u32, 0u32, 0u32); nv];
+    for v in 0..nv {
+        let run = &entries[start[v] as usize..start[v + 1] as usize];
+        for &(hi, code) in run {
+            let e = &mut seen[hi as usize];
+            if e.0 != v as u32 {
+                *e = (v as u32, code, 0, 1);
+            } else {
+                if e.3 == 1 {
+                    e.2 = code;
+                }
+                e.3 += 1;
+            }
+        }
+        for &(hi, code) in run {
+            let (_, first, second, n) = seen[hi as usize];
+            let (t, i) = ((code / 8) as usize, (code % 4) as usize);
+            across[t][i] = match n {
+                1 => BOUNDARY,
+                2 => {
+                    let other = if first == code { second } else { first };
+                    if (code | other) & 4 != 0 {
+                        up[t] |= 1 << i;
+                    }
+                    other / 8
+                }
+                _ => NON_MANIFOLD,
+            };
+        }
+    }
+    (across, up)
 }
 
 /// What every piece needs to know about the cut mesh's triangle sides.
 struct Sides<'a> {
     mesh: &'a CutMesh,
     across: &'a [[u32; 3]],
-    joined: &'a [[bool; 3]],
+    /// Per triangle, bit i: side i is joined.
+    joined: &'a [u8],
     piece_of: &'a [usize],
+    /// Per corner, the corner standing for its wedge (see [`links`]).
+    wedge_of: &'a [u32],
 }
 
-fn build_piece(
-    sides: &Sides,
-    corner_uf: &mut UnionFind,
-    local_of_wedge: &mut [u32],
-    pi: usize,
-    members: Vec<u32>,
-) -> Piece {
+fn build_piece(sides: &Sides, local_of_wedge: &mut [u32], pi: usize, members: Vec<u32>) -> Piece {
     let Sides {
         mesh,
         across,
         joined,
         piece_of,
+        wedge_of,
     } = *sides;
     let tris = &mesh.triangles;
     let mut positions: Vec<DVec3> = Vec::new();
@@ -120,7 +288,7 @@ fn build_piece(
     for &t in &members {
         let tri = tris[t as usize];
         let local = [0, 1, 2].map(|i| {
-            let w = corner_uf.find(3 * t + i as u32) as usize;
+            let w = wedge_of[3 * t as usize + i] as usize;
             if local_of_wedge[w] == u32::MAX {
                 positions.push(mesh.positions[tri[i] as usize]);
                 local_of_wedge[w] = (positions.len() - 1) as u32;
@@ -131,13 +299,15 @@ fn build_piece(
         area += 0.5 * (b - a).cross(c - a).length();
         triangles.push(local);
     }
-    // Boundary half-edges: local start -> (local end, mesh edge, the piece across).
-    let mut next: FastMap<u32, (u32, Option<usize>)> = FastMap::default();
+    // Boundary half-edges: per local start, (local end, the piece across), at most one per
+    // start (a later one replaces an earlier, as at a pinch).
+    const NONE: u32 = u32::MAX;
+    let mut next: Vec<(u32, Option<usize>)> = vec![(NONE, None); positions.len()];
     let mut starts: Vec<u32> = Vec::new();
     let mut interior_edges = 0usize;
     for (k, &t) in members.iter().enumerate() {
         for i in 0..3 {
-            if joined[t as usize][i] {
+            if joined[t as usize] & (1 << i) != 0 {
                 interior_edges += 1; // counted from both sides
                 continue;
             }
@@ -146,30 +316,32 @@ fn build_piece(
                 .then(|| piece_of[other as usize])
                 .filter(|&q| q != pi);
             let (la, lb) = (triangles[k][i], triangles[k][(i + 1) % 3]);
-            if next.insert(la, (lb, across)).is_none() {
+            if next[la as usize].0 == NONE {
                 starts.push(la);
             }
+            next[la as usize] = (lb, across);
         }
     }
     let faces = members.len();
-    let euler = positions.len() as i64 - (interior_edges / 2 + next.len()) as i64 + faces as i64;
+    let euler = positions.len() as i64 - (interior_edges / 2 + starts.len()) as i64 + faces as i64;
     // Chain the half-edges into loops.
-    let mut used: FastMap<u32, bool> = FastMap::default();
+    let mut used = vec![false; positions.len()];
     let mut boundaries = Vec::new();
     let mut edge_neighbours = Vec::new();
     for &s in &starts {
-        if used.contains_key(&s) {
+        if used[s as usize] {
             continue;
         }
         let mut vertices = Vec::new();
         let mut neighbours = Vec::new();
         let mut v = s;
         let mut length = 0.0;
-        while !used.contains_key(&v) {
-            used.insert(v, true);
-            let Some(&(w, across)) = next.get(&v) else {
+        while !used[v as usize] {
+            used[v as usize] = true;
+            let (w, across) = next[v as usize];
+            if w == NONE {
                 break;
-            };
+            }
             vertices.push(v);
             neighbours.push(across);
             length += positions[v as usize].distance(positions[w as usize]);
@@ -191,11 +363,18 @@ fn build_piece(
             .total_cmp(&boundaries[a].length)
             .then(a.cmp(&b))
     });
-    let mut sorted_b = Vec::new();
-    let mut sorted_n = Vec::new();
+    let mut sorted_b = Vec::with_capacity(order.len());
+    let mut sorted_n = Vec::with_capacity(order.len());
     for i in order {
-        sorted_b.push(boundaries[i].clone());
-        sorted_n.push(edge_neighbours[i].clone());
+        sorted_b.push(std::mem::replace(
+            &mut boundaries[i],
+            Boundary {
+                vertices: Vec::new(),
+                length: 0.0,
+                neighbour: None,
+            },
+        ));
+        sorted_n.push(std::mem::take(&mut edge_neighbours[i]));
     }
     let topology = match (sorted_b.len(), euler) {
         (1, 1) => Topology::Disk,
@@ -349,4 +528,56 @@ pub(crate) fn joins(pieces: &[Piece]) -> Vec<SeamJoin> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Random triangles on a few vertices (three distinct corners each, either orientation,
+    /// edges with one, two or more triangles).
+    fn soup(seed: u64, nv: u32, nt: usize) -> Vec<[u32; 3]> {
+        let mut x = seed;
+        let mut next = |n: u32| {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((x >> 33) % u64::from(n)) as u32
+        };
+        let mut tris = Vec::new();
+        while tris.len() < nt {
+            let t = [next(nv), next(nv), next(nv)];
+            if t[0] != t[1] && t[1] != t[2] && t[2] != t[0] {
+                tris.push(t);
+            }
+        }
+        tris
+    }
+
+    #[test]
+    fn the_flat_answers_are_those_of_the_edge_map_and_union_find() {
+        for seed in 0..400 {
+            let tris = soup(seed, 4 + (seed % 9) as u32, 1 + (seed % 23) as usize);
+            let (across, up) = sides_across(&tris);
+            assert_eq!(across, EdgeMap::new(&tris).across(&tris), "{tris:?}");
+            let sides: Vec<u8> = (0..tris.len())
+                .map(|t| {
+                    (0..3).fold(0u8, |bits, i| {
+                        // Some edges are cut.
+                        let k = key(tris[t][i], tris[t][(i + 1) % 3]);
+                        if across[t][i] >= NON_MANIFOLD || k.is_multiple_of(5) {
+                            bits
+                        } else {
+                            bits | 1 << i | (up[t] & (1 << i)) << 3
+                        }
+                    })
+                })
+                .collect();
+            assert_eq!(
+                links(&tris, &across, &sides),
+                links_by_union_find(&tris, &across, &sides),
+                "{tris:?}"
+            );
+        }
+    }
 }
