@@ -1,6 +1,7 @@
 //! Resampling, linking and pattern building on synthetic contours of a 150 mm sphere (5 mm
 //! stitches): a hemisphere open at its equator (24 rounds, 94 stitches at the equator) and
-//! the sphere open in a small cap (increases then decreases, 45 rounds).
+//! the sphere open in a small cap (increases then decreases, 45 rounds); mirror twins of two
+//! such spheres; and writing a project of 20 000 stitches as text.
 
 use std::f64::consts::{PI, TAU};
 
@@ -68,6 +69,26 @@ fn bench(c: &mut Criterion) {
     );
     c.bench_function("pattern::build sphere 150 mm", |b| {
         b.iter(|| pattern::build(std::hint::black_box(&mesh), "sphere"))
+    });
+    // Two pieces that are mirror images (the sphere and the sphere mirrored in x, moved
+    // aside): make_twins tries its 48 motions of one onto the other.
+    let left = pattern::build(&mesh, "left");
+    let mut right = left.clone();
+    right.name = "right".into();
+    for s in right.rounds.iter_mut().flat_map(|r| &mut r.stitches) {
+        s.pos[0] = 300.0 - s.pos[0];
+    }
+    c.bench_function("pattern::make_twins mirrored spheres", |b| {
+        b.iter_batched(
+            || vec![left.clone(), right.clone()],
+            |mut patterns| pattern::make_twins(&mut patterns, settings.stitch_width_mm),
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    // Saving: a project of 20 000 stitches as text.
+    let project = knit3d::fixtures::samples::large_project(20_000);
+    c.bench_function("Project::to_ron 20k stitches", |b| {
+        b.iter(|| std::hint::black_box(&project).to_ron())
     });
 }
 

@@ -108,7 +108,7 @@ fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
     }
     let centroid = |c: &[DVec3]| c.iter().copied().sum::<DVec3>() / c.len() as f64;
     let (ca, cb) = (centroid(a), centroid(b));
-    let b_by_x = by_x(b);
+    let b_sorted = Sorted::new(b);
     let mut best: Option<(f64, f64, Motion)> = None;
     for perm in [
         [0, 1, 2],
@@ -142,10 +142,10 @@ fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
                 best.as_ref()
                     .is_some_and(|(bs, _, _)| 0.5 * (m1 + m2) * weight >= *bs)
             };
-            let Some(m1) = mean_nearest(&moved, &b_by_x, |m| beaten(m, 0.0)) else {
+            let Some(m1) = mean_nearest(&moved, &b_sorted, |m| beaten(m, 0.0)) else {
                 continue;
             };
-            let Some(m2) = mean_nearest(b, &by_x(&moved), |m| beaten(m1, m)) else {
+            let Some(m2) = mean_nearest(b, &Sorted::new(&moved), |m| beaten(m1, m)) else {
                 continue;
             };
             let d = 0.5 * (m1 + m2);
@@ -158,46 +158,74 @@ fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
     best.filter(|(_, d, _)| *d < w).map(|(_, _, m)| m)
 }
 
-/// The points sorted by x, for [`nearest_squared`].
-fn by_x(points: &[DVec3]) -> Vec<DVec3> {
-    let mut sorted = points.to_vec();
-    sorted.sort_unstable_by(|p, q| p.x.total_cmp(&q.x));
-    sorted
+/// Points in order along the axis they spread most along, for [`Sorted::nearest_squared`].
+struct Sorted {
+    points: Vec<DVec3>,
+    /// The axis (0, 1, 2: x, y, z).
+    axis: usize,
 }
 
-/// The least squared distance from `p` to the points `by_x` (sorted by x): the same number as
-/// the least over all of them, found walking out from `p`'s x both ways and stopping where
-/// the distance along x alone is already farther (a rounded sum of squares is never less
-/// than one of its terms).
-fn nearest_squared(p: DVec3, by_x: &[DVec3]) -> f64 {
-    let at = by_x.partition_point(|q| q.x < p.x);
-    let mut best = f64::INFINITY;
-    for q in &by_x[at..] {
-        let dx = q.x - p.x;
-        if dx * dx > best {
-            break;
-        }
-        best = best.min(p.distance_squared(*q));
+impl Sorted {
+    fn new(points: &[DVec3]) -> Sorted {
+        let (lo, hi) = points
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(*p), hi.max(*p))
+            });
+        let spread = hi - lo;
+        let axis = if spread.x >= spread.y && spread.x >= spread.z {
+            0
+        } else if spread.y >= spread.z {
+            1
+        } else {
+            2
+        };
+        let mut points = points.to_vec();
+        points.sort_unstable_by(|p, q| p[axis].total_cmp(&q[axis]));
+        Sorted { points, axis }
     }
-    for q in by_x[..at].iter().rev() {
-        let dx = p.x - q.x;
-        if dx * dx > best {
-            break;
+
+    /// The least squared distance from `p` to the points: the same number as the least over
+    /// all of them, found walking out from `p` along the axis both ways and stopping where the
+    /// distance along it alone is already farther (a rounded sum of squares is never less
+    /// than one of its terms).
+    fn nearest_squared(&self, p: DVec3) -> f64 {
+        let (axis, at) = (self.axis, p[self.axis]);
+        let from = self.points.partition_point(|q| q[axis] < at);
+        let mut best = f64::INFINITY;
+        for q in &self.points[from..] {
+            let dx = q[axis] - at;
+            if dx * dx > best {
+                break;
+            }
+            let d = p.distance_squared(*q);
+            if d < best {
+                best = d;
+            }
         }
-        best = best.min(p.distance_squared(*q));
+        for q in self.points[..from].iter().rev() {
+            let dx = at - q[axis];
+            if dx * dx > best {
+                break;
+            }
+            let d = p.distance_squared(*q);
+            if d < best {
+                best = d;
+            }
+        }
+        best
     }
-    best
 }
 
-/// The mean distance from each point of `a` to its nearest in `b_by_x` (sorted by x), or
-/// `None` as soon as `give_up` says so of the mean so far (a lower bound of the whole mean:
-/// every distance not yet added is at least 0), checked every 16 points.
-fn mean_nearest(a: &[DVec3], b_by_x: &[DVec3], give_up: impl Fn(f64) -> bool) -> Option<f64> {
+/// The mean distance from each point of `a` to its nearest in `b`, or `None` as soon as
+/// `give_up` says so of the mean so far (a lower bound of the whole mean: every distance not
+/// yet added is at least 0), checked every 4 points.
+fn mean_nearest(a: &[DVec3], b: &Sorted, give_up: impl Fn(f64) -> bool) -> Option<f64> {
     let n = a.len().max(1) as f64;
     let mut sum = 0.0;
     for (i, p) in a.iter().enumerate() {
-        sum += nearest_squared(*p, b_by_x).sqrt();
-        if i % 16 == 15 && give_up(sum / n) {
+        sum += b.nearest_squared(*p).sqrt();
+        if i % 4 == 3 && give_up(sum / n) {
             return None;
         }
     }
@@ -257,15 +285,15 @@ mod tests {
         let points: Vec<DVec3> = (0..300)
             .map(|_| DVec3::new(next(), next(), next()))
             .collect();
-        let sorted = by_x(&points[..200]);
+        let sorted = Sorted::new(&points[..200]);
         for p in &points[150..] {
             let all = points[..200]
                 .iter()
                 .map(|q| p.distance_squared(*q))
                 .fold(f64::INFINITY, f64::min);
-            assert_eq!(nearest_squared(*p, &sorted).to_bits(), all.to_bits());
+            assert_eq!(sorted.nearest_squared(*p).to_bits(), all.to_bits());
         }
-        assert_eq!(nearest_squared(DVec3::ZERO, &[]), f64::INFINITY);
+        assert_eq!(Sorted::new(&[]).nearest_squared(DVec3::ZERO), f64::INFINITY);
     }
 
     #[test]

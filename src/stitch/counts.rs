@@ -108,6 +108,9 @@ pub(crate) fn counts(
     for r in 1..len {
         let mut row = Vec::with_capacity(hi[r] - lo[r] + 1);
         let mut back = Vec::with_capacity(hi[r] - lo[r] + 1);
+        // Whether this round wants clean repeats, and what a repeat that is not clean costs.
+        let even = round.get(r).copied().unwrap_or(false);
+        let penalty = clean_penalty(r);
         for c in lo[r]..=hi[r] {
             let mut best = (f64::INFINITY, lo[r - 1]);
             // Counts of the round below that c can be worked into.
@@ -122,8 +125,8 @@ pub(crate) fn counts(
             for p in p_lo.max(lo[r - 1])..=p_hi.min(hi[r - 1]) {
                 let mut k = cost[r - 1][p - lo[r - 1]] + CHANGE * c.abs_diff(p) as f64;
                 let d = c.abs_diff(p);
-                if round.get(r).copied().unwrap_or(false) && d > 0 && (d == 1 || p % d != 0) {
-                    k += clean_penalty(r);
+                if even && d > 0 && (d == 1 || p % d != 0) {
+                    k += penalty;
                 }
                 if k < best.0 {
                     best = (k, p);

@@ -48,14 +48,16 @@ pub(crate) fn correspondence(raw: &[f64], n: usize) -> Vec<f64> {
 pub(crate) fn nearest_indices(round: &[DVec3], points: &[DVec3], mids: &[DVec3]) -> Vec<f64> {
     let n = points.len();
     let m = round.len();
-    let half = |k: usize| -> DVec3 {
-        let k = k % (2 * n);
-        if k.is_multiple_of(2) {
-            points[k / 2]
-        } else {
-            mids[k / 2]
-        }
-    };
+    // Half-sample k: points[k / 2] for even k, mids[k / 2] for odd.
+    let halves: Vec<DVec3> = points
+        .iter()
+        .zip(mids)
+        .flat_map(|(&p, &q)| [p, q])
+        .collect();
+    let h = halves.len() as isize;
+    if n == 0 || h < 2 * n as isize {
+        return vec![0.0; m];
+    }
     let reach = (n / 8).max(6) as isize;
     let mut out = Vec::with_capacity(m);
     let mut prev: Option<(f64, f64)> = None;
@@ -64,40 +66,46 @@ pub(crate) fn nearest_indices(round: &[DVec3], points: &[DVec3], mids: &[DVec3])
         if let Some((t, d2)) = prev {
             let centre = (2.0 * (t + n as f64 / m as f64)).round() as isize;
             let mut best = (f64::INFINITY, 0isize);
+            // k runs over the window, at its half-sample index `at` (k modulo 2n).
+            let mut at = (centre - reach).rem_euclid(h) as usize;
             for k in centre - reach..=centre + reach {
-                let d = half(k.rem_euclid(2 * n as isize) as usize).distance_squared(p);
+                let d = halves[at].distance_squared(p);
                 if d < best.0 {
                     best = (d, k);
+                }
+                at += 1;
+                if at == halves.len() {
+                    at = 0;
                 }
             }
             let interior = best.1 > centre - reach && best.1 < centre + reach;
             if interior && best.0 <= 4.0 * d2.max(1e-12) + 1e-9 {
-                found = Some(best.1.rem_euclid(2 * n as isize) as usize);
+                found = Some(best.1.rem_euclid(h) as usize);
             }
         }
         let k = found.unwrap_or_else(|| {
             let mut best = (f64::INFINITY, 0usize);
-            for k in 0..2 * n {
-                let d = half(k).distance_squared(p);
+            for (k, q) in halves.iter().enumerate() {
+                let d = q.distance_squared(p);
                 if d < best.0 {
                     best = (d, k);
                 }
             }
             best.1
         });
-        let (t, d2) = refine_on_segments(&half, n, k, p);
+        let (t, d2) = refine_on_segments(&halves, n, k, p);
         out.push(t);
         prev = Some((t, d2));
     }
     out
 }
 
-/// The nearest point to `p` on the two half-segments either side of half-sample `k`: its
-/// fractional index and squared distance.
-fn refine_on_segments(half: &dyn Fn(usize) -> DVec3, n: usize, k: usize, p: DVec3) -> (f64, f64) {
+/// The nearest point to `p` on the two half-segments either side of half-sample `k` (of the
+/// `2n` in `halves`): its fractional index and squared distance.
+fn refine_on_segments(halves: &[DVec3], n: usize, k: usize, p: DVec3) -> (f64, f64) {
     let mut result = (f64::INFINITY, k as f64 / 2.0);
     for (a, b) in [(k + 2 * n - 1, k), (k, k + 1)] {
-        let (pa, pb) = (half(a), half(b));
+        let (pa, pb) = (halves[a % (2 * n)], halves[b % (2 * n)]);
         let s = crate::geom::segment_param(p, pa, pb);
         let d = p.distance_squared(pa + (pb - pa) * s);
         if d < result.0 {
