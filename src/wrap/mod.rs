@@ -224,7 +224,7 @@ fn wrap_fronts(
     let max_rounds = 2 * surface.positions.len() as u32 + 16;
     while let Some((piece, first, set_aside)) = fronts.pop() {
         for &v in &set_aside {
-            wrapper.covered[v as usize] = false;
+            wrapper.vertex[v as usize].covered = false;
         }
         let mut out = Contours::default();
         out.loops.push(dedup(first.iter().map(|p| p.pos).collect()));
@@ -260,7 +260,7 @@ fn wrap_fronts(
                     region = wrapper
                         .band
                         .iter()
-                        .map(|&v| (surface.positions[v as usize], wrapper.d[v as usize]))
+                        .map(|&v| (surface.positions[v as usize], wrapper.vertex[v as usize].d))
                         .collect();
                     break;
                 }
@@ -333,17 +333,24 @@ struct Other {
     members: Vec<u32>,
 }
 
+/// A vertex's state in the wrapping.
+#[derive(Clone, Copy, Default)]
+struct VertexState {
+    /// Distance from the previous contour, valid where `stamp` is the current round.
+    d: f64,
+    stamp: u32,
+    /// The nearest contour vertex found: the next query's head start.
+    hint: u32,
+    /// Behind the current contour, never to be wrapped again.
+    covered: bool,
+}
+
 /// The state carried from round to round.
 struct Wrapper<'a> {
     s: &'a Surface,
     h: f64,
-    /// Vertices behind the current contour, never to be wrapped again.
-    covered: Vec<bool>,
-    /// Distance from the previous contour, valid where `stamp` is the current round.
-    d: Vec<f64>,
-    stamp: Vec<u32>,
-    /// The nearest contour vertex found for each vertex: the next query's head start.
-    hint: Vec<u32>,
+    /// What each vertex carries, side by side (a vertex's fields are read together).
+    vertex: Vec<VertexState>,
     tri_stamp: Vec<u32>,
     /// The last round's band: the vertices that were inside the previous contour and are
     /// closer to it than a row (their distances stay in `d` until the next round), what the
@@ -365,10 +372,7 @@ impl<'a> Wrapper<'a> {
         Wrapper {
             s,
             h,
-            covered: vec![false; nv],
-            d: vec![0.0; nv],
-            stamp: vec![0; nv],
-            hint: vec![0; nv],
+            vertex: vec![VertexState::default(); nv],
             tri_stamp: vec![0; s.triangles.len()],
             band: Vec::new(),
             outside_seeds: Vec::new(),
@@ -395,24 +399,24 @@ impl<'a> Wrapper<'a> {
         outside_seeds.clear();
         for (k, p) in prev.iter().enumerate() {
             for v in [p.inn, p.out] {
-                if self.stamp[v as usize] == round {
+                if self.vertex[v as usize].stamp == round {
                     continue;
                 }
                 // Behind the contour only a rough value is needed (it places a crossing only
                 // on a mesh coarser than a row); ahead of it, exact from a row on.
-                let threshold = if self.covered[v as usize] {
+                let threshold = if self.vertex[v as usize].covered {
                     f64::INFINITY
                 } else {
                     h
                 };
                 let (dist, j) = tree.distance_below(s.positions[v as usize], k as u32, threshold);
-                self.stamp[v as usize] = round;
-                self.hint[v as usize] = j;
-                if self.covered[v as usize] {
-                    self.d[v as usize] = -dist;
+                self.vertex[v as usize].stamp = round;
+                self.vertex[v as usize].hint = j;
+                if self.vertex[v as usize].covered {
+                    self.vertex[v as usize].d = -dist;
                     outside_seeds.push(v);
                 } else {
-                    self.d[v as usize] = dist;
+                    self.vertex[v as usize].d = dist;
                     if dist < h {
                         queue.push(v);
                     }
@@ -424,16 +428,16 @@ impl<'a> Wrapper<'a> {
         while head < queue.len() {
             let v = queue[head];
             head += 1;
-            let hint = self.hint[v as usize];
+            let hint = self.vertex[v as usize].hint;
             for &u in s.neighbours(v) {
                 let ui = u as usize;
-                if self.covered[ui] || self.stamp[ui] == round {
+                if self.vertex[ui].covered || self.vertex[ui].stamp == round {
                     continue;
                 }
                 let (dist, j) = tree.distance_below(s.positions[ui], hint, h);
-                self.stamp[ui] = round;
-                self.d[ui] = dist;
-                self.hint[ui] = j;
+                self.vertex[ui].stamp = round;
+                self.vertex[ui].d = dist;
+                self.vertex[ui].hint = j;
                 if dist < h {
                     queue.push(u);
                 }
@@ -452,16 +456,16 @@ impl<'a> Wrapper<'a> {
         }
         let beyond = h + s.max_edge;
         let loops = {
-            let (covered, d, stamp, hint) = (&self.covered, &self.d, &self.stamp, &self.hint);
+            let vertex = &self.vertex;
             let inside = |v: u32| {
-                let v = v as usize;
-                !covered[v] && (stamp[v] != round || d[v] >= h)
+                let v = &vertex[v as usize];
+                !v.covered && (v.stamp != round || v.d >= h)
             };
             let value = |v: u32| {
-                let v = v as usize;
-                if stamp[v] == round {
-                    d[v]
-                } else if covered[v] {
+                let v = &vertex[v as usize];
+                if v.stamp == round {
+                    v.d
+                } else if v.covered {
                     0.0
                 } else {
                     beyond
@@ -475,9 +479,9 @@ impl<'a> Wrapper<'a> {
                 } else {
                     0.5
                 };
-                if covered[out as usize]
-                    || stamp[out as usize] != round
-                    || stamp[inn as usize] != round
+                if vertex[out as usize].covered
+                    || vertex[out as usize].stamp != round
+                    || vertex[inn as usize].stamp != round
                 {
                     // An edge from behind the previous contour (a mesh coarser than a row):
                     // the distance is not monotone along it, interpolate.
@@ -486,7 +490,7 @@ impl<'a> Wrapper<'a> {
                 // The distance along the edge is not linear (it bends by about L²/8d): find
                 // where it equals a row by regula falsi (Illinois), so the error of one round
                 // does not carry into the next.
-                let hint = hint[inn as usize];
+                let hint = vertex[inn as usize].hint;
                 // Each point asked for is near the last one: its answer is the next start.
                 let mut warm = hint;
                 let (mut t0, mut f0, mut t1, mut f1) = (0.0, vo - h, 1.0, vi - h);
@@ -524,7 +528,7 @@ impl<'a> Wrapper<'a> {
         drop(tree);
         let mut area = 0.0;
         for &v in &queue {
-            self.covered[v as usize] = true;
+            self.vertex[v as usize].covered = true;
             area += s.vertex_area[v as usize];
         }
         self.band = queue;
@@ -566,7 +570,10 @@ impl<'a> Wrapper<'a> {
         let mut comps: Vec<Comp> = Vec::new();
         let mut loop_comp: Vec<u32> = Vec::with_capacity(loops.len());
         for l in &loops {
-            let seed = l.iter().map(|p| p.inn).find(|&v| !self.covered[v as usize]);
+            let seed = l
+                .iter()
+                .map(|p| p.inn)
+                .find(|&v| !self.vertex[v as usize].covered);
             let comp = match seed {
                 None => u32::MAX,
                 Some(v) if self.label_round[v as usize] == round => self.label[v as usize],
@@ -626,7 +633,7 @@ impl<'a> Wrapper<'a> {
                 comps[c as usize].area += self.s.vertex_area[x as usize];
                 for &u in self.s.neighbours(x) {
                     let ui = u as usize;
-                    if self.covered[ui] {
+                    if self.vertex[ui].covered {
                         continue;
                     }
                     if self.label_round[ui] != round {
@@ -688,7 +695,7 @@ impl<'a> Wrapper<'a> {
             }
             let members = std::mem::take(&mut comps[c as usize].members);
             for &v in &members {
-                self.covered[v as usize] = true;
+                self.vertex[v as usize].covered = true;
             }
             others.push(Other {
                 area: comps[c as usize].area,

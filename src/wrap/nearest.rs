@@ -62,7 +62,17 @@ impl Segment {
     #[inline(always)]
     fn distance2(&self, q: DVec3) -> f64 {
         let t = if self.l2 > 0.0 {
-            ((q - self.a).dot(self.ab) / self.l2).clamp(0.0, 1.0)
+            // The clamped quotient without dividing where it is an end (a quotient rounds to
+            // at least 1 when the dividend is at least the divisor; a zero of either sign
+            // gives the same distance).
+            let along = (q - self.a).dot(self.ab);
+            if along <= 0.0 {
+                0.0
+            } else if along >= self.l2 {
+                1.0
+            } else {
+                (along / self.l2).clamp(0.0, 1.0)
+            }
         } else {
             0.0
         };
@@ -187,7 +197,7 @@ impl<'a> PolylineDistance<'a> {
             return (f64::INFINITY, 0);
         }
         let hint = Some(hint).filter(|&h| (h as usize) < n);
-        let (i, d2) = walk_down(n, warm as usize % n, 32, |i| {
+        let (i, d2) = walk_down(n, below(warm as usize, n), 32, |i| {
             self.points[i].distance_squared(q)
         });
         let found = Nearest {
@@ -208,7 +218,7 @@ impl<'a> PolylineDistance<'a> {
         if n < 2 {
             return self.distance(q, Some(hint));
         }
-        let (i, best) = walk_down(n, hint as usize % n, 64, |i| self.segment2(q, i));
+        let (i, best) = walk_down(n, below(hint as usize, n), 64, |i| self.segment2(q, i));
         if best < threshold * threshold {
             return (best.sqrt(), i as u32);
         }
@@ -253,7 +263,8 @@ impl<'a> PolylineDistance<'a> {
         if n >= 2 {
             // The segments on either side of the nearest vertex, and one more each way, so a
             // nearest vertex just past the nearest segment's end still finds it.
-            let mut a = (j as usize + n - 2) % n;
+            let at = j as usize;
+            let mut a = if at >= 2 { at - 2 } else { at + n - 2 };
             for _ in 0..4 {
                 d2 = d2.min(self.segments[a].distance2(q));
                 a = if a + 1 == n { 0 } else { a + 1 };
@@ -413,6 +424,12 @@ fn kd_build(points: &[DVec3], order: &mut [u32], axis: &mut [u8]) {
     let (al, ar) = axis.split_at_mut(mid);
     kd_build(points, left, al);
     kd_build(points, &mut right[1..], &mut ar[1..]);
+}
+
+/// `i % n`, without dividing when `i` is already below `n` (as it nearly always is).
+#[inline(always)]
+fn below(i: usize, n: usize) -> usize {
+    if i < n { i } else { i % n }
 }
 
 /// Walks round a closed polyline's `n` indices from `start` to a local minimum of `f`, at

@@ -58,24 +58,7 @@ impl Surface {
             f64::INFINITY
         };
         refine(&mut positions, &mut triangles, &mut boundary, max_sq);
-        let adjacency = Adjacency::new(positions.len(), &triangles);
-        let Adjacency {
-            nbr_start,
-            nbr,
-            edge_count,
-        } = adjacency;
-
         let nv = positions.len();
-        let mut max_edge: f64 = 0.0;
-        for a in 0..nv {
-            for &b in &nbr[nbr_start[a] as usize..nbr_start[a + 1] as usize] {
-                if (a as u32) < b {
-                    max_edge = max_edge.max(positions[a].distance_squared(positions[b as usize]));
-                }
-            }
-        }
-        let max_edge = max_edge.sqrt();
-
         let mut tri_start = vec![0u32; nv + 1];
         for t in &triangles {
             for &v in t {
@@ -89,7 +72,11 @@ impl Surface {
         let mut tri = vec![0u32; triangles.len() * 3];
         let mut vertex_area = vec![0.0; nv];
         for (ti, t) in triangles.iter().enumerate() {
-            let [a, b, c] = t.map(|v| positions[v as usize]);
+            let (a, b, c) = (
+                positions[t[0] as usize],
+                positions[t[1] as usize],
+                positions[t[2] as usize],
+            );
             let third = (b - a).cross(c - a).length() / 6.0;
             for &v in t {
                 tri[fill[v as usize] as usize] = ti as u32;
@@ -97,6 +84,21 @@ impl Surface {
                 vertex_area[v as usize] += third;
             }
         }
+        let Adjacency {
+            nbr_start,
+            nbr,
+            edge_count,
+        } = Adjacency::new(&triangles, &tri_start, &tri);
+
+        let mut max_edge: f64 = 0.0;
+        for a in 0..nv {
+            for &b in &nbr[nbr_start[a] as usize..nbr_start[a + 1] as usize] {
+                if (a as u32) < b {
+                    max_edge = max_edge.max(positions[a].distance_squared(positions[b as usize]));
+                }
+            }
+        }
+        let max_edge = max_edge.sqrt();
 
         Surface {
             positions,
@@ -133,7 +135,8 @@ impl Surface {
     }
 }
 
-/// Vertex adjacency in CSR form, built by counting (no sort at all). Every undirected edge is numbered by its place in the smaller vertex's list.
+/// Vertex adjacency in CSR form, built by counting (no sort at all). Every undirected edge is
+/// numbered by its place in the smaller vertex's list.
 struct Adjacency {
     nbr_start: Vec<u32>,
     nbr: Vec<u32>,
@@ -141,46 +144,40 @@ struct Adjacency {
 }
 
 impl Adjacency {
+    /// From the triangles and the triangles round each vertex (`tri[tri_start[v]..]`).
     #[inline(never)]
-    fn new(nv: usize, triangles: &[[u32; 3]]) -> Adjacency {
-        // Every triangle gives each corner two neighbours (with repeats across triangles).
-        let mut start = vec![0u32; nv + 1];
-        for t in triangles {
-            for &v in t {
-                start[v as usize + 1] += 2;
-            }
-        }
-        for i in 0..nv {
-            start[i + 1] += start[i];
-        }
-        let mut fill = start.clone();
-        let mut raw = vec![0u32; start[nv] as usize];
-        for t in triangles {
-            for i in 0..3 {
-                let (a, b, c) = (t[i], t[(i + 1) % 3], t[(i + 2) % 3]);
-                let f = fill[a as usize] as usize;
-                raw[f] = b;
-                raw[f + 1] = c;
-                fill[a as usize] += 2;
-            }
-        }
-        // The lists are symmetric (`b` is in `a`'s as often as `a` is in `b`'s), so going
-        // through them in vertex order and appending each list's owner to the lists of its
-        // entries fills every list again in ascending order, repeats side by side: sorted
-        // without sorting, then compacted.
-        let mut sorted = vec![0u32; raw.len()];
-        fill.copy_from_slice(&start);
+    fn new(triangles: &[[u32; 3]], tri_start: &[u32], tri: &[u32]) -> Adjacency {
+        let nv = tri_start.len() - 1;
+        // Each vertex's list with repeats: the two other corners of every triangle round it.
+        // Going through the vertices in order and appending each to the lists of the other
+        // corners of its triangles fills every list in ascending order, repeats side by side
+        // (a list gets `b` once for each triangle it shares with `b`): sorted without sorting,
+        // then compacted.
+        let mut fill: Vec<u32> = tri_start[..nv].iter().map(|&s| 2 * s).collect();
+        let mut sorted = vec![0u32; 2 * tri.len()];
         for b in 0..nv {
-            for &a in &raw[start[b] as usize..start[b + 1] as usize] {
-                sorted[fill[a as usize] as usize] = b as u32;
-                fill[a as usize] += 1;
+            let v = b as u32;
+            for &t in &tri[tri_start[b] as usize..tri_start[b + 1] as usize] {
+                let [x, y, z] = triangles[t as usize];
+                let (p, q) = if x == v {
+                    (y, z)
+                } else if y == v {
+                    (z, x)
+                } else {
+                    (x, y)
+                };
+                for a in [p, q] {
+                    let f = &mut fill[a as usize];
+                    sorted[*f as usize] = v;
+                    *f += 1;
+                }
             }
         }
         let mut nbr_start = vec![0u32; nv + 1];
-        let mut nbr = Vec::with_capacity(raw.len() / 2 + nv);
+        let mut nbr = Vec::with_capacity(tri.len() + nv);
         for v in 0..nv {
             let mut last = u32::MAX;
-            for &u in &sorted[start[v] as usize..start[v + 1] as usize] {
+            for &u in &sorted[2 * tri_start[v] as usize..2 * tri_start[v + 1] as usize] {
                 if u != last {
                     nbr.push(u);
                     last = u;
@@ -201,6 +198,45 @@ impl Adjacency {
 fn edge_key(a: u32, b: u32) -> u64 {
     let (lo, hi) = if a < b { (a, b) } else { (b, a) };
     ((lo as u64) << 32) | hi as u64
+}
+
+/// Sorts `keys` ascending (as `sort_unstable` does: equal keys are the same value), a byte at
+/// a time from the lowest, passing over the bytes every key has alike (edge keys of a mesh
+/// of fewer than 65 536 vertices differ in four). `scratch` is working space.
+fn radix_sort(keys: &mut Vec<u64>, scratch: &mut Vec<u64>) {
+    if keys.len() < 64 {
+        keys.sort_unstable();
+        return;
+    }
+    let (mut any, mut all) = (0u64, u64::MAX);
+    for &k in keys.iter() {
+        any |= k;
+        all &= k;
+    }
+    let varying = any ^ all;
+    scratch.clear();
+    scratch.resize(keys.len(), 0);
+    for shift in (0..64).step_by(8) {
+        if (varying >> shift) & 0xff == 0 {
+            continue;
+        }
+        let mut count = [0usize; 256];
+        for &k in keys.iter() {
+            count[((k >> shift) & 0xff) as usize] += 1;
+        }
+        let mut sum = 0;
+        for c in count.iter_mut() {
+            let here = *c;
+            *c = sum;
+            sum += here;
+        }
+        for &k in keys.iter() {
+            let slot = &mut count[((k >> shift) & 0xff) as usize];
+            scratch[*slot] = k;
+            *slot += 1;
+        }
+        std::mem::swap(keys, scratch);
+    }
 }
 
 /// Which of a triangle's edges (`t[i]`–`t[i + 1]`, bit `i`) are longer than `sqrt(max_sq)`.
@@ -237,6 +273,7 @@ fn refine(
     }
     *triangles = done;
     let mut split: Vec<u64> = Vec::new();
+    let mut sorting: Vec<u64> = Vec::new();
     let mut next: Vec<([u32; 3], u8)> = Vec::new();
     // Each pass halves the longest edge; 40 passes cover any ratio of sizes a float holds.
     for _ in 0..40 {
@@ -251,7 +288,7 @@ fn refine(
                 }
             }
         }
-        split.sort_unstable();
+        radix_sort(&mut split, &mut sorting);
         split.dedup();
         if triangles.len() + active.len() + 3 * split.len() > MAX_TRIANGLES {
             break;
@@ -272,13 +309,15 @@ fn refine(
         next.clear();
         triangles.reserve(active.len() * 2);
         for &(v, mask) in &active {
-            let m = [0, 1, 2].map(|i| {
+            let mid_of = |i: usize| {
                 if mask & (1 << i) != 0 {
                     mid(v[i], v[(i + 1) % 3])
                 } else {
                     None
                 }
-            });
+            };
+            // Not `[0, 1, 2].map`: that calls the closure through a function per corner.
+            let m = [mid_of(0), mid_of(1), mid_of(2)];
             let mut out = [[0u32; 3]; 4];
             let count = match m.iter().filter(|x| x.is_some()).count() {
                 0 => {
@@ -351,6 +390,30 @@ fn refine(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn radix_sort_sorts_as_sort_unstable() {
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        for len in [0, 5, 63, 64, 100, 1000, 5000] {
+            let keys: Vec<u64> = (0..len)
+                .map(|i| {
+                    x ^= x << 13;
+                    x ^= x >> 7;
+                    x ^= x << 17;
+                    match i % 3 {
+                        0 => x & 0x0000_ffff_0000_ffff,
+                        1 => x & 0x0f0f,
+                        _ => x,
+                    }
+                })
+                .collect();
+            let mut expected = keys.clone();
+            expected.sort_unstable();
+            let mut sorted = keys;
+            radix_sort(&mut sorted, &mut Vec::new());
+            assert_eq!(sorted, expected, "{len} keys");
+        }
+    }
 
     #[test]
     fn refinement_splits_long_edges_and_keeps_the_boundary() {
