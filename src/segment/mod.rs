@@ -22,7 +22,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use crate::mesh::Mesh;
-use crate::mesh::closest::SurfaceIndex;
+use crate::mesh::closest::{SurfaceIndex, closest_on_triangle};
 use crate::seams::{Seam, SeamFile};
 use crate::{Error, Warning};
 use cut::{CutMesh, EdgeMap, Selection, key};
@@ -199,12 +199,16 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
     let mut starts: Vec<Option<DVec3>> = vec![None; pieces.len()];
     let mut closes: Vec<bool> = vec![false; pieces.len()];
     if let Some(file) = seams.filter(|f| !f.patches.is_empty()) {
-        let index = SurfaceIndex::new(&cm.positions, &cm.triangles);
+        let points: Vec<DVec3> = file
+            .patches
+            .iter()
+            .map(|named| DVec3::from_array(named.inside))
+            .collect();
+        let nearest = nearest_pieces(&cm, &piece_of, &points);
         for (k, named) in file.patches.iter().enumerate() {
-            let Some(hit) = index.closest(DVec3::from_array(named.inside)) else {
+            let Some(p) = nearest[k] else {
                 continue;
             };
-            let p = piece_of[hit.triangle as usize];
             match &names[p] {
                 Some(first) => warnings.push(Warning::patch(
                     named.name.clone(),
@@ -323,6 +327,73 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
         seams: seams_out,
         warnings,
     })
+}
+
+/// For each point, the piece of the cut mesh's triangle nearest to it (`None` for a point that
+/// is not finite, or an empty mesh): the piece of the triangle [`SurfaceIndex::closest`]
+/// finds. One pass over the triangles for all the points keeps, per point, those whose
+/// bounding box comes no farther than the nearest corner seen; the nearest among them are
+/// measured exactly. When triangles of two pieces are exactly as near (the point is on a
+/// seam), the index is built and asked, as it always was.
+fn nearest_pieces(cm: &CutMesh, piece_of: &[usize], points: &[DVec3]) -> Vec<Option<usize>> {
+    let corners = |t: usize| cm.triangles[t].map(|v| cm.positions[v as usize]);
+    // Per point: the smallest distance to a corner so far (no triangle is nearer than its
+    // corners, so the nearest triangle's box lies within it) and the triangles whose boxes do.
+    let mut bound = vec![f64::INFINITY; points.len()];
+    let mut candidates: Vec<Vec<(f64, u32)>> = vec![Vec::new(); points.len()];
+    for t in 0..cm.triangles.len() {
+        let c = corners(t);
+        let (lo, hi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+        for (k, &p) in points.iter().enumerate() {
+            let to_box = (lo - p).max(p - hi).max(DVec3::ZERO).length_squared();
+            if to_box > bound[k] {
+                continue;
+            }
+            let corner = c
+                .iter()
+                .map(|q| q.distance_squared(p))
+                .fold(f64::INFINITY, f64::min);
+            if corner < bound[k] {
+                bound[k] = corner;
+                let b = corner;
+                candidates[k].retain(|&(d, _)| d <= b);
+            }
+            candidates[k].push((to_box, t as u32));
+        }
+    }
+    let mut index: Option<SurfaceIndex> = None;
+    points
+        .iter()
+        .enumerate()
+        .map(|(k, &p)| {
+            if !p.is_finite() || cm.triangles.is_empty() {
+                return None;
+            }
+            // The exact nearest distance, and whether every triangle at it is in one piece.
+            let mut best: Option<(f64, usize, bool)> = None;
+            for &(to_box, t) in &candidates[k] {
+                if to_box > bound[k] {
+                    continue;
+                }
+                let (q, _) = closest_on_triangle(p, &corners(t as usize));
+                let d = q.distance(p);
+                let piece = piece_of[t as usize];
+                best = match best {
+                    Some((bd, bp, one)) if d == bd => Some((bd, bp, one && piece == bp)),
+                    Some(b) if d > b.0 => Some(b),
+                    _ => Some((d, piece, true)),
+                };
+            }
+            match best {
+                Some((_, piece, true)) => Some(piece),
+                _ => {
+                    let index = index
+                        .get_or_insert_with(|| SurfaceIndex::new(&cm.positions, &cm.triangles));
+                    index.closest(p).map(|hit| piece_of[hit.triangle as usize])
+                }
+            }
+        })
+        .collect()
 }
 
 /// A free edge (a boundary not shared with another patch) lies on another patch when at least
