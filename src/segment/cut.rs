@@ -264,10 +264,11 @@ impl CutMesh {
         // Triangles with two corners on the zero set (only they can have a side on it).
         let mut on_zero: Vec<u32> = Vec::new();
         for (t, tri) in self.triangles.iter().enumerate() {
-            let s = tri.map(sign);
-            let (plus, minus) = (s.contains(&1), s.contains(&-1));
+            let s = [sign(tri[0]), sign(tri[1]), sign(tri[2])];
+            let plus = s[0] == 1 || s[1] == 1 || s[2] == 1;
+            let minus = s[0] == -1 || s[1] == -1 || s[2] == -1;
             label[t] = if plus { 1 } else { -1 };
-            if s.iter().filter(|&&x| x == 0).count() >= 2 {
+            if u8::from(s[0] == 0) + u8::from(s[1] == 0) + u8::from(s[2] == 0) >= 2 {
                 on_zero.push(t as u32);
             }
             if !(plus && minus) {
