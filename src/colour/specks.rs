@@ -91,6 +91,9 @@ pub(super) fn neighbours(pattern: &PatchPattern) -> Vec<Vec<usize>> {
         .collect()
 }
 
+/// Rounds of up to this many stitches are scanned whole by [`Round::nearest`].
+const SCAN: usize = 64;
+
 /// One round's stitch positions, with the finite ones in order along the axis the round
 /// spreads most along, for [`Round::nearest`].
 struct Round<'a> {
@@ -131,7 +134,8 @@ impl<'a> Round<'a> {
     /// rounded sum of squares is never less than one of its terms). A stitch that is not
     /// finite is never nearest.
     fn nearest(&self, p: Vec3, hint: usize) -> usize {
-        if !p.is_finite() {
+        // A short round is scanned whole: fewer branches than the walk, and as quick.
+        if !p.is_finite() || self.points.len() <= SCAN {
             let mut best = (0, f32::INFINITY);
             for (j, q) in self.points.iter().enumerate() {
                 let d = q.distance_squared(p);
