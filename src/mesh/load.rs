@@ -4,7 +4,7 @@
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
-use super::scan::{Found, binary_line, read};
+use super::scan::{Found, binary_line, plain_text, read};
 use super::{Material, Mesh, Texture, clean};
 use crate::{Error, Result, Warning};
 
@@ -112,7 +112,11 @@ fn checked_text(path: &Path, bytes: Vec<u8>, what: &str) -> Result<String> {
     if bytes.iter().all(u8::is_ascii_whitespace) {
         return Err(Error::input(path, "the file is empty"));
     }
-    if let Some(line) = binary_line(&bytes) {
+    // Nearly every model is plain ASCII text: one quick look over it says so, and the slower
+    // search for the line of the first binary byte is only needed when it is not.
+    if !plain_text(&bytes)
+        && let Some(line) = binary_line(&bytes)
+    {
         return Err(Error::input_at(
             path,
             line,

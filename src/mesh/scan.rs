@@ -158,7 +158,11 @@ pub(crate) fn read(
     };
     let ascii = text.is_ascii();
     for (i, line) in lines(text).enumerate() {
-        r.line(line, i + 1, ascii)?;
+        // The plain lines nearly every file consists of are read at once; anything else (and
+        // every problem) goes the long way, which says what is wrong.
+        if !(ascii && r.plain_line(line.as_bytes(), i + 1)) {
+            r.line(line, i + 1, ascii)?;
+        }
     }
     r.finish(stem, warnings)
 }
@@ -182,11 +186,11 @@ impl<'a> Iterator for Words<'a> {
 /// A face corner of one to three `/`-separated parts, each plain digits (at most 18, not 0) or
 /// empty (but the first): its indices. `None` for anything else (signs, relative indices,
 /// zero, garbage), which [`Reader::corner`] reads and reports in full.
-fn plain_corner(word: &str) -> Option<[Option<u64>; 3]> {
+fn plain_corner(word: &[u8]) -> Option<[Option<u64>; 3]> {
     let mut parts = [None; 3];
     let mut kind = 0;
     let (mut value, mut digits) = (0u64, 0);
-    for &b in word.as_bytes() {
+    for &b in word {
         match b {
             b'0'..=b'9' if digits < 18 => {
                 value = value * 10 + u64::from(b - b'0');
@@ -381,17 +385,8 @@ impl Reader<'_, '_> {
     /// One corner `v`, `v/vt`, `v//vn` or `v/vt/vn`: its 0-based vertex and texture
     /// coordinate (or [`NO_UV`]).
     fn corner(&mut self, word: &str, n: usize) -> Result<(u32, u32)> {
-        if let Some(parts) = plain_corner(word) {
-            // Indices counted from 1, as nearly every file writes them: resolved as below.
-            let mut resolved = [u32::MAX; 3];
-            for (kind, index) in parts.into_iter().enumerate() {
-                let Some(index) = index else { continue };
-                if index > self.max_ref[kind].0 {
-                    self.max_ref[kind] = (index, n);
-                }
-                resolved[kind] = u32::try_from(index - 1).unwrap_or(u32::MAX - 1);
-            }
-            return Ok((resolved[0], resolved[1]));
+        if let Some(parts) = plain_corner(word.as_bytes()) {
+            return Ok(self.plain_indices(parts, n));
         }
         let counts = [self.positions.len(), self.texcoords.len(), self.normals];
         let mut resolved = [u32::MAX; 3];
@@ -442,6 +437,97 @@ impl Reader<'_, '_> {
             ));
         }
         Ok((resolved[0], resolved[1]))
+    }
+
+    /// The corner of [`plain_corner`]'s indices (counted from 1, as nearly every file writes
+    /// them), resolved as [`corner`](Self::corner) resolves them.
+    fn plain_indices(&mut self, parts: [Option<u64>; 3], n: usize) -> (u32, u32) {
+        let mut resolved = [u32::MAX; 3];
+        for (kind, index) in parts.into_iter().enumerate() {
+            let Some(index) = index else { continue };
+            if index > self.max_ref[kind].0 {
+                self.max_ref[kind] = (index, n);
+            }
+            resolved[kind] = u32::try_from(index - 1).unwrap_or(u32::MAX - 1);
+        }
+        (resolved[0], resolved[1])
+    }
+
+    /// Reads line `n` at once if it is one of the plain lines nearly every file consists of: `v`
+    /// with three (or, coloured, six) [`plain_f32`] numbers, `vt` with two or three, `vn` with
+    /// three, or `f` with three to [`PLAIN_CORNERS`] [`plain_corner`]s. Returns whether it did;
+    /// if not, nothing changed, and [`line`](Self::line) reads it the long way, which finds the
+    /// same and says what is wrong with the rest.
+    fn plain_line(&mut self, line: &[u8], n: usize) -> bool {
+        let mut at = 0;
+        let Some(keyword) = next_word(line, &mut at) else {
+            return false;
+        };
+        let rest = &line[at..];
+        match keyword {
+            b"v" => {
+                let mut x = [0f32; 6];
+                match plain_numbers(rest, &mut x) {
+                    3 if self.first_coloured.is_none() => {
+                        self.first_plain.get_or_insert(n);
+                    }
+                    6 if self.first_plain.is_none() && x[3..].iter().all(|&c| c >= 0.0) => {
+                        self.found.colour_255 |= x[3..].iter().any(|&c| c > 1.0);
+                        self.colours.push([x[3], x[4], x[5]]);
+                        self.first_coloured.get_or_insert(n);
+                    }
+                    _ => return false,
+                }
+                self.positions.push([x[0], x[1], x[2]]);
+            }
+            b"vt" => {
+                let mut x = [0f32; 3];
+                if !(2..=3).contains(&plain_numbers(rest, &mut x)) {
+                    return false;
+                }
+                self.texcoords.push([x[0], x[1]]);
+            }
+            b"vn" => {
+                if plain_numbers(rest, &mut [0f32; 3]) != 3 {
+                    return false;
+                }
+                self.normals += 1;
+            }
+            b"f" => {
+                let mut parts = [[None; 3]; PLAIN_CORNERS];
+                let mut count = 0;
+                let mut at = 0;
+                while let Some(word) = next_word(rest, &mut at) {
+                    if count == PLAIN_CORNERS {
+                        return false;
+                    }
+                    let Some(corner) = plain_corner(word) else {
+                        return false;
+                    };
+                    parts[count] = corner;
+                    count += 1;
+                }
+                if count < 3 {
+                    return false;
+                }
+                let (mut first, mut previous) = ((0, 0), (0, 0));
+                for (i, &p) in parts[..count].iter().enumerate() {
+                    let corner = self.plain_indices(p, n);
+                    if corner.1 == NO_UV && !self.texcoords.is_empty() {
+                        self.found.corners_without_uv += 1;
+                    }
+                    match i {
+                        0 => first = corner,
+                        1 => {}
+                        _ => self.corners.extend([first, previous, corner]),
+                    }
+                    previous = corner;
+                }
+                self.faces += 1;
+            }
+            _ => return false,
+        }
+        true
     }
 
     /// `f c1 c2 c3 ...`: fanned into triangles from the first corner.
@@ -682,6 +768,83 @@ impl Reader<'_, '_> {
     }
 }
 
+/// The most corners of a face [`Reader::plain_line`] reads (more go the long way).
+const PLAIN_CORNERS: usize = 16;
+
+/// The next word of `line` (split at ASCII whitespace, as [`str::split_ascii_whitespace`]
+/// splits) from byte `*at` on; `*at` moves past it.
+fn next_word<'a>(line: &'a [u8], at: &mut usize) -> Option<&'a [u8]> {
+    let mut i = *at;
+    while i < line.len() && line[i].is_ascii_whitespace() {
+        i += 1;
+    }
+    let start = i;
+    while i < line.len() && !line[i].is_ascii_whitespace() {
+        i += 1;
+    }
+    *at = i;
+    (i > start).then(|| &line[start..i])
+}
+
+/// Reads the words of `rest` as [`plain_f32`]s into `out`: how many there are, or 0 when
+/// there are more than `out` holds or one is not plain.
+fn plain_numbers(rest: &[u8], out: &mut [f32]) -> usize {
+    let mut count = 0;
+    let mut at = 0;
+    loop {
+        while at < rest.len() && rest[at].is_ascii_whitespace() {
+            at += 1;
+        }
+        if at == rest.len() {
+            return count;
+        }
+        match (out.get_mut(count), plain_f32(rest, &mut at)) {
+            (Some(x), Some(value)) => *x = value,
+            _ => return 0,
+        }
+        count += 1;
+    }
+}
+
+/// Powers of ten that are exact `f32`s (5^10 < 2^24).
+const POW10: [f32; 11] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10];
+
+/// The word of `bytes` at `*at` (up to ASCII whitespace or the end; `*at` moves past it) if it
+/// is a plain decimal — an optional sign, digits with at most one point among them — whose
+/// digits make an integer `m` ≤ 2^24 with at most ten after the point, as `str::parse::<f32>`
+/// reads it; `None` for anything else. Both `m` and 10^k are exact `f32`s, so the one correctly
+/// rounded division gives the correctly rounded value of the decimal, which is what the
+/// standard parser returns (its own fast path is this one): the same bits, without its set-up.
+fn plain_f32(bytes: &[u8], at: &mut usize) -> Option<f32> {
+    let mut i = *at;
+    let negative = bytes.get(i) == Some(&b'-');
+    if negative || bytes.get(i) == Some(&b'+') {
+        i += 1;
+    }
+    let (mut m, mut after_point, mut point, mut any) = (0u32, 0usize, false, false);
+    while let Some(&b) = bytes.get(i) {
+        let digit = b.wrapping_sub(b'0');
+        if digit < 10 {
+            m = m * 10 + u32::from(digit);
+            if m > 1 << 24 {
+                return None;
+            }
+            after_point += usize::from(point);
+            any = true;
+        } else if b == b'.' && !point {
+            point = true;
+        } else if b.is_ascii_whitespace() {
+            break;
+        } else {
+            return None;
+        }
+        i += 1;
+    }
+    *at = i;
+    let x = m as f32 / *POW10.get(after_point).filter(|_| any)?;
+    Some(if negative { -x } else { x })
+}
+
 /// Parses a number as `tobj` does (as `f32`) and insists it is finite there.
 fn finite(word: &str) -> std::result::Result<f32, String> {
     match word.parse::<f32>() {
@@ -689,6 +852,18 @@ fn finite(word: &str) -> std::result::Result<f32, String> {
         Ok(_) => Err(format!("`{word}` is not a finite number")),
         Err(_) => Err(format!("`{word}` is not a number")),
     }
+}
+
+/// Whether `bytes` are ASCII without control characters but for line ends, tabs and form
+/// feeds: text, as [`binary_line`] would find, in one quick pass (the test is branch-free over
+/// blocks of bytes, so the compiler vectorises it).
+pub(crate) fn plain_text(bytes: &[u8]) -> bool {
+    let plain = |b: u8| (0x20..0x80).contains(&b) || matches!(b, b'\n' | b'\r' | b'\t' | 0x0c);
+    let mut blocks = bytes.chunks_exact(64);
+    let whole = blocks
+        .by_ref()
+        .all(|block| block.iter().fold(true, |ok, &b| ok & plain(b)));
+    whole && blocks.remainder().iter().all(|&b| plain(b))
 }
 
 /// Finds where a byte buffer stops being text: the 1-based line of the first invalid UTF-8
@@ -728,12 +903,116 @@ mod tests {
     }
 
     #[test]
+    fn plain_numbers_are_read_as_the_standard_parser_reads_them() {
+        let check = |word: &str| {
+            if let Some(x) = plain_f32(word.as_bytes(), &mut 0) {
+                let std: f32 = word.parse().unwrap();
+                assert_eq!(x.to_bits(), std.to_bits(), "{word}");
+            }
+        };
+        // Every digit count and point position near the limits, and pseudo-random mantissas.
+        let mut seed = 0x2545f4914f6cdd1du64;
+        let mut taken = 0;
+        for i in 0..200_000u64 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let m = match i % 4 {
+                0 => seed % (1 << 24) + 1,
+                1 => (1 << 24) - (seed % 1000),
+                2 => seed % 100_000_000,
+                _ => seed % 10_000,
+            };
+            let digits = m.to_string();
+            let point = (seed >> 40) as usize % (digits.len() + 12);
+            let word = if point <= digits.len() {
+                format!(
+                    "{}.{}",
+                    &digits[..digits.len() - point],
+                    &digits[digits.len() - point..]
+                )
+            } else {
+                format!("0.{}{digits}", "0".repeat(point - digits.len()))
+            };
+            let word = if seed & 1 == 1 {
+                format!("-{word}")
+            } else {
+                word
+            };
+            taken += usize::from(plain_f32(word.as_bytes(), &mut 0).is_some());
+            check(&word);
+        }
+        assert!(taken > 50_000, "{taken}");
+        for word in [
+            "0",
+            "-0",
+            "+0",
+            "0.0",
+            "-0.0",
+            "1",
+            "5.",
+            ".5",
+            "-.5",
+            "+.5",
+            "16777216",
+            "16777217",
+            "1.6777216",
+            "0.0000000001",
+            "0.00000000001",
+            "12345678.9",
+            "007.50",
+            "1e5",
+            "inf",
+            "nan",
+            "-",
+            ".",
+            "",
+            "1.2.3",
+            "--1",
+            "+-1",
+            "1-",
+            "0x10",
+            "1_0",
+            "３",
+        ] {
+            check(word);
+        }
+        for not_plain in [
+            "1e5", "inf", "nan", "-", ".", "", "1.2.3", "--1", "16777217", "1_0",
+        ] {
+            assert_eq!(plain_f32(not_plain.as_bytes(), &mut 0), None, "{not_plain}");
+        }
+    }
+
+    #[test]
+    fn plain_text_is_what_binary_line_accepts_as_ascii() {
+        for bytes in [
+            &b""[..],
+            b"v 1 2 3\r\n\tf\x0c 1 2 3\n",
+            b"v 1 2 3\x00",
+            b"\x1fv",
+            b"caf\xc3\xa9",
+            b"\x7f",
+        ] {
+            let mut long = b"v 0.5 0.25 0.125\n".repeat(9);
+            long.extend_from_slice(bytes);
+            for b in [bytes, &long[..]] {
+                assert_eq!(
+                    plain_text(b),
+                    b.is_ascii() && binary_line(b).is_none(),
+                    "{b:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn plain_corners_are_read_as_in_full() {
-        assert_eq!(plain_corner("12"), Some([Some(12), None, None]));
-        assert_eq!(plain_corner("3/4"), Some([Some(3), Some(4), None]));
-        assert_eq!(plain_corner("3//5"), Some([Some(3), None, Some(5)]));
-        assert_eq!(plain_corner("3/4/5"), Some([Some(3), Some(4), Some(5)]));
-        assert_eq!(plain_corner("3/4/"), Some([Some(3), Some(4), None]));
+        assert_eq!(plain_corner(b"12"), Some([Some(12), None, None]));
+        assert_eq!(plain_corner(b"3/4"), Some([Some(3), Some(4), None]));
+        assert_eq!(plain_corner(b"3//5"), Some([Some(3), None, Some(5)]));
+        assert_eq!(plain_corner(b"3/4/5"), Some([Some(3), Some(4), Some(5)]));
+        assert_eq!(plain_corner(b"3/4/"), Some([Some(3), Some(4), None]));
         for other in [
             "",
             "/4",
@@ -746,7 +1025,7 @@ mod tests {
             "1234567890123456789",
             "３",
         ] {
-            assert_eq!(plain_corner(other), None, "{other:?}");
+            assert_eq!(plain_corner(other.as_bytes()), None, "{other:?}");
         }
     }
 }
