@@ -1,11 +1,13 @@
 //! Loading the shared models: the Bunny at full scan resolution (35k vertices, 69k triangles,
 //! 2.4 MB of text), the unwelded Teapot and the textured Spot (with its 1024² PNG); and
-//! `clean` alone on the Bunny as a triangle soup (every face with its own vertices).
+//! `clean` alone on the Bunny as a triangle soup (every face with its own vertices), and the
+//! nearest-point index over the Bunny's surface.
 
 #[path = "../tests/support/mod.rs"]
 mod support;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use knit3d::mesh::closest::SurfaceIndex;
 use knit3d::mesh::{Mesh, clean, load_obj};
 
 fn bench(c: &mut Criterion) {
@@ -39,6 +41,9 @@ fn bench(c: &mut Criterion) {
     };
     group.bench_function("clean bunny soup", |b| {
         b.iter(|| clean(soup.clone()).unwrap())
+    });
+    group.bench_function("surface index bunny", |b| {
+        b.iter(|| SurfaceIndex::new(&bunny.positions, &bunny.triangles))
     });
     group.finish();
 }

@@ -113,42 +113,60 @@ fn diagonal(mesh: &Mesh) -> f64 {
 ///
 /// The vertices within reach of each other are found first, in one sweep over the vertices
 /// sorted by cell (nine pointers, one per neighbouring column of cells, only move forward);
-/// nearly every vertex has none, and the greedy pass then needs no lookups for it.
+/// nearly every vertex has none, and the greedy pass then needs no lookups for it. A cell
+/// `(x, y, z)` is packed into one number, `x << 42 | y << 21 | z`, which orders as the triple:
+/// every coordinate lies in `0..=10^6` (a vertex is at most the diagonal, 10^6 tolerances,
+/// from the lowest corner), below 2^21.
 fn weld(mut mesh: Mesh) -> Mesh {
     let tol = WELD_TOLERANCE * diagonal(&mesh);
     let n = mesh.positions.len();
     let mut map = vec![0u32; n];
     let mut reps: Vec<u32> = Vec::new();
     if tol > 0.0 {
+        const BITS: u32 = 21;
+        const MASK: u64 = (1 << BITS) - 1;
         let (lo, _) = mesh.bounds();
         let cell = |p: DVec3| {
             let c = ((p - lo) / tol).floor();
-            (c.x as i64, c.y as i64, c.z as i64)
+            // Never clamped (see above) but for rounding at the far corner.
+            let [x, y, z] = [c.x, c.y, c.z].map(|v| (v as u64).min(MASK - 1));
+            x << (2 * BITS) | y << BITS | z
         };
-        let mut sorted: Vec<((i64, i64, i64), u32)> = mesh
+        // Cell and vertex in one number: sorting it sorts by cell, then by vertex.
+        let mut sorted: Vec<u128> = mesh
             .positions
             .iter()
             .enumerate()
-            .map(|(i, &p)| (cell(p), i as u32))
+            .map(|(i, &p)| u128::from(cell(p)) << 32 | i as u128)
             .collect();
         sorted.sort_unstable();
         // (vertex, the cell of an earlier vertex within reach, that vertex).
-        let mut near: Vec<(u32, (i64, i64, i64), u32)> = Vec::new();
+        let mut near: Vec<(u32, u64, u32)> = Vec::new();
         let mut column = [0usize; 9];
-        for &((x, y, z), i) in &sorted {
+        for &e in &sorted {
+            let (c, i) = ((e >> 32) as u64, e as u32);
+            let (x, y, z) = (c >> (2 * BITS), c >> BITS & MASK, c & MASK);
             let p = mesh.positions[i as usize];
             for (k, at) in column.iter_mut().enumerate() {
-                let (cx, cy) = (
-                    x.saturating_add(k as i64 / 3 - 1),
-                    y.saturating_add(k as i64 % 3 - 1),
-                );
-                let (first, last) = ((cx, cy, z.saturating_sub(1)), (cx, cy, z.saturating_add(1)));
-                while *at < sorted.len() && sorted[*at].0 < first {
+                // A column at -1 holds no vertex.
+                let (Some(cx), Some(cy)) = (
+                    (x + k as u64 / 3).checked_sub(1),
+                    (y + k as u64 % 3).checked_sub(1),
+                ) else {
+                    continue;
+                };
+                let column = cx << (2 * BITS) | cy << BITS;
+                let (first, last) = (column | z.saturating_sub(1), column | (z + 1));
+                while *at < sorted.len() && ((sorted[*at] >> 32) as u64) < first {
                     *at += 1;
                 }
-                for &(c, j) in sorted[*at..].iter().take_while(|e| e.0 <= last) {
+                for &f in sorted[*at..]
+                    .iter()
+                    .take_while(|f| (*f >> 32) as u64 <= last)
+                {
+                    let j = f as u32;
                     if j < i && mesh.positions[j as usize].distance(p) <= tol {
-                        near.push((i, c, j));
+                        near.push((i, (f >> 32) as u64, j));
                     }
                 }
             }
@@ -247,21 +265,20 @@ fn drop_degenerate(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
         sorted.push(a << 96 | b << 64 | c << 32 | t as u128);
     }
     sort_by_first_corner(&mut sorted, mesh.positions.len());
-    let sorted: Vec<(u128, u32)> = sorted.iter().map(|&k| (k >> 32, k as u32)).collect();
     let mut fins = Vec::new();
-    for run in runs(&sorted, |e| e.0).filter(|r| r.len() > 1) {
-        let first = mesh.triangles[run[0].1 as usize];
+    for run in runs(&sorted, |&e| e >> 32).filter(|r| r.len() > 1) {
+        let first = mesh.triangles[run[0] as u32 as usize];
         let same = |t: [u32; 3]| (0..3).any(|r| [t[r], t[(r + 1) % 3], t[(r + 2) % 3]] == first);
         let reversed = run[1..]
             .iter()
-            .any(|&(_, t)| !same(mesh.triangles[t as usize]));
+            .any(|&e| !same(mesh.triangles[e as u32 as usize]));
         if reversed {
-            fins.push(run[0].1);
+            fins.push(run[0] as u32);
         } else {
             duplicate += run.len() - 1;
         }
-        for &(_, t) in &run[usize::from(!reversed)..] {
-            keep[t as usize] = false;
+        for &e in &run[usize::from(!reversed)..] {
+            keep[e as u32 as usize] = false;
         }
     }
     // Name each fin by the edge it made non-manifold (more than two faces), else its centre.
@@ -408,13 +425,25 @@ fn make_manifold(mesh: &mut Mesh, warnings: &mut Vec<Warning>) -> Option<Vec<Edg
     let mut on_bad_edge = std::collections::HashSet::new();
     for run in runs(&edges, |e| e.0) {
         let (a, b) = run[0].0;
-        let (pair, around);
+        let around;
         let pairs = match run.len() {
             1 => continue,
-            // The usual edge: its two faces, without a list of pairs to allocate.
+            // The usual edge: the corners of its two faces at either end are joined, found
+            // from the sides themselves (side k of a face runs from its corner k to k + 1).
             2 => {
-                pair = (run[0].1, run[1].1);
-                std::slice::from_ref(&pair)
+                let at = |(_, f, k): EdgeFace, v: u32| {
+                    let k = u32::from(k);
+                    3 * f
+                        + if mesh.triangles[f as usize][k as usize] == v {
+                            k
+                        } else {
+                            (k + 1) % 3
+                        }
+                };
+                for v in [a, b] {
+                    sets.union(at(run[0], v), at(run[1], v));
+                }
+                continue;
             }
             _ => {
                 edge_places.push((mesh.positions[a as usize] + mesh.positions[b as usize]) / 2.0);
@@ -656,16 +685,28 @@ fn orient(mesh: &mut Mesh, edges: Option<Vec<EdgeFace>>, warnings: &mut Vec<Warn
             .map(|&f| mesh.positions[mesh.triangles[f as usize][0] as usize])
             .sum::<DVec3>()
             / faces.len() as f64;
-        let (mut volume, mut area) = (0.0, 0.0);
-        for &f in faces {
-            let [a, b, c] = mesh.corners(f as usize).map(|p| p - centre);
-            volume += a.dot(b.cross(c)) / 6.0;
-            area += 0.5 * (b - a).cross(c - a).length();
-        }
+        let relative = |f: u32| mesh.corners(f as usize).map(|p| p - centre);
+        let volume: f64 = faces
+            .iter()
+            .map(|&f| {
+                let [a, b, c] = relative(f);
+                a.dot(b.cross(c)) / 6.0
+            })
+            .fold(0.0, |sum, v| sum + v);
         // A sphere encloses 0.094 × area^1.5; an open surface with a few holes still
-        // encloses a clear volume, a sheet none to speak of.
-        let encloses = volume.abs() > 0.01 * area.powf(1.5);
-        if volume < 0.0 && (closed || encloses) {
+        // encloses a clear volume, a sheet none to speak of. (The area is only needed for an
+        // open part turned inward.)
+        let encloses = || {
+            let area: f64 = faces
+                .iter()
+                .map(|&f| {
+                    let [a, b, c] = relative(f);
+                    0.5 * (b - a).cross(c - a).length()
+                })
+                .fold(0.0, |sum, v| sum + v);
+            volume.abs() > 0.01 * area.powf(1.5)
+        };
+        if volume < 0.0 && (closed || encloses()) {
             for &f in faces {
                 flip_face(mesh, f as usize);
             }

@@ -34,16 +34,28 @@ pub struct SurfaceIndex {
 impl SurfaceIndex {
     /// Builds the index. Triangles referring to missing vertices are skipped.
     pub fn new(positions: &[DVec3], triangles: &[[u32; 3]]) -> SurfaceIndex {
-        let corners: Vec<[DVec3; 3]> = triangles
+        let corners: Vec<[DVec3; 3]> = if triangles
             .iter()
-            .filter_map(|t| {
-                Some([
-                    *positions.get(t[0] as usize)?,
-                    *positions.get(t[1] as usize)?,
-                    *positions.get(t[2] as usize)?,
-                ])
-            })
-            .collect();
+            .flatten()
+            .all(|&v| (v as usize) < positions.len())
+        {
+            // The usual case, collected at its exact size.
+            triangles
+                .iter()
+                .map(|t| t.map(|v| positions[v as usize]))
+                .collect()
+        } else {
+            triangles
+                .iter()
+                .filter_map(|t| {
+                    Some([
+                        *positions.get(t[0] as usize)?,
+                        *positions.get(t[1] as usize)?,
+                        *positions.get(t[2] as usize)?,
+                    ])
+                })
+                .collect()
+        };
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
         let mut extent_sum = 0.0;
         for c in &corners {
@@ -94,17 +106,24 @@ impl SurfaceIndex {
                 (lo, hi)
             })
             .collect();
-        let for_cells = |(lo, hi): ([usize; 3], [usize; 3]), f: &mut dyn FnMut(usize)| {
+        let dims = self.dims;
+        // Generic rather than `dyn`, so that each use is inlined (it runs for every cell of
+        // every triangle, twice).
+        fn for_cells(
+            dims: [usize; 3],
+            (lo, hi): ([usize; 3], [usize; 3]),
+            mut f: impl FnMut(usize),
+        ) {
             for z in lo[2]..=hi[2] {
                 for y in lo[1]..=hi[1] {
                     for x in lo[0]..=hi[0] {
-                        f(x + self.dims[0] * (y + self.dims[1] * z));
+                        f(x + dims[0] * (y + dims[1] * z));
                     }
                 }
             }
-        };
+        }
         for r in &ranges {
-            for_cells(*r, &mut |c| counts[c + 1] += 1);
+            for_cells(dims, *r, |c| counts[c + 1] += 1);
         }
         for i in 0..ncells {
             counts[i + 1] += counts[i];
@@ -112,7 +131,7 @@ impl SurfaceIndex {
         let mut next = counts.clone();
         let mut items = vec![0u32; counts[ncells] as usize];
         for (t, r) in ranges.iter().enumerate() {
-            for_cells(*r, &mut |c| {
+            for_cells(dims, *r, |c| {
                 items[next[c] as usize] = t as u32;
                 next[c] += 1;
             });

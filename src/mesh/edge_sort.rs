@@ -56,4 +56,30 @@ mod tests {
         all.sort_unstable();
         assert_eq!(by_edge(&tris, entry), all);
     }
+
+    #[test]
+    fn the_order_is_that_of_a_full_sort_on_random_meshes() {
+        let mut seed = 99u64;
+        let mut next = |n: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 33) % n) as u32
+        };
+        for size in [1, 5, 40, 300] {
+            // Repeated vertices and repeated faces included.
+            let tris: Vec<[u32; 3]> = (0..size)
+                .map(|_| [next(size / 2 + 3), next(size / 2 + 3), next(size / 2 + 3)])
+                .collect();
+            let entry = |a: u32, b: u32, f: u32, k: u8| ((a.min(b), a.max(b)), f, k);
+            let mut all = Vec::new();
+            for (f, t) in tris.iter().enumerate() {
+                for k in 0..3u8 {
+                    all.push(entry(t[k as usize], t[(k as usize + 1) % 3], f as u32, k));
+                }
+            }
+            all.sort_unstable();
+            assert_eq!(by_edge(&tris, entry), all);
+        }
+    }
 }
