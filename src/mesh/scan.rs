@@ -183,14 +183,16 @@ impl<'a> Iterator for Words<'a> {
     }
 }
 
-/// A face corner of one to three `/`-separated parts, each plain digits (at most 18, not 0) or
-/// empty (but the first): its indices. `None` for anything else (signs, relative indices,
+/// The word of `bytes` at `*at` (up to ASCII whitespace or the end; `*at` moves past it) if it
+/// is a face corner of one to three `/`-separated parts, each plain digits (at most 18, not 0)
+/// or empty (but the first): its indices. `None` for anything else (signs, relative indices,
 /// zero, garbage), which [`Reader::corner`] reads and reports in full.
-fn plain_corner(word: &[u8]) -> Option<[Option<u64>; 3]> {
+fn plain_corner(bytes: &[u8], at: &mut usize) -> Option<[Option<u64>; 3]> {
     let mut parts = [None; 3];
     let mut kind = 0;
     let (mut value, mut digits) = (0u64, 0);
-    for &b in word {
+    let mut i = *at;
+    while let Some(&b) = bytes.get(i) {
         match b {
             b'0'..=b'9' if digits < 18 => {
                 value = value * 10 + u64::from(b - b'0');
@@ -200,9 +202,12 @@ fn plain_corner(word: &[u8]) -> Option<[Option<u64>; 3]> {
                 parts[kind] = (digits > 0).then_some(value);
                 (kind, value, digits) = (kind + 1, 0, 0);
             }
+            b if b.is_ascii_whitespace() => break,
             _ => return None,
         }
+        i += 1;
     }
+    *at = i;
     parts[kind] = (digits > 0).then_some(value);
     (parts[0].is_some() && parts.iter().flatten().all(|&i| i > 0)).then_some(parts)
 }
@@ -385,7 +390,7 @@ impl Reader<'_, '_> {
     /// One corner `v`, `v/vt`, `v//vn` or `v/vt/vn`: its 0-based vertex and texture
     /// coordinate (or [`NO_UV`]).
     fn corner(&mut self, word: &str, n: usize) -> Result<(u32, u32)> {
-        if let Some(parts) = plain_corner(word.as_bytes()) {
+        if let Some(parts) = plain_corner(word.as_bytes(), &mut 0) {
             return Ok(self.plain_indices(parts, n));
         }
         let counts = [self.positions.len(), self.texcoords.len(), self.normals];
@@ -455,7 +460,7 @@ impl Reader<'_, '_> {
 
     /// Reads line `n` at once if it is one of the plain lines nearly every file consists of: `v`
     /// with three (or, coloured, six) [`plain_f32`] numbers, `vt` with two or three, `vn` with
-    /// three, or `f` with three to [`PLAIN_CORNERS`] [`plain_corner`]s. Returns whether it did;
+    /// three, or `f` with three to [`MAX_FACE_CORNERS`] [`plain_corner`]s. Returns whether it did;
     /// if not, nothing changed, and [`line`](Self::line) reads it the long way, which finds the
     /// same and says what is wrong with the rest.
     fn plain_line(&mut self, line: &[u8], n: usize) -> bool {
@@ -494,34 +499,45 @@ impl Reader<'_, '_> {
                 self.normals += 1;
             }
             b"f" => {
-                let mut parts = [[None; 3]; PLAIN_CORNERS];
+                // Read straight into the mesh; a corner that is not plain (or one too many)
+                // undoes the line, for the long way to read again.
+                let saved = (
+                    self.corners.len(),
+                    self.max_ref,
+                    self.found.corners_without_uv,
+                );
+                let (mut first, mut previous) = ((0, 0), (0, 0));
                 let mut count = 0;
                 let mut at = 0;
-                while let Some(word) = next_word(rest, &mut at) {
-                    if count == PLAIN_CORNERS {
-                        return false;
+                let plain = loop {
+                    while at < rest.len() && rest[at].is_ascii_whitespace() {
+                        at += 1;
                     }
-                    let Some(corner) = plain_corner(word) else {
-                        return false;
+                    if at == rest.len() {
+                        break count >= 3;
+                    }
+                    let Some(parts) = plain_corner(rest, &mut at) else {
+                        break false;
                     };
-                    parts[count] = corner;
-                    count += 1;
-                }
-                if count < 3 {
-                    return false;
-                }
-                let (mut first, mut previous) = ((0, 0), (0, 0));
-                for (i, &p) in parts[..count].iter().enumerate() {
-                    let corner = self.plain_indices(p, n);
+                    if count == MAX_FACE_CORNERS {
+                        break false;
+                    }
+                    let corner = self.plain_indices(parts, n);
                     if corner.1 == NO_UV && !self.texcoords.is_empty() {
                         self.found.corners_without_uv += 1;
                     }
-                    match i {
+                    match count {
                         0 => first = corner,
                         1 => {}
                         _ => self.corners.extend([first, previous, corner]),
                     }
                     previous = corner;
+                    count += 1;
+                };
+                if !plain {
+                    self.corners.truncate(saved.0);
+                    (self.max_ref, self.found.corners_without_uv) = (saved.1, saved.2);
+                    return false;
                 }
                 self.faces += 1;
             }
@@ -768,9 +784,6 @@ impl Reader<'_, '_> {
     }
 }
 
-/// The most corners of a face [`Reader::plain_line`] reads (more go the long way).
-const PLAIN_CORNERS: usize = 16;
-
 /// The next word of `line` (split at ASCII whitespace, as [`str::split_ascii_whitespace`]
 /// splits) from byte `*at` on; `*at` moves past it.
 fn next_word<'a>(line: &'a [u8], at: &mut usize) -> Option<&'a [u8]> {
@@ -1008,11 +1021,20 @@ mod tests {
 
     #[test]
     fn plain_corners_are_read_as_in_full() {
-        assert_eq!(plain_corner(b"12"), Some([Some(12), None, None]));
-        assert_eq!(plain_corner(b"3/4"), Some([Some(3), Some(4), None]));
-        assert_eq!(plain_corner(b"3//5"), Some([Some(3), None, Some(5)]));
-        assert_eq!(plain_corner(b"3/4/5"), Some([Some(3), Some(4), Some(5)]));
-        assert_eq!(plain_corner(b"3/4/"), Some([Some(3), Some(4), None]));
+        assert_eq!(plain_corner(b"12", &mut 0), Some([Some(12), None, None]));
+        assert_eq!(plain_corner(b"3/4", &mut 0), Some([Some(3), Some(4), None]));
+        assert_eq!(
+            plain_corner(b"3//5", &mut 0),
+            Some([Some(3), None, Some(5)])
+        );
+        assert_eq!(
+            plain_corner(b"3/4/5", &mut 0),
+            Some([Some(3), Some(4), Some(5)])
+        );
+        assert_eq!(
+            plain_corner(b"3/4/", &mut 0),
+            Some([Some(3), Some(4), None])
+        );
         for other in [
             "",
             "/4",
@@ -1025,7 +1047,7 @@ mod tests {
             "1234567890123456789",
             "３",
         ] {
-            assert_eq!(plain_corner(other.as_bytes()), None, "{other:?}");
+            assert_eq!(plain_corner(other.as_bytes(), &mut 0), None, "{other:?}");
         }
     }
 }
