@@ -198,6 +198,21 @@ impl SurfaceIndex {
                         if !on_shell {
                             continue;
                         }
+                        // A cell whose box is farther than the best so far holds no nearer
+                        // point (a triangle is listed in every cell its box touches, so its
+                        // nearest point to `p` lies in a cell at most that far). The margin,
+                        // far above rounding, keeps the answer the full search's, ties and all.
+                        if let Some(b) = best {
+                            let cell_lo =
+                                self.origin + DVec3::new(x as f64, y as f64, z as f64) * self.cell;
+                            let gap = (cell_lo - p)
+                                .max(p - (cell_lo + DVec3::splat(self.cell)))
+                                .max(DVec3::ZERO);
+                            let bound = b.distance + 1e-6 * self.cell;
+                            if gap.length_squared() > bound * bound {
+                                continue;
+                            }
+                        }
                         let c = x + self.dims[0] * (y + self.dims[1] * z);
                         for &t in &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
                         {
