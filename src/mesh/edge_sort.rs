@@ -9,6 +9,20 @@ pub(crate) fn by_edge<T: Ord + Copy + Default>(
     triangles: &[[u32; 3]],
     entry: impl Fn(u32, u32, u32, u8) -> T,
 ) -> Vec<T> {
+    let (start, mut entries) = by_smaller_vertex(triangles, entry);
+    for run in start.windows(2) {
+        entries[run[0] as usize..run[1] as usize].sort_unstable();
+    }
+    entries
+}
+
+/// The entries of [`by_edge`] grouped by their edge's smaller vertex only (a counting sort;
+/// within a group in triangle order), and where each group starts: vertex `v`'s entries are
+/// `entries[start[v]..start[v + 1]]`.
+pub(crate) fn by_smaller_vertex<T: Copy + Default>(
+    triangles: &[[u32; 3]],
+    entry: impl Fn(u32, u32, u32, u8) -> T,
+) -> (Vec<u32>, Vec<T>) {
     let vertices = triangles
         .iter()
         .flatten()
@@ -33,20 +47,21 @@ pub(crate) fn by_edge<T: Ord + Copy + Default>(
             *slot += 1;
         }
     }
-    for v in 0..vertices {
-        entries[start[v] as usize..start[v + 1] as usize].sort_unstable();
-    }
-    entries
+    (start, entries)
 }
 
 #[cfg(test)]
 mod tests {
     use super::by_edge;
 
-    #[test]
-    fn the_order_is_that_of_a_full_sort() {
-        let tris = [[0, 1, 2], [2, 1, 3], [3, 4, 2], [4, 0, 2], [5, 3, 1]];
-        let entry = |a: u32, b: u32, f: u32, k: u8| ((a.min(b), a.max(b)), f, k);
+    type Entry = ((u32, u32), u32, u8);
+
+    fn entry(a: u32, b: u32, f: u32, k: u8) -> Entry {
+        ((a.min(b), a.max(b)), f, k)
+    }
+
+    /// What `by_edge` must equal: every side's entry, the whole list sorted.
+    fn full_sort(tris: &[[u32; 3]]) -> Vec<Entry> {
         let mut all = Vec::new();
         for (f, t) in tris.iter().enumerate() {
             for k in 0..3u8 {
@@ -54,7 +69,13 @@ mod tests {
             }
         }
         all.sort_unstable();
-        assert_eq!(by_edge(&tris, entry), all);
+        all
+    }
+
+    #[test]
+    fn the_order_is_that_of_a_full_sort() {
+        let tris = [[0, 1, 2], [2, 1, 3], [3, 4, 2], [4, 0, 2], [5, 3, 1]];
+        assert_eq!(by_edge(&tris, entry), full_sort(&tris));
     }
 
     #[test]
@@ -71,15 +92,7 @@ mod tests {
             let tris: Vec<[u32; 3]> = (0..size)
                 .map(|_| [next(size / 2 + 3), next(size / 2 + 3), next(size / 2 + 3)])
                 .collect();
-            let entry = |a: u32, b: u32, f: u32, k: u8| ((a.min(b), a.max(b)), f, k);
-            let mut all = Vec::new();
-            for (f, t) in tris.iter().enumerate() {
-                for k in 0..3u8 {
-                    all.push(entry(t[k as usize], t[(k as usize + 1) % 3], f as u32, k));
-                }
-            }
-            all.sort_unstable();
-            assert_eq!(by_edge(&tris, entry), all);
+            assert_eq!(by_edge(&tris, entry), full_sort(&tris));
         }
     }
 }

@@ -203,28 +203,11 @@ fn links_by_union_find(
 /// runs up (`a < b`) in one of them. Found among the few sides at each edge's smaller vertex,
 /// in linear time.
 fn sides_across(tris: &[[u32; 3]]) -> (Vec<[u32; 3]>, Vec<u8>) {
-    let nv = tris.iter().flatten().max().map_or(0, |&v| v as usize + 1);
-    let mut start = vec![0u32; nv + 1];
-    for t in tris {
-        for i in 0..3 {
-            start[t[i].min(t[(i + 1) % 3]) as usize + 1] += 1;
-        }
-    }
-    for v in 0..nv {
-        start[v + 1] += start[v];
-    }
     // Per side at its smaller vertex: (the larger vertex, 8 × triangle + 4 × runs up + side).
-    let mut fill = start.clone();
-    let mut entries = vec![(0u32, 0u32); 3 * tris.len()];
-    for (t, tri) in tris.iter().enumerate() {
-        for i in 0..3 {
-            let (a, b) = (tri[i], tri[(i + 1) % 3]);
-            let slot = &mut fill[a.min(b) as usize];
-            entries[*slot as usize] = (a.max(b), 8 * t as u32 + 4 * u32::from(a < b) + i as u32);
-            *slot += 1;
-        }
-    }
-    drop(fill);
+    let (start, entries) = crate::mesh::edge_sort::by_smaller_vertex(tris, |a, b, t, i| {
+        (a.max(b), 8 * t + 4 * u32::from(a < b) + u32::from(i))
+    });
+    let nv = start.len() - 1;
     let mut across = vec![[BOUNDARY; 3]; tris.len()];
     let mut up = vec![0u8; tris.len()];
     // Per larger vertex, while the sides at one smaller vertex are looked at: that smaller
