@@ -236,7 +236,15 @@ pub fn generate(
     // depend on the order or the thread), then taken in order.
     let worked = work_patches(&patches, &input.settings, progress);
     for (patch, worked) in patches.iter().zip(worked) {
-        if !patch.topology.is_workable() {
+        // `None`: a patch that cannot be worked (one with a handle, say).
+        let Some(Worked {
+            pieces,
+            names,
+            stitched,
+            wrap_seconds,
+            mesh_seconds,
+        }) = worked
+        else {
             rows.push(PatchRow {
                 name: patch.name.clone(),
                 faces: patch.faces,
@@ -269,16 +277,6 @@ pub fn generate(
                     ),
                 ));
             }
-            continue;
-        }
-        let Some(Worked {
-            pieces,
-            names,
-            stitched,
-            wrap_seconds,
-            mesh_seconds,
-        }) = worked
-        else {
             continue;
         };
         wrapping += wrap_seconds;
@@ -483,19 +481,9 @@ fn work_patches(
         .min(count);
     let mut results: Vec<Option<Worked>> = (0..count).map(|_| None).collect();
     progress(Stage::Patches { done: 0, count });
-    if threads <= 1 {
-        for (done, &i) in order.iter().enumerate() {
-            results[i] = work_patch(&patches[i], settings);
-            progress(Stage::Patches {
-                done: done + 1,
-                count,
-            });
-        }
-        return results;
-    }
-    // This thread works too (one more thread, and one more malloc arena, than it must have
-    // would cost more page faults than it saves), taking what the others finished between its
-    // own patches.
+    // This thread works too (alone on one core; one more thread, and one more malloc arena,
+    // than it must have would cost more page faults than it saves), taking what the others
+    // finished between its own patches.
     let next = std::sync::atomic::AtomicUsize::new(0);
     let take = || {
         let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
