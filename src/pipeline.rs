@@ -333,6 +333,8 @@ pub fn generate(
         &pattern_faces,
         input.settings.stitch_width_mm,
     );
+    // Which stitches neighbour which, for painting and the plan alike.
+    let neighbours = colour::neighbours_of(&patterns);
     let colour::Painted {
         mut palette,
         warnings: colour_warnings,
@@ -343,6 +345,7 @@ pub fn generate(
         &solid,
         input.settings.max_colours,
         &hidden,
+        &neighbours,
     );
     warnings.extend(colour_warnings);
     let mut seams: Vec<project::Seam> = joins
@@ -362,6 +365,7 @@ pub fn generate(
         &hidden,
         &twins,
         &input.settings,
+        &neighbours,
     );
     for (p, seam) in patterns[pieces..]
         .iter()

@@ -9,7 +9,7 @@ use glam::DVec3;
 use super::names::{DEFAULT_YARN, nearest_names};
 use super::palette::{Lab3, d2, drop_blends, kmeans, lab_of, nearest, rgb_of};
 use super::sample::Sampler;
-use super::specks::{MIN_SPECK, merge_specks, neighbours};
+use super::specks::{MIN_SPECK, Neighbours, merge_specks, neighbours_of};
 use crate::Warning;
 use crate::mesh::Mesh;
 use crate::pattern::PatchPattern;
@@ -53,7 +53,8 @@ pub fn paint_patches(
     solid: &[(String, [u8; 3])],
     max_colours: usize,
 ) -> Painted {
-    paint_visible(mesh, patterns, faces, solid, max_colours, &[])
+    let neighbours = neighbours_of(patterns);
+    paint_visible(mesh, patterns, faces, solid, max_colours, &[], &neighbours)
 }
 
 /// [`paint_patches`], with `hidden[i]` the stitches of pattern `i` that no yarn will show
@@ -61,6 +62,7 @@ pub fn paint_patches(
 /// `patterns`): their paint does not compete for the `max_colours` yarns, so the black of
 /// painted eyes does not take the place of a colour the crocheter works (Spot's light grey
 /// inner ears). They still take the nearest yarn; the colour plan covers them.
+/// `neighbours`: [`super::neighbours_of`] the patterns (shared with the colour plan).
 pub fn paint_visible(
     mesh: &Mesh,
     patterns: &mut [PatchPattern],
@@ -68,13 +70,15 @@ pub fn paint_visible(
     solid: &[(String, [u8; 3])],
     max_colours: usize,
     hidden: &[Vec<bool>],
+    neighbours: &[Neighbours],
 ) -> Painted {
     let (solids, warnings) = Solids::new(patterns, solid, max_colours);
     let samples = sample(mesh, patterns, faces, &solids);
     let (centres, fallback) = quantise(&samples, hidden, patterns, &solids, max_colours);
-    let graphs: Vec<Option<Vec<Vec<usize>>>> = patterns
+    let graphs: Vec<Option<&Neighbours>> = patterns
         .iter()
-        .map(|p| solids.of(&p.name).is_none().then(|| neighbours(p)))
+        .zip(neighbours)
+        .map(|(p, graph)| solids.of(&p.name).is_none().then_some(graph))
         .collect();
     let mut assigned = assign(&samples, patterns, &solids, &centres, fallback);
     clean(
@@ -265,7 +269,7 @@ fn clean(
     fixed: usize,
     samples: &[Vec<Option<[u8; 3]>>],
     assigned: &mut [Vec<u16>],
-    graphs: &[Option<Vec<Vec<usize>>>],
+    graphs: &[Option<&Neighbours>],
 ) {
     let merge_all = |assigned: &mut [Vec<u16>]| {
         for (colours, graph) in assigned.iter_mut().zip(graphs) {

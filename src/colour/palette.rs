@@ -54,7 +54,7 @@ pub(super) fn drop_blends(
     fixed: usize,
     samples: &[Vec<Option<[u8; 3]>>],
     assigned: &mut [Vec<u16>],
-    graphs: &[Option<Vec<Vec<usize>>>],
+    graphs: &[Option<&super::specks::Neighbours>],
 ) -> bool {
     let mut dropped = false;
     loop {

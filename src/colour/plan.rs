@@ -36,7 +36,7 @@ use glam::Vec3;
 
 use super::applique::MIN_APPLIQUE;
 use super::palette::{Lab3, d2, lab_of};
-use super::specks::neighbours;
+use super::specks::{Neighbours, neighbours};
 use crate::pattern::PatchPattern;
 use crate::project::{Seam, Yarn};
 use crate::settings::{ColourWork, Settings};
@@ -68,7 +68,8 @@ pub const FRINGE_ROUNDS: usize = 2;
 /// stitch for stitch, appliqués included, so "make 2" stays true in colour. The islands
 /// worked as appliqué are appended to `patterns` as pieces of their own (`left ear appliqué`,
 /// numbered when a piece has several), each with the seam that sews it on appended to
-/// `seams`. Returns how many stitches changed colour.
+/// `seams`. `neighbours[i]`: [`super::neighbours_of`] pattern `i` (as painting had them;
+/// found here for a pattern past its end). Returns how many stitches changed colour.
 pub fn plan(
     patterns: &mut Vec<PatchPattern>,
     palette: &mut Vec<Yarn>,
@@ -76,6 +77,7 @@ pub fn plan(
     hidden: &[Vec<bool>],
     twins: &[(usize, usize)],
     settings: &Settings,
+    neighbours: &[Neighbours],
 ) -> usize {
     let reach = (settings.stitch_width_mm.max(settings.row_height_mm) * 1.5) as f32;
     let labs: Vec<Lab3> = palette.iter().map(|y| lab_of(y.rgb)).collect();
@@ -89,7 +91,16 @@ pub fn plan(
                     *c |= *h;
                 }
             }
-            plan_piece(p, &covered, &labs, settings.colour_work)
+            match neighbours.get(i) {
+                Some(graph) => plan_piece(p, &covered, graph, &labs, settings.colour_work),
+                None => plan_piece(
+                    p,
+                    &covered,
+                    &self::neighbours(p),
+                    &labs,
+                    settings.colour_work,
+                ),
+            }
         })
         .collect();
     for &(a, b) in twins {
@@ -208,10 +219,12 @@ pub struct PiecePlan {
 
 /// The plan of one piece (see the module doc).
 ///
-/// `labs`: the palette's colours in CIELAB, by yarn index (to tell a blend between two bands).
+/// `graph`: its stitches' neighbours; `labs`: the palette's colours in CIELAB, by yarn index
+/// (to tell a blend between two bands).
 pub fn plan_piece(
     p: &PatchPattern,
     covered: &[bool],
+    graph: &Neighbours,
     labs: &[Lab3],
     work: ColourWork,
 ) -> PiecePlan {
@@ -227,7 +240,6 @@ pub fn plan_piece(
         .flat_map(|(r, round)| std::iter::repeat_n(r, round.stitches.len()))
         .collect();
     let main = main_colours(p, &colour, covered);
-    let graph = neighbours(p);
     let applique = settle_islands(
         &mut colour,
         covered,
@@ -235,7 +247,7 @@ pub fn plan_piece(
             of: &round_of,
             main: &main,
         },
-        &graph,
+        graph,
         labs,
         work,
     );
@@ -302,7 +314,7 @@ fn settle_islands(
     colour: &mut [u16],
     covered: &[bool],
     rounds: &Rounds,
-    graph: &[Vec<usize>],
+    graph: &Neighbours,
     labs: &[Lab3],
     work: ColourWork,
 ) -> Vec<(u16, Vec<usize>)> {

@@ -12,10 +12,48 @@ use crate::pattern::PatchPattern;
 /// noise (an anti-aliased border, a nostril).
 pub const MIN_SPECK: usize = 4;
 
+/// Each stitch's neighbours (flat stitch indices in working order), as [`neighbours`] finds
+/// them: `graph[s]` lists those of stitch `s`, sorted, without repeats. Kept flat (one list
+/// after another) rather than a list per stitch.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Neighbours {
+    /// The neighbours of stitch `s` are `flat[start[s]..start[s + 1]]`.
+    start: Vec<usize>,
+    flat: Vec<usize>,
+}
+
+impl std::ops::Index<usize> for Neighbours {
+    type Output = [usize];
+
+    fn index(&self, s: usize) -> &[usize] {
+        &self.flat[self.start[s]..self.start[s + 1]]
+    }
+}
+
+impl Neighbours {
+    /// From a list per stitch (each sorted, without repeats).
+    #[cfg(test)]
+    fn from_lists(lists: &[Vec<usize>]) -> Neighbours {
+        let mut start = vec![0];
+        let mut flat = Vec::new();
+        for list in lists {
+            flat.extend_from_slice(list);
+            start.push(flat.len());
+        }
+        Neighbours { start, flat }
+    }
+}
+
+/// The [`neighbours`] of every pattern's stitches, by pattern: what painting and the colour
+/// plan both walk (the stitches do not move between them).
+pub fn neighbours_of(patterns: &[PatchPattern]) -> Vec<Neighbours> {
+    patterns.iter().map(neighbours).collect()
+}
+
 /// Each stitch's neighbours (flat stitch indices in working order): the stitches before and
 /// after it in its round, and the nearest stitch (by position) in the rounds below and above,
 /// both ways, so the graph is symmetric. Each list is sorted, without repeats.
-pub(super) fn neighbours(pattern: &PatchPattern) -> Vec<Vec<usize>> {
+pub(super) fn neighbours(pattern: &PatchPattern) -> Neighbours {
     let mut offsets = Vec::with_capacity(pattern.rounds.len() + 1);
     let mut n = 0;
     for r in &pattern.rounds {
@@ -58,7 +96,8 @@ pub(super) fn neighbours(pattern: &PatchPattern) -> Vec<Vec<usize>> {
             links.push(((here + hint) as u32, (above + j) as u32));
         }
     }
-    // Gathered by stitch (counting how many links each has), then sorted and deduplicated.
+    // Gathered by stitch (counting how many links each has), then sorted and deduplicated
+    // in place, each list moved down over the repeats dropped before it.
     let mut start = vec![0usize; n + 1];
     for &(a, b) in &links {
         if a != b {
@@ -80,15 +119,21 @@ pub(super) fn neighbours(pattern: &PatchPattern) -> Vec<Vec<usize>> {
             fill[b] += 1;
         }
     }
-    (0..n)
-        .map(|i| {
-            let list = &mut flat[start[i]..start[i + 1]];
-            list.sort_unstable();
-            let mut out = list.to_vec();
-            out.dedup();
-            out
-        })
-        .collect()
+    let mut kept = 0;
+    for i in 0..n {
+        let (from, to) = (start[i], start[i + 1]);
+        start[i] = kept;
+        flat[from..to].sort_unstable();
+        for k in from..to {
+            if kept == start[i] || flat[kept - 1] != flat[k] {
+                flat[kept] = flat[k];
+                kept += 1;
+            }
+        }
+    }
+    start[n] = kept;
+    flat.truncate(kept);
+    Neighbours { start, flat }
 }
 
 /// Rounds of up to this many stitches are scanned whole by [`Round::nearest`].
@@ -177,7 +222,7 @@ impl<'a> Round<'a> {
 
 /// Recolours every connected area of one colour smaller than `min_size` stitches with the
 /// colour most of its outside neighbours have (ties: the lower yarn index), until none is left.
-pub(super) fn merge_specks(colours: &mut [u16], neighbours: &[Vec<usize>], min_size: usize) {
+pub(super) fn merge_specks(colours: &mut [u16], neighbours: &Neighbours, min_size: usize) {
     let n = colours.len();
     for _ in 0..16 {
         let mut changed = false;
@@ -277,8 +322,14 @@ mod tests {
         colours[3] = 1;
         colours[4] = 1;
         colours[9] = 2;
-        let neighbours: Vec<Vec<usize>> =
-            (0..12).map(|i| vec![(i + 11) % 12, (i + 1) % 12]).collect();
+        let lists: Vec<Vec<usize>> = (0..12)
+            .map(|i| {
+                let mut list = vec![(i + 11) % 12, (i + 1) % 12];
+                list.sort_unstable();
+                list
+            })
+            .collect();
+        let neighbours = Neighbours::from_lists(&lists);
         merge_specks(&mut colours, &neighbours, 3);
         assert_eq!(colours, vec![0; 12]);
         // An area of the minimum size stays.
