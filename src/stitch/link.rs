@@ -436,14 +436,39 @@ fn refine(
         let mut cost = vec![[f64::INFINITY; 2]; size];
         let mut from = vec![[(0u8, 0u8); 2]; size];
         cost[idx(0, 0)?][start] = 0.0;
+        // Row by row: what depends on the row alone is found once for it, and a cell's
+        // predecessors are found by their offset in the rows below (the cell (i', j') is at
+        // `offset[i'] + j' - lo[i']` when `lo[i'] <= j' <= hi[i']`, as `idx` says).
         for i in 1..=n {
+            let below = x[i - 1];
+            let (o1, l1, h1) = (offset[i - 1], lo[i - 1], hi[i - 1]);
+            let inc_extra = if plan_inc[i - 1] { 0.0 } else { UNPLANNED }
+                + if marked(i - 1) { STACKED } else { 0.0 }
+                + if tall(i - 1, false) { COLUMN } else { 0.0 };
+            let dec_row = (may_dec && i >= 2).then(|| {
+                let stacked = if marked(i - 2) || marked(i - 1) {
+                    STACKED
+                } else {
+                    0.0
+                };
+                let column = if tall(i - 2, true) || tall(i - 1, true) {
+                    COLUMN
+                } else {
+                    0.0
+                };
+                (
+                    at(i as f64 - 1.5),
+                    stacked,
+                    column,
+                    (offset[i - 2], lo[i - 2], hi[i - 2]),
+                )
+            });
             for j in lo[i]..=hi[i] {
                 let here = offset[i] + j - lo[i];
                 // sc
-                if j >= 1
-                    && let Some(p) = idx(i - 1, j - 1)
-                {
-                    let c = slant(x[i - 1], (j - 1) as f64);
+                if j > l1 && j <= h1 + 1 {
+                    let p = o1 + (j - 1) - l1;
+                    let c = slant(below, (j - 1) as f64);
                     for sb in 0..2 {
                         let k = cost[p][sb] + c;
                         if k < cost[here][0] {
@@ -452,14 +477,9 @@ fn refine(
                         }
                     }
                 }
-                if may_inc
-                    && j >= 2
-                    && let Some(p) = idx(i - 1, j - 2)
-                {
-                    let extra = if plan_inc[i - 1] { 0.0 } else { UNPLANNED }
-                        + if marked(i - 1) { STACKED } else { 0.0 }
-                        + if tall(i - 1, false) { COLUMN } else { 0.0 };
-                    let c = slant(x[i - 1], j as f64 - 1.5) + extra;
+                if may_inc && j >= l1 + 2 && j <= h1 + 2 {
+                    let p = o1 + (j - 2) - l1;
+                    let c = slant(below, j as f64 - 1.5) + inc_extra;
                     for sb in 0..2 {
                         let k = cost[p][sb] + c + if sb == 1 { side_cost } else { 0.0 };
                         if k < cost[here][1] {
@@ -468,23 +488,13 @@ fn refine(
                         }
                     }
                 }
-                if may_dec
-                    && i >= 2
-                    && j >= 1
-                    && let Some(p) = idx(i - 2, j - 1)
+                if let Some((mid, stacked, column, (o2, l2, h2))) = dec_row
+                    && j > l2
+                    && j <= h2 + 1
                 {
-                    let extra = if plan_dec[j - 1] { 0.0 } else { UNPLANNED }
-                        + if marked(i - 2) || marked(i - 1) {
-                            STACKED
-                        } else {
-                            0.0
-                        }
-                        + if tall(i - 2, true) || tall(i - 1, true) {
-                            COLUMN
-                        } else {
-                            0.0
-                        };
-                    let c = slant(at(i as f64 - 1.5), (j - 1) as f64) + extra;
+                    let p = o2 + (j - 1) - l2;
+                    let extra = if plan_dec[j - 1] { 0.0 } else { UNPLANNED } + stacked + column;
+                    let c = slant(mid, (j - 1) as f64) + extra;
                     for sb in 0..2 {
                         let k = cost[p][sb] + c + if sb == 1 { side_cost } else { 0.0 };
                         if k < cost[here][1] {
