@@ -34,6 +34,9 @@ pub(crate) struct PolylineDistance<'a> {
     /// the polyline's end an empty box, infinitely far).
     boxes: Vec<Aabb>,
     first_leaf: usize,
+    /// Each leaf's vertices coordinate by coordinate (those past the polyline's end infinitely
+    /// far), so a leaf's squared distances are worked out side by side.
+    leaves: Vec<Leaf>,
     /// The kd-tree over the vertices that breaks ties as the wrapping always has.
     kd: OnceCell<KdTree>,
 }
@@ -77,6 +80,34 @@ impl Segment {
             0.0
         };
         (self.a + self.ab * t).distance_squared(q)
+    }
+}
+
+/// The vertices of one leaf, coordinate by coordinate.
+#[derive(Clone, Copy)]
+struct Leaf {
+    x: [f64; LEAF],
+    y: [f64; LEAF],
+    z: [f64; LEAF],
+}
+
+impl Leaf {
+    const EMPTY: Leaf = Leaf {
+        x: [f64::INFINITY; LEAF],
+        y: [f64::INFINITY; LEAF],
+        z: [f64::INFINITY; LEAF],
+    };
+
+    /// The squared distance from `q` of each vertex, as `DVec3::distance_squared` works it out
+    /// (the same operations in the same order).
+    #[inline(always)]
+    fn distances2(&self, q: DVec3) -> [f64; LEAF] {
+        let mut d = [0.0; LEAF];
+        for (i, d) in d.iter_mut().enumerate() {
+            let (dx, dy, dz) = (self.x[i] - q.x, self.y[i] - q.y, self.z[i] - q.z);
+            *d = dx * dx + dy * dy + dz * dz;
+        }
+        d
     }
 }
 
@@ -137,6 +168,7 @@ impl<'a> PolylineDistance<'a> {
         let leaves = points.len().div_ceil(LEAF).max(1).next_power_of_two();
         let first_leaf = leaves - 1;
         let mut boxes = vec![Aabb::EMPTY; first_leaf + leaves];
+        let mut leaf_points = vec![Leaf::EMPTY; leaves];
         for (l, run) in points.chunks(LEAF).enumerate() {
             let mut b = Aabb {
                 lo: run[0],
@@ -147,6 +179,10 @@ impl<'a> PolylineDistance<'a> {
                 b.hi = b.hi.max(*p);
             }
             boxes[first_leaf + l] = b;
+            let leaf = &mut leaf_points[l];
+            for (i, p) in run.iter().enumerate() {
+                (leaf.x[i], leaf.y[i], leaf.z[i]) = (p.x, p.y, p.z);
+            }
         }
         for k in (0..first_leaf).rev() {
             boxes[k] = boxes[2 * k + 1].union(boxes[2 * k + 2]);
@@ -160,6 +196,7 @@ impl<'a> PolylineDistance<'a> {
             segments,
             boxes,
             first_leaf,
+            leaves: leaf_points,
             kd: OnceCell::new(),
         }
     }
@@ -289,7 +326,7 @@ impl<'a> PolylineDistance<'a> {
 
     /// Searches the subtree of node `k`, the nearer child first.
     fn descend(&self, q: DVec3, k: usize, best: &mut Nearest) {
-        let mut stack = [0u32; 48];
+        let mut stack = [0u32; 32];
         let mut top = 0;
         let mut k = k;
         loop {
@@ -326,14 +363,24 @@ impl<'a> PolylineDistance<'a> {
         }
     }
 
-    /// Offers the vertices of leaf `k`.
+    /// Offers the vertices of leaf `k`: none when all are farther than the best so far (then
+    /// no offer would change it).
+    #[inline(always)]
     fn scan(&self, q: DVec3, k: usize, best: &mut Nearest) {
-        let lo = (k - self.first_leaf) * LEAF;
-        let hi = (lo + LEAF).min(self.points.len());
-        if lo < hi {
-            for (i, p) in self.points[lo..hi].iter().enumerate() {
-                best.offer(p.distance_squared(q), (lo + i) as u32);
-            }
+        let l = k - self.first_leaf;
+        let d = self.leaves[l].distances2(q);
+        let bound = best.d2;
+        let mut near = false;
+        for &x in &d {
+            near |= x <= bound;
+        }
+        if !near {
+            return;
+        }
+        let lo = l * LEAF;
+        let count = self.points.len().saturating_sub(lo).min(LEAF);
+        for (i, &x) in d[..count].iter().enumerate() {
+            best.offer(x, (lo + i) as u32);
         }
     }
 }

@@ -57,7 +57,7 @@ impl Surface {
         } else {
             f64::INFINITY
         };
-        refine(&mut positions, &mut triangles, &mut boundary, max_sq);
+        let max_edge = refine(&mut positions, &mut triangles, &mut boundary, max_sq).sqrt();
         let nv = positions.len();
         let mut tri_start = vec![0u32; nv + 1];
         for t in &triangles {
@@ -89,16 +89,6 @@ impl Surface {
             nbr,
             edge_count,
         } = Adjacency::new(&triangles, &tri_start, &tri);
-
-        let mut max_edge: f64 = 0.0;
-        for a in 0..nv {
-            for &b in &nbr[nbr_start[a] as usize..nbr_start[a + 1] as usize] {
-                if (a as u32) < b {
-                    max_edge = max_edge.max(positions[a].distance_squared(positions[b as usize]));
-                }
-            }
-        }
-        let max_edge = max_edge.sqrt();
 
         Surface {
             positions,
@@ -200,29 +190,34 @@ fn edge_key(a: u32, b: u32) -> u64 {
     ((lo as u64) << 32) | hi as u64
 }
 
-/// Sorts `keys` ascending (as `sort_unstable` does: equal keys are the same value), a byte at
+/// Sorts `items` by `key` ascending (as `sort_unstable_by_key` does, but stable), a byte at
 /// a time from the lowest, passing over the bytes every key has alike (edge keys of a mesh
 /// of fewer than 65 536 vertices differ in four). `scratch` is working space.
-fn radix_sort(keys: &mut Vec<u64>, scratch: &mut Vec<u64>) {
-    if keys.len() < 64 {
-        keys.sort_unstable();
+fn radix_sort<T: Copy + Default>(
+    items: &mut Vec<T>,
+    scratch: &mut Vec<T>,
+    key: impl Fn(&T) -> u64,
+) {
+    if items.len() < 64 {
+        items.sort_unstable_by_key(|x| key(x));
         return;
     }
     let (mut any, mut all) = (0u64, u64::MAX);
-    for &k in keys.iter() {
+    for x in items.iter() {
+        let k = key(x);
         any |= k;
         all &= k;
     }
     let varying = any ^ all;
     scratch.clear();
-    scratch.resize(keys.len(), 0);
+    scratch.resize(items.len(), T::default());
     for shift in (0..64).step_by(8) {
         if (varying >> shift) & 0xff == 0 {
             continue;
         }
         let mut count = [0usize; 256];
-        for &k in keys.iter() {
-            count[((k >> shift) & 0xff) as usize] += 1;
+        for x in items.iter() {
+            count[((key(x) >> shift) & 0xff) as usize] += 1;
         }
         let mut sum = 0;
         for c in count.iter_mut() {
@@ -230,24 +225,28 @@ fn radix_sort(keys: &mut Vec<u64>, scratch: &mut Vec<u64>) {
             *c = sum;
             sum += here;
         }
-        for &k in keys.iter() {
-            let slot = &mut count[((k >> shift) & 0xff) as usize];
-            scratch[*slot] = k;
+        for x in items.iter() {
+            let slot = &mut count[((key(x) >> shift) & 0xff) as usize];
+            scratch[*slot] = *x;
             *slot += 1;
         }
-        std::mem::swap(keys, scratch);
+        std::mem::swap(items, scratch);
     }
 }
 
-/// Which of a triangle's edges (`t[i]`–`t[i + 1]`, bit `i`) are longer than `sqrt(max_sq)`.
-fn long_edges(p: &[DVec3], t: [u32; 3], max_sq: f64) -> u8 {
+/// Which of a triangle's edges (`t[i]`–`t[i + 1]`, bit `i`) are longer than `sqrt(max_sq)`,
+/// and the longest one's squared length.
+fn long_edges(p: &[DVec3], t: [u32; 3], max_sq: f64) -> (u8, f64) {
     let mut mask = 0;
+    let mut longest: f64 = 0.0;
     for i in 0..3 {
-        if p[t[i] as usize].distance_squared(p[t[(i + 1) % 3] as usize]) > max_sq {
+        let l2 = p[t[i] as usize].distance_squared(p[t[(i + 1) % 3] as usize]);
+        if l2 > max_sq {
             mask |= 1 << i;
         }
+        longest = longest.max(l2);
     }
-    mask
+    (mask, longest)
 }
 
 /// Splits every edge longer than `sqrt(max_sq)` at its midpoint, pass after pass, keeping the
@@ -255,45 +254,64 @@ fn long_edges(p: &[DVec3], t: [u32; 3], max_sq: f64) -> u8 {
 /// and the winding of every triangle. The boundary loop gets the midpoints of its split edges.
 /// A triangle whose edges are all short is never looked at again (both triangles of a long
 /// edge have it), so a few long fan edges cost passes over their own triangles only.
+/// Returns the squared length of the longest edge of the refined mesh (each of its triangles'
+/// edges is measured as the triangle is made, so no pass over the edges is needed after).
 #[inline(never)]
 fn refine(
     positions: &mut Vec<DVec3>,
     triangles: &mut Vec<[u32; 3]>,
     boundary: &mut Vec<u32>,
     max_sq: f64,
-) {
+) -> f64 {
+    let mut longest: f64 = 0.0;
     // The triangles still to split, with the mask of their long edges.
     let mut active: Vec<([u32; 3], u8)> = Vec::new();
     let mut done: Vec<[u32; 3]> = Vec::with_capacity(triangles.len());
     for &t in triangles.iter() {
         match long_edges(positions, t, max_sq) {
-            0 => done.push(t),
-            mask => active.push((t, mask)),
+            (0, l2) => {
+                longest = longest.max(l2);
+                done.push(t);
+            }
+            (mask, _) => active.push((t, mask)),
         }
     }
     *triangles = done;
+    // The split edges, sorted, and the long edges of the active triangles (the key and the
+    // place `3 * triangle + edge`) sorted by key: each one's midpoint is numbered by its key's
+    // place among the split edges, with no search.
     let mut split: Vec<u64> = Vec::new();
-    let mut sorting: Vec<u64> = Vec::new();
+    let mut long: Vec<(u64, u32)> = Vec::new();
+    let mut sorting: Vec<(u64, u32)> = Vec::new();
+    let mut mids: Vec<u32> = Vec::new();
     let mut next: Vec<([u32; 3], u8)> = Vec::new();
     // Each pass halves the longest edge; 40 passes cover any ratio of sizes a float holds.
     for _ in 0..40 {
         if active.is_empty() {
             break;
         }
-        split.clear();
-        for &(t, mask) in &active {
+        long.clear();
+        for (ti, &(t, mask)) in active.iter().enumerate() {
             for i in 0..3 {
                 if mask & (1 << i) != 0 {
-                    split.push(edge_key(t[i], t[(i + 1) % 3]));
+                    long.push((edge_key(t[i], t[(i + 1) % 3]), (3 * ti + i) as u32));
                 }
             }
         }
-        radix_sort(&mut split, &mut sorting);
-        split.dedup();
+        radix_sort(&mut long, &mut sorting, |&(k, _)| k);
+        let base = positions.len() as u32;
+        split.clear();
+        mids.clear();
+        mids.resize(3 * active.len(), u32::MAX);
+        for &(k, place) in &long {
+            if split.last() != Some(&k) {
+                split.push(k);
+            }
+            mids[place as usize] = base + split.len() as u32 - 1;
+        }
         if triangles.len() + active.len() + 3 * split.len() > MAX_TRIANGLES {
             break;
         }
-        let base = positions.len() as u32;
         positions.reserve(split.len());
         for &k in &split {
             let (a, b) = ((k >> 32) as usize, (k & 0xffff_ffff) as usize);
@@ -308,14 +326,8 @@ fn refine(
         };
         next.clear();
         triangles.reserve(active.len() * 2);
-        for &(v, mask) in &active {
-            let mid_of = |i: usize| {
-                if mask & (1 << i) != 0 {
-                    mid(v[i], v[(i + 1) % 3])
-                } else {
-                    None
-                }
-            };
+        for (ti, &(v, mask)) in active.iter().enumerate() {
+            let mid_of = |i: usize| (mask & (1 << i) != 0).then(|| mids[3 * ti + i]);
             // Not `[0, 1, 2].map`: that calls the closure through a function per corner.
             let m = [mid_of(0), mid_of(1), mid_of(2)];
             let mut out = [[0u32; 3]; 4];
@@ -364,8 +376,11 @@ fn refine(
             };
             for &t in &out[..count] {
                 match long_edges(positions, t, max_sq) {
-                    0 => triangles.push(t),
-                    mask => next.push((t, mask)),
+                    (0, l2) => {
+                        longest = longest.max(l2);
+                        triangles.push(t);
+                    }
+                    (mask, _) => next.push((t, mask)),
                 }
             }
         }
@@ -384,7 +399,11 @@ fn refine(
         }
     }
     // Whatever the guard left unrefined stays as it is.
-    triangles.extend(active.iter().map(|&(t, _)| t));
+    for &(t, _) in &active {
+        longest = longest.max(long_edges(positions, t, max_sq).1);
+        triangles.push(t);
+    }
+    longest
 }
 
 #[cfg(test)]
@@ -410,7 +429,7 @@ mod tests {
             let mut expected = keys.clone();
             expected.sort_unstable();
             let mut sorted = keys;
-            radix_sort(&mut sorted, &mut Vec::new());
+            radix_sort(&mut sorted, &mut Vec::new(), |&k| k);
             assert_eq!(sorted, expected, "{len} keys");
         }
     }
