@@ -334,7 +334,7 @@ pub fn generate(
         input.settings.stitch_width_mm,
     );
     // Which stitches neighbour which, for painting and the plan alike.
-    let neighbours = colour::neighbours_of(&patterns);
+    let neighbours = colour::StitchLinks::new(patterns.len());
     let colour::Painted {
         mut palette,
         warnings: colour_warnings,

@@ -31,4 +31,4 @@ pub use paint::{Painted, paint, paint_patches, paint_visible};
 pub use palette::{BLEND_DELTA_E, MIN_YARN_DELTA_E};
 pub use plan::plan;
 pub use sample::{Sampler, face_colour, has_paint, sample_texture};
-pub use specks::{MIN_SPECK, Neighbours, neighbours_of};
+pub use specks::{MIN_SPECK, Neighbours, StitchLinks};

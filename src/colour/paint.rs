@@ -9,7 +9,7 @@ use glam::DVec3;
 use super::names::{DEFAULT_YARN, nearest_names};
 use super::palette::{Lab3, d2, drop_blends, kmeans, lab_of, nearest, rgb_of};
 use super::sample::Sampler;
-use super::specks::{MIN_SPECK, Neighbours, merge_specks, neighbours_of};
+use super::specks::{MIN_SPECK, Neighbours, StitchLinks, merge_specks};
 use crate::Warning;
 use crate::mesh::Mesh;
 use crate::pattern::PatchPattern;
@@ -53,7 +53,7 @@ pub fn paint_patches(
     solid: &[(String, [u8; 3])],
     max_colours: usize,
 ) -> Painted {
-    let neighbours = neighbours_of(patterns);
+    let neighbours = StitchLinks::new(patterns.len());
     paint_visible(mesh, patterns, faces, solid, max_colours, &[], &neighbours)
 }
 
@@ -62,7 +62,7 @@ pub fn paint_patches(
 /// `patterns`): their paint does not compete for the `max_colours` yarns, so the black of
 /// painted eyes does not take the place of a colour the crocheter works (Spot's light grey
 /// inner ears). They still take the nearest yarn; the colour plan covers them.
-/// `neighbours`: [`super::neighbours_of`] the patterns (shared with the colour plan).
+/// `neighbours`: [`StitchLinks`] for the patterns (shared with the colour plan).
 pub fn paint_visible(
     mesh: &Mesh,
     patterns: &mut [PatchPattern],
@@ -70,24 +70,33 @@ pub fn paint_visible(
     solid: &[(String, [u8; 3])],
     max_colours: usize,
     hidden: &[Vec<bool>],
-    neighbours: &[Neighbours],
+    neighbours: &StitchLinks,
 ) -> Painted {
     let (solids, warnings) = Solids::new(patterns, solid, max_colours);
     let samples = sample(mesh, patterns, faces, &solids);
     let (centres, fallback) = quantise(&samples, hidden, patterns, &solids, max_colours);
-    let graphs: Vec<Option<&Neighbours>> = patterns
-        .iter()
-        .zip(neighbours)
-        .map(|(p, graph)| solids.of(&p.name).is_none().then_some(graph))
-        .collect();
     let mut assigned = assign(&samples, patterns, &solids, &centres, fallback);
-    clean(
-        &centres,
-        solids.fixed.len(),
-        &samples,
-        &mut assigned,
-        &graphs,
-    );
+    // With one yarn there is no speck to merge (nothing around it of another yarn) and no
+    // blend (that takes two others): the stitches' links are not needed.
+    if centres.len() > 1 {
+        let graphs: Vec<Option<&Neighbours>> = patterns
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                if solids.of(&p.name).is_some() {
+                    return None;
+                }
+                neighbours.of(i, p)
+            })
+            .collect();
+        clean(
+            &centres,
+            solids.fixed.len(),
+            &samples,
+            &mut assigned,
+            &graphs,
+        );
+    }
     let order = order_by_use(&assigned, centres.len());
     write_colours(patterns, &assigned, &order, centres.len());
     let palette = name_yarns(&order, &solids.fixed, &centres);

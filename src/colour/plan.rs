@@ -36,7 +36,7 @@ use glam::Vec3;
 
 use super::applique::MIN_APPLIQUE;
 use super::palette::{Lab3, d2, lab_of};
-use super::specks::{Neighbours, neighbours};
+use super::specks::{Neighbours, StitchLinks, neighbours};
 use crate::pattern::PatchPattern;
 use crate::project::{Seam, Yarn};
 use crate::settings::{ColourWork, Settings};
@@ -68,8 +68,8 @@ pub const FRINGE_ROUNDS: usize = 2;
 /// stitch for stitch, appliqués included, so "make 2" stays true in colour. The islands
 /// worked as appliqué are appended to `patterns` as pieces of their own (`left ear appliqué`,
 /// numbered when a piece has several), each with the seam that sews it on appended to
-/// `seams`. `neighbours[i]`: [`super::neighbours_of`] pattern `i` (as painting had them;
-/// found here for a pattern past its end). Returns how many stitches changed colour.
+/// `seams`. `neighbours`: the stitches' links, shared with painting (found here for a
+/// pattern past the patterns they are for). Returns how many stitches changed colour.
 pub fn plan(
     patterns: &mut Vec<PatchPattern>,
     palette: &mut Vec<Yarn>,
@@ -77,7 +77,7 @@ pub fn plan(
     hidden: &[Vec<bool>],
     twins: &[(usize, usize)],
     settings: &Settings,
-    neighbours: &[Neighbours],
+    neighbours: &StitchLinks,
 ) -> usize {
     let reach = (settings.stitch_width_mm.max(settings.row_height_mm) * 1.5) as f32;
     let labs: Vec<Lab3> = palette.iter().map(|y| lab_of(y.rgb)).collect();
@@ -85,13 +85,22 @@ pub fn plan(
         .iter()
         .enumerate()
         .map(|(i, p)| {
+            // A piece of one yarn has nothing to plan: no island, no run to merge, and a
+            // covered stitch takes that yarn too (which stitches are covered need not be known).
+            let colour = colours(p);
+            if colour.windows(2).all(|w| w[0] == w[1]) {
+                return PiecePlan {
+                    colours: colour,
+                    applique: Vec::new(),
+                };
+            }
             let mut covered = covered_stitches(p, seams, reach);
             if let Some(h) = hidden.get(i) {
                 for (c, h) in covered.iter_mut().zip(h) {
                     *c |= *h;
                 }
             }
-            match neighbours.get(i) {
+            match neighbours.of(i, p) {
                 Some(graph) => plan_piece(p, &covered, graph, &labs, settings.colour_work),
                 None => plan_piece(
                     p,
@@ -601,6 +610,55 @@ mod tests {
         merge_short_runs(&mut c, &[0; 8], &[0], 3);
         assert_eq!(c, vec![1, 1, 1, 0, 0, 0, 0, 0]);
         assert!(runs(&c).iter().all(|r| r.2 >= 3));
+    }
+
+    /// What `plan` skips for a piece of one yarn: the full plan leaves it as it is, whichever
+    /// stitches are covered and however it is worked.
+    #[test]
+    fn a_piece_of_one_yarn_plans_to_itself() {
+        use crate::pattern::{Round, Start, Stitch, StitchKind};
+        let rounds = (0..5)
+            .map(|r| Round {
+                stitches: (0..6 * (r + 1))
+                    .map(|j| {
+                        let a = std::f32::consts::TAU * j as f32 / (6 * (r + 1)) as f32;
+                        Stitch {
+                            kind: StitchKind::Sc,
+                            into: 1,
+                            makes: 1,
+                            colour: 2,
+                            pos: [r as f32 * a.cos(), r as f32 * a.sin(), 0.0],
+                        }
+                    })
+                    .collect(),
+            })
+            .collect();
+        let p = PatchPattern {
+            name: "disk".into(),
+            start: Start::MagicRing,
+            rounds,
+        };
+        let n = p.stitch_count();
+        let labs: Vec<Lab3> = [[250, 240, 228], [20, 20, 20], [200, 30, 30]]
+            .map(lab_of)
+            .to_vec();
+        let graph = neighbours(&p);
+        for covered in [
+            vec![false; n],
+            vec![true; n],
+            (0..n).map(|i| i % 3 == 0).collect(),
+        ] {
+            for work in [
+                ColourWork::Auto,
+                ColourWork::Rounds,
+                ColourWork::Tapestry,
+                ColourWork::Applique,
+            ] {
+                let plan = plan_piece(&p, &covered, &graph, &labs, work);
+                assert_eq!(plan.colours, vec![2; n]);
+                assert!(plan.applique.is_empty());
+            }
+        }
     }
 
     #[test]

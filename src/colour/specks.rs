@@ -1,6 +1,7 @@
 //! Specks: which stitches neighbour which on a piece, and merging areas of one yarn too small
 //! to crochet into the yarn around them.
 
+use std::cell::OnceCell;
 use std::collections::BTreeMap;
 
 use glam::Vec3;
@@ -45,9 +46,26 @@ impl Neighbours {
 }
 
 /// The [`neighbours`] of every pattern's stitches, by pattern: what painting and the colour
-/// plan both walk (the stitches do not move between them).
-pub fn neighbours_of(patterns: &[PatchPattern]) -> Vec<Neighbours> {
-    patterns.iter().map(neighbours).collect()
+/// plan both walk (the stitches do not move between them). Each pattern's are found when
+/// first asked for: a piece of one yarn, or a palette of one, never needs them.
+#[derive(Debug, Default)]
+pub struct StitchLinks {
+    of: Vec<OnceCell<Neighbours>>,
+}
+
+impl StitchLinks {
+    /// Links for `count` patterns, none found yet.
+    pub fn new(count: usize) -> StitchLinks {
+        StitchLinks {
+            of: (0..count).map(|_| OnceCell::new()).collect(),
+        }
+    }
+
+    /// The neighbours of `pattern`'s stitches, pattern `i` of those these links are for
+    /// (found now if not yet); `None` past the last.
+    pub fn of(&self, i: usize, pattern: &PatchPattern) -> Option<&Neighbours> {
+        Some(self.of.get(i)?.get_or_init(|| neighbours(pattern)))
+    }
 }
 
 /// Each stitch's neighbours (flat stitch indices in working order): the stitches before and
