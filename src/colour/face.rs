@@ -204,23 +204,28 @@ fn features(mesh: &Mesh, patterns: &[PatchPattern], faces: &[Vec<u32>]) -> Vec<F
         }
     }
     let points = sample_points();
-    // Per face: its samples' lightness and colour.
-    let mut samples: Vec<Vec<(f32, [u8; 3])>> = vec![Vec::new(); nt];
+    // Per face: its samples' lightness and colour, face after face (those of face `t` are
+    // `sampled[sample_start[t]..sample_start[t + 1]]`).
+    let mut sampled: Vec<(f32, [u8; 3])> = Vec::with_capacity(nt * points.len());
+    let mut sample_start: Vec<usize> = Vec::with_capacity(nt + 1);
     let mut lightness: Vec<Vec<f32>> = vec![Vec::new(); patterns.len() + 1];
     // A texture's samples repeat their colours: each colour's lightness is worked out once.
     let mut lightness_of: HashMap<[u8; 3], f32, foldhash::fast::FixedState> = HashMap::default();
     for (t, tri) in mesh.triangles.iter().enumerate() {
+        sample_start.push(sampled.len());
         if tri.iter().any(|&v| v as usize >= nv) {
             continue;
         }
         for bary in &points {
             if let Some(rgb) = face_colour(mesh, t, *bary) {
                 let l = *lightness_of.entry(rgb).or_insert_with(|| lab_of(rgb)[0]);
-                samples[t].push((l, rgb));
+                sampled.push((l, rgb));
                 lightness[piece_of[t].unwrap_or(patterns.len())].push(l);
             }
         }
     }
+    sample_start.push(sampled.len());
+    let samples = |t: usize| &sampled[sample_start[t]..sample_start[t + 1]];
     let mut all: Vec<f32> = lightness.iter().flatten().copied().collect();
     let overall = median(&mut all);
     let reference: Vec<f32> = lightness
@@ -232,7 +237,7 @@ fn features(mesh: &Mesh, patterns: &[PatchPattern], faces: &[Vec<u32>]) -> Vec<F
         l <= DARK_L && l <= r - DARKER_BY
     };
     let dark: Vec<bool> = (0..nt)
-        .map(|t| samples[t].iter().any(|&(l, _)| dark_at(t, l)))
+        .map(|t| samples(t).iter().any(|&(l, _)| dark_at(t, l)))
         .collect();
     // Dark faces joined across shared edges.
     let mut edges: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
@@ -285,7 +290,7 @@ fn features(mesh: &Mesh, patterns: &[PatchPattern], faces: &[Vec<u32>]) -> Vec<F
             let n = (b - a).cross(c - a);
             normal += n;
             let w = n.length() / 2.0 / points.len() as f64;
-            for (bary, (l, col)) in points.iter().zip(&samples[t]) {
+            for (bary, (l, col)) in points.iter().zip(samples(t)) {
                 if dark_at(t, *l) {
                     pts.push((a * bary[0] + b * bary[1] + c * bary[2], w));
                     for ch in 0..3 {

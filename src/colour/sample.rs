@@ -133,11 +133,11 @@ pub fn sample_texture(texture: &crate::mesh::Texture, u: f64, v: f64) -> Option<
     };
     let x = wrap(u) * w as f64 - 0.5;
     let y = (1.0 - wrap(v)) * h as f64 - 0.5;
-    let (x0, y0) = (x.floor(), y.floor());
+    let ((x0, xi), (y0, yi)) = (floor(x), floor(y));
     let (fx, fy) = (x - x0, y - y0);
-    let clampi = |i: f64, n: usize| (i.max(0.0) as usize).min(n - 1);
-    let (xa, xb) = (clampi(x0, w), clampi(x0 + 1.0, w));
-    let (ya, yb) = (clampi(y0, h), clampi(y0 + 1.0, h));
+    let clampi = |i: i64, n: usize| i.clamp(0, n as i64 - 1) as usize;
+    let (xa, xb) = (clampi(xi, w), clampi(xi + 1, w));
+    let (ya, yb) = (clampi(yi, h), clampi(yi + 1, h));
     // The four texels, each its three channels (indexed once, not per channel).
     let texel = |x: usize, y: usize| {
         let i = (y * w + x) * 3;
@@ -149,9 +149,36 @@ pub fn sample_texture(texture: &crate::mesh::Texture, u: f64, v: f64) -> Option<
     for ch in 0..3 {
         let top = a[ch] * (1.0 - fx) + b[ch] * fx;
         let bottom = c[ch] * (1.0 - fx) + d[ch] * fx;
-        out[ch] = (top * (1.0 - fy) + bottom * fy).round().clamp(0.0, 255.0) as u8;
+        out[ch] = to_byte(top * (1.0 - fy) + bottom * fy);
     }
     Some(out)
+}
+
+/// `x.floor()` (but 0 for −0), as a float and a whole number, for a finite `x` of magnitude
+/// under 2⁵² (a texel coordinate): truncation, one down below zero. By hand because the baseline
+/// x86-64 target has no rounding instruction and `floor` is a call into software.
+fn floor(x: f64) -> (f64, i64) {
+    let t = x as i64;
+    if (t as f64) > x {
+        ((t - 1) as f64, t - 1)
+    } else {
+        (t as f64, t)
+    }
+}
+
+/// `v.round().clamp(0.0, 255.0) as u8` (halves away from zero; NaN and below zero 0),
+/// without `round`'s software call (see [`floor`]): below 255 the fraction `v - trunc(v)`
+/// is exact.
+fn to_byte(v: f64) -> u8 {
+    // NaN, zero and below.
+    if !(v > 0.0) {
+        return 0;
+    }
+    if v >= 255.0 {
+        return 255;
+    }
+    let t = v as u8;
+    t + u8::from(v - f64::from(t) >= 0.5)
 }
 
 fn unit_to_byte(c: f64) -> u8 {
@@ -162,6 +189,36 @@ fn unit_to_byte(c: f64) -> u8 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floor_and_bytes_are_the_library_s() {
+        let mut z = 11u64;
+        let mut next = move || {
+            z = z
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (z >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut values = vec![
+            0.0, -0.0, 0.5, -0.5, 254.5, 255.0, 255.5, -1.0, 1e-300, -1e-300,
+        ];
+        for k in -3..300 {
+            let k = f64::from(k);
+            for x in [k, k + 0.5, k - 0.5] {
+                values.extend([x, x.next_up(), x.next_down()]);
+            }
+        }
+        values.extend((0..20_000).map(|_| next() * 1100.0 - 50.0));
+        for x in values {
+            let (f, i) = floor(x);
+            // The same number (−0 becomes 0, which `sample_texture` cannot tell apart).
+            assert!(f == x.floor() && i == x.floor() as i64, "{x}");
+            assert_eq!(to_byte(x), x.round().clamp(0.0, 255.0) as u8, "{x}");
+        }
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            assert_eq!(to_byte(x), x.round().clamp(0.0, 255.0) as u8, "{x}");
+        }
+    }
 
     #[test]
     fn texture_v_zero_is_the_bottom_row() {
