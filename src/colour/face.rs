@@ -29,7 +29,7 @@ use glam::{DVec3, Vec3};
 
 use super::names::name_of;
 use super::palette::lab_of;
-use super::sample::{face_colour, has_paint};
+use super::sample::{FacePaint, has_paint};
 use crate::mesh::Mesh;
 use crate::pattern::PatchPattern;
 use crate::project::{Embroidery, EmbroideryStitch, Face, SafetyEye};
@@ -216,8 +216,9 @@ fn features(mesh: &Mesh, patterns: &[PatchPattern], faces: &[Vec<u32>]) -> Vec<F
         if tri.iter().any(|&v| v as usize >= nv) {
             continue;
         }
+        let paint = FacePaint::of(mesh, t);
         for bary in &points {
-            if let Some(rgb) = face_colour(mesh, t, *bary) {
+            if let Some(rgb) = paint.at(*bary) {
                 let l = *lightness_of.entry(rgb).or_insert_with(|| lab_of(rgb)[0]);
                 sampled.push((l, rgb));
                 lightness[piece_of[t].unwrap_or(patterns.len())].push(l);

@@ -8,8 +8,8 @@
 
 use glam::DVec3;
 
-use crate::mesh::Mesh;
 use crate::mesh::closest::SurfaceIndex;
+use crate::mesh::{Material, Mesh, Texture};
 
 /// The colour of a mesh's surface at the nearest point to a query.
 pub struct Sampler<'a> {
@@ -89,36 +89,82 @@ pub fn has_paint(mesh: &Mesh) -> bool {
 /// The colour of triangle `t` at barycentric coordinates `bary` (see the module doc for which
 /// paint wins).
 pub fn face_colour(mesh: &Mesh, t: usize, bary: [f64; 3]) -> Option<[u8; 3]> {
-    let material = mesh
-        .face_material
-        .as_ref()
-        .and_then(|m| m.get(t))
-        .and_then(|&i| mesh.materials.get(i as usize));
-    if let (Some(texture), Some(uv)) = (
-        material.and_then(|m| m.texture.as_ref()),
-        mesh.corner_uv.as_ref().and_then(|c| c.get(t)),
-    ) {
-        let u: f64 = (0..3).map(|k| bary[k] * uv[k][0] as f64).sum();
-        let v: f64 = (0..3).map(|k| bary[k] * uv[k][1] as f64).sum();
-        if let Some(c) = sample_texture(texture, u, v) {
-            return Some(c);
+    FacePaint::of(mesh, t).at(bary)
+}
+
+/// The paint of one triangle, looked up once for [`FacePaint::at`] to colour many points of
+/// it (the face finder samples every face at nine).
+pub(super) struct FacePaint<'a> {
+    material: Option<&'a Material>,
+    /// Its material's texture and its corners' UVs, when it has both.
+    texture: Option<(&'a Texture, &'a [[f32; 2]; 3])>,
+    vertex: VertexPaint<'a>,
+}
+
+/// A triangle's vertex colours.
+enum VertexPaint<'a> {
+    /// The mesh has none (or not for every corner of it): the material's `Kd` then.
+    Missing,
+    /// The mesh has vertex colours but no such triangle: no paint.
+    NoTriangle,
+    Corners([&'a [f32; 3]; 3]),
+}
+
+impl<'a> FacePaint<'a> {
+    pub(super) fn of(mesh: &'a Mesh, t: usize) -> FacePaint<'a> {
+        let material = mesh
+            .face_material
+            .as_ref()
+            .and_then(|m| m.get(t))
+            .and_then(|&i| mesh.materials.get(i as usize));
+        let texture = material
+            .and_then(|m| m.texture.as_ref())
+            .zip(mesh.corner_uv.as_ref().and_then(|c| c.get(t)));
+        let vertex = match (&mesh.vertex_colour, mesh.triangles.get(t)) {
+            (None, _) => VertexPaint::Missing,
+            (Some(_), None) => VertexPaint::NoTriangle,
+            (Some(colours), Some(tri)) => {
+                let corner = |k: usize| colours.get(tri[k] as usize);
+                match (corner(0), corner(1), corner(2)) {
+                    (Some(a), Some(b), Some(c)) => VertexPaint::Corners([a, b, c]),
+                    _ => VertexPaint::Missing,
+                }
+            }
+        };
+        FacePaint {
+            material,
+            texture,
+            vertex,
         }
     }
-    if let Some(colours) = &mesh.vertex_colour {
-        let tri = mesh.triangles.get(t)?;
-        let corner = |k: usize| colours.get(tri[k] as usize);
-        if let (Some(a), Some(b), Some(c)) = (corner(0), corner(1), corner(2)) {
-            let mix = [0, 1, 2]
-                .map(|ch| bary[0] * a[ch] as f64 + bary[1] * b[ch] as f64 + bary[2] * c[ch] as f64);
-            return Some(mix.map(unit_to_byte));
+
+    /// The colour at barycentric coordinates `bary`, or `None` where there is no paint.
+    pub(super) fn at(&self, bary: [f64; 3]) -> Option<[u8; 3]> {
+        if let Some((texture, uv)) = self.texture {
+            let u: f64 = (0..3).map(|k| bary[k] * uv[k][0] as f64).sum();
+            let v: f64 = (0..3).map(|k| bary[k] * uv[k][1] as f64).sum();
+            if let Some(c) = sample_texture(texture, u, v) {
+                return Some(c);
+            }
         }
+        match self.vertex {
+            VertexPaint::NoTriangle => return None,
+            VertexPaint::Corners([a, b, c]) => {
+                let mix = [0, 1, 2].map(|ch| {
+                    bary[0] * a[ch] as f64 + bary[1] * b[ch] as f64 + bary[2] * c[ch] as f64
+                });
+                return Some(mix.map(unit_to_byte));
+            }
+            VertexPaint::Missing => {}
+        }
+        self.material
+            .map(|m| m.diffuse.map(|c| unit_to_byte(c as f64)))
     }
-    material.map(|m| m.diffuse.map(|c| unit_to_byte(c as f64)))
 }
 
 /// Bilinear lookup of `texture` at `(u, v)`; v = 0 is the bottom row of the image (OBJ).
 /// Coordinates outside 0..1 repeat. `None` for an empty or malformed texture.
-pub fn sample_texture(texture: &crate::mesh::Texture, u: f64, v: f64) -> Option<[u8; 3]> {
+pub fn sample_texture(texture: &Texture, u: f64, v: f64) -> Option<[u8; 3]> {
     let (w, h) = (texture.width as usize, texture.height as usize);
     if w == 0 || h == 0 || texture.rgb.len() < w * h * 3 || !u.is_finite() || !v.is_finite() {
         return None;
@@ -170,8 +216,7 @@ fn floor(x: f64) -> (f64, i64) {
 /// without `round`'s software call (see [`floor`]): below 255 the fraction `v - trunc(v)`
 /// is exact.
 fn to_byte(v: f64) -> u8 {
-    // NaN, zero and below.
-    if !(v > 0.0) {
+    if v.is_nan() || v <= 0.0 {
         return 0;
     }
     if v >= 255.0 {
