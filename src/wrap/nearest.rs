@@ -226,17 +226,19 @@ impl<'a> PolylineDistance<'a> {
     }
 
     /// [`Self::distance`], the search started from `warm` (a vertex likely nearer `q` than
-    /// the hint, the answer for a point close by), walked along the polyline to where the
-    /// vertices stop getting nearer. The hint still settles a tie, as in [`Self::distance`].
+    /// the hint, the answer for a point close by). The hint still settles a tie, as in
+    /// [`Self::distance`]. No walk along the polyline first: the search opens every box no
+    /// farther than the best so far, so where it starts changes only its cost, never its
+    /// answer (the set of nearest vertices and the hint decide that), and the start's leaf
+    /// holds the nearest vertex nearly always.
     pub fn distance_from(&self, q: DVec3, hint: u32, warm: u32) -> (f64, u32) {
         let n = self.points.len();
         if n == 0 {
             return (f64::INFINITY, 0);
         }
         let hint = Some(hint).filter(|&h| (h as usize) < n);
-        let (i, d2) = walk_down(n, below(warm as usize, n), 32, |i| {
-            self.points[i].distance_squared(q)
-        });
+        let i = below(warm as usize, n);
+        let d2 = self.points[i].distance_squared(q);
         let found = Nearest {
             d2,
             index: i as u32,
