@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::cut::{BOUNDARY, CutMesh, EdgeMap, NON_MANIFOLD, UnionFind, key};
+use super::cut::{BOUNDARY, EdgeMap, NON_MANIFOLD, Refined, UnionFind, key};
 use super::{Boundary, Patch, SeamJoin, Topology};
 
 /// A patch before it is named.
@@ -23,7 +23,7 @@ pub(crate) struct Piece {
 /// Flat arrays and flood fills with one reused stack throughout: two triangles are in one
 /// piece, and two corners of one vertex are one vertex of the patch (a wedge), when a chain
 /// of joined sides links them.
-pub(crate) fn pieces(mesh: &CutMesh) -> (Vec<Piece>, Vec<usize>) {
+pub(crate) fn pieces(mesh: &Refined) -> (Vec<Piece>, Vec<usize>) {
     let tris = &mesh.triangles;
     let nt = tris.len();
     let degenerate = tris
@@ -247,7 +247,7 @@ fn sides_across(tris: &[[u32; 3]]) -> (Vec<[u32; 3]>, Vec<u8>) {
 
 /// What every piece needs to know about the cut mesh's triangle sides.
 struct Sides<'a> {
-    mesh: &'a CutMesh,
+    mesh: &'a Refined,
     across: &'a [[u32; 3]],
     /// Per triangle, bit i: side i is joined.
     joined: &'a [u8],

@@ -5,6 +5,12 @@
 //! vertices (one segment of a drawn line). Triangles the chosen zero set crosses are split on
 //! it, so the cut runs exactly along the curve: new vertices on edges, new edges on the curve.
 //! Cut edges are remembered; patches are what is left connected across uncut edges.
+//!
+//! A cut looks only at the triangles near it, found through a uniform grid of the input
+//! triangles' boxes built once: a split triangle's pieces hang below it (they lie within its
+//! box), so the grid finds them through the input triangle they were cut from. The triangles
+//! keep the order of a flat list in which every split replaced its triangle by its pieces:
+//! [`CutMesh::finish`] makes that list.
 
 use std::collections::{BinaryHeap, HashMap, HashSet};
 
@@ -40,16 +46,12 @@ impl EdgeMap {
         EdgeMap { pairs }
     }
 
-    /// The map of the sides of some triangles only (`subset`, in increasing order; every
-    /// triangle on an edge asked about must be among them): the same answers as the whole
-    /// map for those edges, built in time for the subset.
-    pub(crate) fn of_some(triangles: &[[u32; 3]], subset: &[u32]) -> EdgeMap {
-        let mut pairs: Vec<(u64, u32)> = subset
-            .iter()
-            .flat_map(|&t| {
-                let tri = triangles[t as usize];
-                (0..3).map(move |i| (key(tri[i], tri[(i + 1) % 3]), t))
-            })
+    /// The map of the sides of some triangles only, given as (number, corners): the same
+    /// answers as the whole map for edges all of whose triangles are among them, built in time
+    /// for those.
+    pub(crate) fn of_some(triangles: impl Iterator<Item = (u32, [u32; 3])>) -> EdgeMap {
+        let mut pairs: Vec<(u64, u32)> = triangles
+            .flat_map(|(t, tri)| (0..3).map(move |i| (key(tri[i], tri[(i + 1) % 3]), t)))
             .collect();
         pairs.sort_unstable();
         EdgeMap { pairs }
@@ -128,17 +130,188 @@ impl EdgeFaces<'_> {
     }
 }
 
+/// No node: the end of a chain, or a vertex not looked at.
+const NONE: u32 = u32::MAX;
+
+/// Pieces of a triangle deeper than this (2 bits a level) renumber every triangle first.
+const MAX_DEPTH: u8 = 32;
+
+/// One triangle of the cut mesh, made when the input was copied in or when a cut split one.
+/// A triangle a plane cut splits is not alive any more: its pieces are, in its place.
+#[derive(Clone, Debug)]
+struct Node {
+    corners: [u32; 3],
+    /// The input triangle it was cut from.
+    origin: u32,
+    alive: bool,
+    /// Its place among the triangles: the order they would have if every plane cut replaced a
+    /// triangle in place by its pieces and every point inserted put its new triangles at the
+    /// end (as a flat list did). The high 64 bits number the top-level triangles; then 2 bits
+    /// a level, the piece's number among its triangle's pieces.
+    key: u128,
+    depth: u8,
+    /// Its pieces after a plane cut: `count` nodes from `first`, in order.
+    first: u32,
+    count: u8,
+    /// The first of the triangles an inserted point split off it (chained by `next`): they
+    /// lie within its box, so a search over it finds them.
+    extra: u32,
+    next: u32,
+    /// Its side of the zero set in the cut at hand (+1 or −1).
+    label: i8,
+    /// Its bounding box when it was made (its vertices can have moved since, by at most
+    /// [`CutMesh::moved`]).
+    lo: DVec3,
+    hi: DVec3,
+}
+
+/// The input triangles by a uniform grid of their boxes, built once: a triangle is listed in
+/// every cell its box meets. Every later triangle lies within the box of the input triangle it
+/// was cut from, so it is found through that one.
+#[derive(Clone, Debug)]
+struct Grid {
+    lo: DVec3,
+    cell: f64,
+    dims: [usize; 3],
+    /// Cell `c`'s triangles are `items[start[c]..start[c + 1]]`.
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    fn new(boxes: &[(DVec3, DVec3)]) -> Grid {
+        let (lo, hi) = boxes.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), b| (lo.min(b.0), hi.max(b.1)),
+        );
+        if boxes.is_empty() {
+            return Grid {
+                lo: DVec3::ZERO,
+                cell: 1.0,
+                dims: [1; 3],
+                start: vec![0, 0],
+                items: Vec::new(),
+            };
+        }
+        let extent = hi - lo;
+        let diag = extent.length().max(f64::MIN_POSITIVE);
+        // About one cell a triangle, at most four.
+        let floor = (diag * 1e-3).max(f64::MIN_POSITIVE);
+        let volume = extent.x.max(floor) * extent.y.max(floor) * extent.z.max(floor);
+        let n = boxes.len();
+        let mut cell = (volume / n as f64).cbrt().max(diag * 1e-4);
+        let mut dims;
+        loop {
+            dims = extent
+                .to_array()
+                .map(|e| ((e / cell).ceil() as usize).clamp(1, 1 << 10));
+            if dims[0] * dims[1] * dims[2] <= 4 * n + 64 {
+                break;
+            }
+            cell *= 1.5;
+        }
+        let mut grid = Grid {
+            lo,
+            cell,
+            dims,
+            start: Vec::new(),
+            items: Vec::new(),
+        };
+        let cells = dims[0] * dims[1] * dims[2];
+        let spans: Vec<([usize; 3], [usize; 3])> = boxes
+            .iter()
+            .map(|b| (grid.index(b.0), grid.index(b.1)))
+            .collect();
+        let mut start = vec![0u32; cells + 1];
+        for &(a, z) in &spans {
+            grid.for_cells(a, z, |c| start[c + 1] += 1);
+        }
+        for c in 0..cells {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; start[cells] as usize];
+        for (t, &(a, z)) in spans.iter().enumerate() {
+            grid.for_cells(a, z, |c| {
+                items[fill[c] as usize] = t as u32;
+                fill[c] += 1;
+            });
+        }
+        grid.start = start;
+        grid.items = items;
+        grid
+    }
+
+    /// The cell of `p` along each axis, clamped to the grid.
+    fn index(&self, p: DVec3) -> [usize; 3] {
+        [0, 1, 2].map(|i| self.along(i, p[i]))
+    }
+
+    /// The cell of coordinate `x` along `axis`, clamped to the grid (a cast saturates: below
+    /// the grid and NaN give 0).
+    fn along(&self, axis: usize, x: f64) -> usize {
+        (((x - self.lo[axis]) / self.cell) as usize).min(self.dims[axis] - 1)
+    }
+
+    fn cell(&self, i: [usize; 3]) -> usize {
+        (i[2] * self.dims[1] + i[1]) * self.dims[0] + i[0]
+    }
+
+    /// Calls `f` with every cell from index `a` to index `z` (inclusive) along every axis.
+    fn for_cells(&self, a: [usize; 3], z: [usize; 3], mut f: impl FnMut(usize)) {
+        for k in a[2]..=z[2] {
+            for j in a[1]..=z[1] {
+                let row = (k * self.dims[1] + j) * self.dims[0];
+                for i in a[0]..=z[0] {
+                    f(row + i);
+                }
+            }
+        }
+    }
+
+    fn items(&self, c: usize) -> &[u32] {
+        &self.items[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+}
+
 /// The mesh being cut.
 #[derive(Clone, Debug)]
 pub(crate) struct CutMesh {
+    pub positions: Vec<DVec3>,
+    /// Undirected edges (see [`key`]) that are cut.
+    pub cut: FastSet<u64>,
+    /// Vertices that must not move: on a cut already, or an inserted line point.
+    pub pinned: Vec<bool>,
+    /// Every triangle ever made (the input's first, by their input numbers).
+    nodes: Vec<Node>,
+    /// The top-level triangles in order: the input's, then those inserted points split off.
+    tops: Vec<u32>,
+    grid: Grid,
+    /// The largest diagonal of an input triangle's box: no triangle is larger (but for moved
+    /// vertices).
+    longest: f64,
+    /// How far vertices have been moved onto planes, summed over the cuts: no part of a
+    /// triangle lies farther than this outside its box.
+    moved: f64,
+    /// A length far above rounding errors of coordinates and far below any feature.
+    tiny: f64,
+    /// Per vertex, its number among the vertices of the cut at hand ([`NONE`] between cuts).
+    local: Vec<u32>,
+    /// Per input triangle, the last search that reached it.
+    seen: Vec<u32>,
+    search: u32,
+    /// The number of the next top-level triangle's place (see [`Node::key`]).
+    next_rank: u64,
+}
+
+/// The cut mesh as a flat list of triangles, in order, when cutting is done.
+pub(crate) struct Refined {
     pub positions: Vec<DVec3>,
     pub triangles: Vec<[u32; 3]>,
     /// For every triangle, the input mesh triangle it was cut from.
     pub origin: Vec<u32>,
     /// Undirected edges (see [`key`]) that are cut.
     pub cut: FastSet<u64>,
-    /// Vertices that must not move: on a cut already, or an inserted line point.
-    pub pinned: Vec<bool>,
 }
 
 /// How to choose the pieces of a plane's zero set to cut.
@@ -173,53 +346,393 @@ struct Segment {
     kind: SegKind,
 }
 
+/// A plane's zero set on some triangles: the graph of vertex nodes (ids below the vertex
+/// count `nv`) and edge-crossing nodes (`nv + k`), with what it was made from.
+struct ZeroSet {
+    nv: usize,
+    /// The corners of the triangles looked at (vertex `verts[i]` is `local[verts[i]] == i`).
+    verts: Vec<u32>,
+    /// Per corner: whether snapped onto the plane, and its side of it.
+    snapped: Vec<bool>,
+    signs: Vec<i8>,
+    crossing: FastMap<u64, u32>,
+    crossing_edge: Vec<(u32, u32)>,
+    crossing_pos: Vec<DVec3>,
+    segments: Vec<Segment>,
+}
+
+impl ZeroSet {
+    fn node_pos(&self, positions: &[DVec3], n: u32) -> DVec3 {
+        if (n as usize) < self.nv {
+            positions[n as usize]
+        } else {
+            self.crossing_pos[n as usize - self.nv]
+        }
+    }
+
+    /// A node's number among this zero set's nodes (corners first, then crossings).
+    fn compact(&self, local: &[u32], n: u32) -> u32 {
+        if (n as usize) < self.nv {
+            local[n as usize]
+        } else {
+            (self.verts.len() + n as usize - self.nv) as u32
+        }
+    }
+}
+
+/// Whether the box `lo..hi`, grown by `grow`, meets the slab `|normal · (p − origin)| <= width`
+/// and the ball of `radius` around `centre`.
+#[allow(clippy::too_many_arguments)]
+fn box_meets(
+    lo: DVec3,
+    hi: DVec3,
+    grow: f64,
+    normal: DVec3,
+    origin: DVec3,
+    width: f64,
+    centre: DVec3,
+    radius: f64,
+) -> bool {
+    let (lo, hi) = (lo - grow, hi + grow);
+    let mid = (lo + hi) * 0.5;
+    let half = (hi - lo) * 0.5;
+    let off = normal.dot(mid - origin).abs();
+    if off > width + normal.abs().dot(half) {
+        return false;
+    }
+    (lo - centre).max(centre - hi).max(DVec3::ZERO).length() <= radius
+}
+
 impl CutMesh {
     pub(crate) fn new(positions: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> CutMesh {
         let n = positions.len();
+        let boxes: Vec<(DVec3, DVec3)> = triangles
+            .iter()
+            .map(|t| {
+                let c = t.map(|v| positions[v as usize]);
+                (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
+            })
+            .collect();
+        let longest = boxes.iter().map(|b| b.0.distance(b.1)).fold(0.0, f64::max);
+        let scale = positions
+            .iter()
+            .fold(0.0f64, |m, p| m.max(p.abs().max_element()));
+        let nodes = triangles
+            .iter()
+            .zip(&boxes)
+            .enumerate()
+            .map(|(t, (&corners, b))| Node {
+                corners,
+                origin: t as u32,
+                alive: true,
+                key: (t as u128) << 64,
+                depth: 0,
+                first: NONE,
+                count: 0,
+                extra: NONE,
+                next: NONE,
+                label: 0,
+                lo: b.0,
+                hi: b.1,
+            })
+            .collect();
         CutMesh {
-            origin: (0..triangles.len() as u32).collect(),
+            grid: Grid::new(&boxes),
+            tops: (0..triangles.len() as u32).collect(),
+            seen: vec![0; triangles.len()],
+            nodes,
+            longest,
+            moved: 0.0,
+            tiny: 1e-9 * (scale + longest) + f64::MIN_POSITIVE,
+            local: vec![NONE; n],
+            search: 0,
+            next_rank: triangles.len() as u64,
             positions,
-            triangles,
             cut: FastSet::default(),
             pinned: vec![false; n],
         }
     }
 
+    /// The corners of triangle `t`.
+    pub(crate) fn corners(&self, t: u32) -> [u32; 3] {
+        self.nodes[t as usize].corners
+    }
+
+    /// The triangles alive, in order.
+    pub(crate) fn in_order(&self) -> Vec<u32> {
+        let mut out = Vec::with_capacity(self.nodes.len());
+        let mut stack: Vec<u32> = Vec::new();
+        for &top in &self.tops {
+            stack.push(top);
+            while let Some(t) = stack.pop() {
+                let node = &self.nodes[t as usize];
+                if node.alive {
+                    out.push(t);
+                } else {
+                    stack.extend((node.first..node.first + u32::from(node.count)).rev());
+                }
+            }
+        }
+        out
+    }
+
+    /// The cut mesh as a flat list of triangles, in order.
+    pub(crate) fn finish(self) -> Refined {
+        let order = self.in_order();
+        Refined {
+            triangles: order.iter().map(|&t| self.corners(t)).collect(),
+            origin: order
+                .iter()
+                .map(|&t| self.nodes[t as usize].origin)
+                .collect(),
+            positions: self.positions,
+            cut: self.cut,
+        }
+    }
+
     /// Mean edge length (over triangle sides), 0 for an empty mesh.
     pub(crate) fn mean_edge(&self) -> f64 {
+        let order = self.in_order();
         let mut sum = 0.0;
-        for t in &self.triangles {
+        for &t in &order {
+            let t = self.corners(t);
             for i in 0..3 {
                 sum +=
                     self.positions[t[i] as usize].distance(self.positions[t[(i + 1) % 3] as usize]);
             }
         }
-        sum / (3 * self.triangles.len()).max(1) as f64
+        sum / (3 * order.len()).max(1) as f64
+    }
+
+    /// The triangles alive whose boxes (grown by how far vertices moved) meet the slab
+    /// `|normal · (p − origin)| <= width` and the ball of `radius` around `centre`, in order:
+    /// the grid's cells along the plane within the ball, then down from their input triangles.
+    fn near(
+        &mut self,
+        normal: DVec3,
+        origin: DVec3,
+        width: f64,
+        centre: DVec3,
+        radius: f64,
+    ) -> Vec<u32> {
+        let grow = self.moved + self.tiny;
+        // Cells are of the input triangles' boxes: look as far as a triangle can have moved.
+        let (w, r) = (width + 2.0 * grow, radius + 2.0 * grow);
+        let grid = &self.grid;
+        let (a0, z0) = (
+            grid.index(centre - DVec3::splat(r)),
+            grid.index(centre + DVec3::splat(r)),
+        );
+        let axis = if normal.x.abs() >= normal.y.abs() && normal.x.abs() >= normal.z.abs() {
+            0
+        } else if normal.y.abs() >= normal.z.abs() {
+            1
+        } else {
+            2
+        };
+        let (b, c) = ((axis + 1) % 3, (axis + 2) % 3);
+        let no = normal.dot(origin);
+        let na = normal[axis];
+        self.search = self.search.wrapping_add(1);
+        if self.search == 0 {
+            self.seen.fill(0);
+            self.search = 1;
+        }
+        let mut stack: Vec<u32> = Vec::new();
+        let span = |axis: usize, i: usize| {
+            let x0 = grid.lo[axis] + i as f64 * grid.cell;
+            let (p, q) = (normal[axis] * x0, normal[axis] * (x0 + grid.cell));
+            (p.min(q), p.max(q))
+        };
+        let mut at = [0usize; 3];
+        for ib in a0[b]..=z0[b] {
+            let sb = span(b, ib);
+            at[b] = ib;
+            for ic in a0[c]..=z0[c] {
+                let sc = span(c, ic);
+                at[c] = ic;
+                // na · x_a lies in [no − w − (most of the rest), no + w − (least of it)].
+                let (p, q) = ((no - w - sb.1 - sc.1) / na, (no + w - sb.0 - sc.0) / na);
+                let (x0, x1) = (p.min(q), p.max(q));
+                let ka = grid.along(axis, x0).saturating_sub(1).max(a0[axis]);
+                let kz = grid.along(axis, x1).saturating_add(1).min(z0[axis]);
+                for ka in ka..=kz {
+                    at[axis] = ka;
+                    for &t in grid.items(grid.cell(at)) {
+                        if self.seen[t as usize] != self.search {
+                            self.seen[t as usize] = self.search;
+                            stack.push(t);
+                        }
+                    }
+                }
+            }
+        }
+        let mut out = Vec::new();
+        while let Some(t) = stack.pop() {
+            let node = &self.nodes[t as usize];
+            if !box_meets(
+                node.lo, node.hi, grow, normal, origin, width, centre, radius,
+            ) {
+                continue;
+            }
+            if node.alive {
+                out.push(t);
+            } else {
+                stack.extend(node.first..node.first + u32::from(node.count));
+            }
+            let mut e = node.extra;
+            while e != NONE {
+                stack.push(e);
+                e = self.nodes[e as usize].next;
+            }
+        }
+        out.sort_unstable_by_key(|&t| self.nodes[t as usize].key);
+        out
     }
 
     /// Cuts along the zero set of `d(p) = normal · (p − origin)` (`normal` of unit length),
     /// choosing pieces by `selection`.
+    ///
+    /// Only the triangles near the cut are looked at: those whose boxes come within a
+    /// triangle's size of the plane and, for `Within`, of the ball (for `Path`, of a ball
+    /// round `from` that is grown until the path found is shorter than its radius). Every
+    /// piece of the zero set that could be chosen, and every corner of its triangles, is then
+    /// seen as a pass over all triangles would see it, so the cut is the same. Only when
+    /// nothing would be cut is the whole mesh looked at, for the warning's answers.
     pub(crate) fn cut_plane(
         &mut self,
         normal: DVec3,
         origin: DVec3,
         selection: &Selection,
     ) -> CutOutcome {
+        // Triangles, and the moves of vertices onto planes, are no larger than this.
+        let size = self.longest + 2.0 * self.moved;
+        // Vertices snapped onto the plane lie within a twentieth of an edge of it.
+        let width = 0.1 * size + self.tiny;
+        match *selection {
+            Selection::Within { centre, radius } => {
+                let near = self.near(
+                    normal,
+                    origin,
+                    width,
+                    centre,
+                    radius + size + 4.0 * self.tiny,
+                );
+                let zs = self.zero_set(normal, origin, selection, &near);
+                let (chosen, _) = choose_within(&zs, &self.local, &self.positions, centre, radius);
+                let cuts = chosen.iter().any(|&i| match zs.segments[i].kind {
+                    SegKind::Triangle(_) => true,
+                    SegKind::Edge => {
+                        let [a, b] = zs.segments[i].nodes;
+                        !self.cut.contains(&key(a, b))
+                    }
+                });
+                if cuts {
+                    let edges = self.apply(&zs, &chosen, normal, origin);
+                    self.forget(&zs);
+                    return CutOutcome {
+                        edges,
+                        ..CutOutcome::default()
+                    };
+                }
+                self.forget(&zs);
+            }
+            Selection::Path { from, to } => {
+                let start = self.positions[from as usize];
+                let mut reach = 1.5 * start.distance(self.positions[to as usize]) + size;
+                // From this radius on, the ball holds every triangle.
+                let far = self.grid.lo
+                    + DVec3::from_array(self.grid.dims.map(|d| d as f64)) * self.grid.cell;
+                let whole = (start - self.grid.lo)
+                    .abs()
+                    .max((far - start).abs())
+                    .length()
+                    + size;
+                while reach < whole {
+                    let near =
+                        self.near(normal, origin, width, start, reach + size + 4.0 * self.tiny);
+                    let zs = self.zero_set(normal, origin, selection, &near);
+                    let found =
+                        shortest_path(&zs.segments, from, to, &|n| zs.node_pos(&self.positions, n));
+                    if let Some((path, length)) = found
+                        && length + 4.0 * self.tiny < reach
+                    {
+                        let edges = self.apply(&zs, &path, normal, origin);
+                        self.forget(&zs);
+                        return CutOutcome {
+                            edges,
+                            pieces: Vec::new(),
+                            reached: true,
+                        };
+                    }
+                    self.forget(&zs);
+                    reach *= 4.0;
+                }
+            }
+        }
+        let all = self.in_order();
+        let zs = self.zero_set(normal, origin, selection, &all);
+        let mut outcome = CutOutcome::default();
+        let chosen = match *selection {
+            Selection::Within { centre, radius } => {
+                let (chosen, pieces) =
+                    choose_within(&zs, &self.local, &self.positions, centre, radius);
+                outcome.pieces = pieces;
+                chosen
+            }
+            Selection::Path { from, to } => {
+                let path =
+                    shortest_path(&zs.segments, from, to, &|n| zs.node_pos(&self.positions, n));
+                outcome.reached = path.is_some();
+                path.map(|p| p.0).unwrap_or_default()
+            }
+        };
+        if !chosen.is_empty() {
+            outcome.edges = self.apply(&zs, &chosen, normal, origin);
+        }
+        self.forget(&zs);
+        outcome
+    }
+
+    /// The zero set of `d` on triangles `near` (in order): every corner's distance and side
+    /// (vertices very near the plane snapped onto it), the crossings and the segments.
+    fn zero_set(
+        &mut self,
+        normal: DVec3,
+        origin: DVec3,
+        selection: &Selection,
+        near: &[u32],
+    ) -> ZeroSet {
         let nv = self.positions.len();
-        let mut d: Vec<f64> = self
-            .positions
-            .iter()
-            .map(|p| normal.dot(*p - origin))
-            .collect();
+        if self.local.len() < nv {
+            self.local.resize(nv, NONE);
+        }
+        let mut verts: Vec<u32> = Vec::new();
+        let mut d: Vec<f64> = Vec::new();
+        for &t in near {
+            for v in self.nodes[t as usize].corners {
+                if self.local[v as usize] == NONE {
+                    self.local[v as usize] = verts.len() as u32;
+                    verts.push(v);
+                    d.push(normal.dot(self.positions[v as usize] - origin));
+                }
+            }
+        }
+        let local = &self.local;
+        let at = |v: u32| local[v as usize] as usize;
         if let Selection::Path { from, to } = *selection {
-            d[from as usize] = 0.0;
-            d[to as usize] = 0.0;
+            for v in [from, to] {
+                if local[v as usize] != NONE {
+                    d[at(v)] = 0.0;
+                }
+            }
         }
         // Snap vertices very near the zero set onto it (decided per vertex, so consistently).
-        let mut snapped = vec![false; nv];
-        for tri in &self.triangles {
+        let mut snapped = vec![false; verts.len()];
+        for &t in near {
+            let tri = self.nodes[t as usize].corners;
             for i in 0..3 {
-                let (u, v) = (tri[i] as usize, tri[(i + 1) % 3] as usize);
+                let (u, v) = (at(tri[i]), at(tri[(i + 1) % 3]));
                 if d[u] * d[v] < 0.0 {
                     let t = d[u] / (d[u] - d[v]);
                     if t < SNAP {
@@ -248,61 +761,64 @@ impl CutMesh {
                 }
             })
             .collect();
-        let sign = |v: u32| signs[v as usize];
+        let sign = |v: u32| signs[at(v)];
 
-        // The zero set as a graph: vertex nodes (ids < nv) and edge-crossing nodes (nv + k).
         let mut crossing: FastMap<u64, u32> = FastMap::default();
         let mut crossing_edge: Vec<(u32, u32)> = Vec::new();
         let mut segments: Vec<Segment> = Vec::new();
-        let mut node_of_crossing = |u: u32, v: u32, crossing_edge: &mut Vec<(u32, u32)>| {
-            *crossing.entry(key(u, v)).or_insert_with(|| {
-                crossing_edge.push((u, v));
-                (nv + crossing_edge.len() - 1) as u32
-            })
-        };
-        let mut label = vec![0i8; self.triangles.len()];
         // Triangles with two corners on the zero set (only they can have a side on it).
         let mut on_zero: Vec<u32> = Vec::new();
-        for (t, tri) in self.triangles.iter().enumerate() {
+        for &t in near {
+            let tri = self.nodes[t as usize].corners;
             let s = [sign(tri[0]), sign(tri[1]), sign(tri[2])];
             let plus = s[0] == 1 || s[1] == 1 || s[2] == 1;
             let minus = s[0] == -1 || s[1] == -1 || s[2] == -1;
-            label[t] = if plus { 1 } else { -1 };
+            self.nodes[t as usize].label = if plus { 1 } else { -1 };
             if u8::from(s[0] == 0) + u8::from(s[1] == 0) + u8::from(s[2] == 0) >= 2 {
-                on_zero.push(t as u32);
+                on_zero.push(t);
             }
             if !(plus && minus) {
                 continue;
             }
-            let mut nodes = Vec::with_capacity(2);
+            let mut nodes = [0u32; 2];
+            let mut count = 0;
             for i in 0..3 {
                 let (u, v) = (tri[i], tri[(i + 1) % 3]);
-                if s[i] == 0 {
-                    nodes.push(u);
+                let node = if s[i] == 0 {
+                    u
                 } else if s[i] * s[(i + 1) % 3] < 0 {
-                    nodes.push(node_of_crossing(u, v, &mut crossing_edge));
+                    *crossing.entry(key(u, v)).or_insert_with(|| {
+                        crossing_edge.push((u, v));
+                        (nv + crossing_edge.len() - 1) as u32
+                    })
+                } else {
+                    continue;
+                };
+                if count < 2 {
+                    nodes[count] = node;
                 }
+                count += 1;
             }
-            if let [a, b] = nodes[..] {
+            if count == 2 {
                 segments.push(Segment {
-                    nodes: [a, b],
-                    kind: SegKind::Triangle(t as u32),
+                    nodes,
+                    kind: SegKind::Triangle(t),
                 });
             }
         }
         // Existing edges on the zero set that separate the two sides. Both triangles of such
         // an edge have two corners on the zero set: only those are looked at, and the edge
-        // map is of their sides only (a map of the whole mesh was the costliest step of a cut).
-        let edges = EdgeMap::of_some(&self.triangles, &on_zero);
+        // map is of their sides only.
+        let edges = EdgeMap::of_some(on_zero.iter().map(|&t| (t, self.nodes[t as usize].corners)));
         for &t in &on_zero {
-            let tri = self.triangles[t as usize];
+            let tri = self.nodes[t as usize].corners;
             for i in 0..3 {
                 let (u, v) = (tri[i], tri[(i + 1) % 3]);
                 if u < v
                     && sign(u) == 0
                     && sign(v) == 0
                     && let Some([t1, t2]) = edges.faces(u, v).pair()
-                    && label[t1 as usize] != label[t2 as usize]
+                    && self.nodes[t1 as usize].label != self.nodes[t2 as usize].label
                 {
                     segments.push(Segment {
                         nodes: [u, v],
@@ -314,76 +830,54 @@ impl CutMesh {
         let crossing_pos: Vec<DVec3> = crossing_edge
             .iter()
             .map(|&(u, v)| {
-                let (du, dv) = (d[u as usize], d[v as usize]);
+                let (du, dv) = (d[at(u)], d[at(v)]);
                 self.positions[u as usize].lerp(self.positions[v as usize], du / (du - dv))
             })
             .collect();
-        let positions = &self.positions;
-        let node_pos = |n: u32| -> DVec3 {
-            if (n as usize) < nv {
-                positions[n as usize]
-            } else {
-                crossing_pos[n as usize - nv]
-            }
-        };
-
-        let mut outcome = CutOutcome::default();
-        let chosen: Vec<usize> = match *selection {
-            Selection::Within { centre, radius } => {
-                let nn = nv + crossing_edge.len();
-                let mut uf = UnionFind::new(nn);
-                for s in &segments {
-                    uf.union(s.nodes[0], s.nodes[1]);
-                }
-                // Per piece (root): nearest and farthest node distance.
-                let mut piece: FastMap<u32, (f64, f64)> = FastMap::default();
-                let mut order: Vec<u32> = Vec::new();
-                for s in &segments {
-                    for &n in &s.nodes {
-                        let r = uf.find(n);
-                        let dist = node_pos(n).distance(centre);
-                        let e = piece.entry(r).or_insert_with(|| {
-                            order.push(r);
-                            (f64::INFINITY, 0.0)
-                        });
-                        e.0 = e.0.min(dist);
-                        e.1 = e.1.max(dist);
-                    }
-                }
-                outcome.pieces = order.iter().map(|r| piece[r]).collect();
-                (0..segments.len())
-                    .filter(|&i| piece[&uf.find(segments[i].nodes[0])].1 <= radius)
-                    .collect()
-            }
-            Selection::Path { from, to } => {
-                let path = shortest_path(&segments, from, to, &node_pos);
-                outcome.reached = path.is_some();
-                path.unwrap_or_default()
-            }
-        };
-        if chosen.is_empty() {
-            return outcome;
+        ZeroSet {
+            nv,
+            verts,
+            snapped,
+            signs,
+            crossing,
+            crossing_edge,
+            crossing_pos,
+            segments,
         }
+    }
 
+    /// Clears the vertex numbering of a zero set.
+    fn forget(&mut self, zs: &ZeroSet) {
+        for &v in &zs.verts {
+            self.local[v as usize] = NONE;
+        }
+    }
+
+    /// Cuts the `chosen` segments of `zs` into the mesh; the number of edges newly cut.
+    fn apply(&mut self, zs: &ZeroSet, chosen: &[usize], normal: DVec3, origin: DVec3) -> usize {
+        let nv = zs.nv;
+        let at = |local: &[u32], v: u32| local[v as usize] as usize;
         // Move snapped vertices on the chosen pieces exactly onto the plane.
-        for &i in &chosen {
-            for &n in &segments[i].nodes {
+        let mut moved = 0.0f64;
+        for &i in chosen {
+            for &n in &zs.segments[i].nodes {
                 let v = n as usize;
-                if v < nv && snapped[v] && !self.pinned[v] {
+                if v < nv && zs.snapped[at(&self.local, n)] && !self.pinned[v] {
                     let off = normal.dot(self.positions[v] - origin);
                     self.positions[v] -= off * normal;
+                    moved = moved.max(off.abs());
                 }
             }
         }
+        self.moved += moved;
         // Create the crossing vertices.
         let mut vertex_of: FastMap<u32, u32> = FastMap::default();
-        // The crossed triangles to split, in increasing order.
         let mut split: Vec<u32> = Vec::new();
-        for &i in &chosen {
-            let s = &segments[i];
+        for &i in chosen {
+            let s = &zs.segments[i];
             for &n in &s.nodes {
                 if n as usize >= nv && !vertex_of.contains_key(&n) {
-                    let p = crossing_pos[n as usize - nv];
+                    let p = zs.crossing_pos[n as usize - nv];
                     vertex_of.insert(n, self.positions.len() as u32);
                     self.positions.push(p);
                     self.pinned.push(true);
@@ -396,41 +890,37 @@ impl CutMesh {
         let vid = |n: u32| -> u32 { if (n as usize) < nv { n } else { vertex_of[&n] } };
         // Split edges that were already cut keep being cut on both halves.
         for (&n, &w) in &vertex_of {
-            let (u, v) = crossing_edge[n as usize - nv];
+            let (u, v) = zs.crossing_edge[n as usize - nv];
             if self.cut.remove(&key(u, v)) {
                 self.cut.insert(key(u, w));
                 self.cut.insert(key(w, v));
             }
         }
-        // Split the crossed triangles (the others are copied over in runs).
         split.sort_unstable();
         split.dedup();
-        let old_tris = std::mem::take(&mut self.triangles);
-        let old_origin = std::mem::take(&mut self.origin);
-        self.triangles.reserve(old_tris.len() + 2 * split.len());
-        self.origin.reserve(old_origin.len() + 2 * split.len());
-        let mut copied = 0;
+        if split
+            .iter()
+            .any(|&t| self.nodes[t as usize].depth >= MAX_DEPTH)
+        {
+            self.renumber();
+        }
         for &t in &split {
-            let t = t as usize;
-            self.triangles.extend_from_slice(&old_tris[copied..t]);
-            self.origin.extend_from_slice(&old_origin[copied..t]);
-            copied = t + 1;
-            let tri = &old_tris[t];
-            let s = tri.map(sign);
-            let o = old_origin[t];
-            let mut push = |tris: &mut Vec<[u32; 3]>, a: u32, b: u32, c: u32| {
+            let parent = self.nodes[t as usize].clone();
+            let tri = parent.corners;
+            let s = tri.map(|v| zs.signs[at(&self.local, v)]);
+            let cross = |u: u32, v: u32| vertex_of[&zs.crossing[&key(u, v)]];
+            let mut pieces: Vec<[u32; 3]> = Vec::with_capacity(3);
+            let mut push = |a: u32, b: u32, c: u32| {
                 if a != b && b != c && c != a {
-                    tris.push([a, b, c]);
-                    self.origin.push(o);
+                    pieces.push([a, b, c]);
                 }
             };
-            let cross = |u: u32, v: u32| vertex_of[&crossing[&key(u, v)]];
             if let Some(z) = (0..3).find(|&i| s[i] == 0) {
                 // Through corner z and the opposite edge.
                 let (a, b, c) = (tri[z], tri[(z + 1) % 3], tri[(z + 2) % 3]);
                 let p = cross(b, c);
-                push(&mut self.triangles, a, b, p);
-                push(&mut self.triangles, a, p, c);
+                push(a, b, p);
+                push(a, p, c);
             } else {
                 // The lone corner is the one whose sign differs from both others.
                 let z = (0..3)
@@ -438,29 +928,80 @@ impl CutMesh {
                     .unwrap_or(0);
                 let (a, b, c) = (tri[z], tri[(z + 1) % 3], tri[(z + 2) % 3]);
                 let (p, q) = (cross(a, b), cross(c, a));
-                push(&mut self.triangles, a, p, q);
-                push(&mut self.triangles, p, b, c);
-                push(&mut self.triangles, p, c, q);
+                push(a, p, q);
+                push(p, b, c);
+                push(p, c, q);
             }
+            let first = self.nodes.len() as u32;
+            for (k, corners) in pieces.iter().enumerate() {
+                let key = parent.key | ((k as u128) << (62 - 2 * u32::from(parent.depth)));
+                self.add(*corners, parent.origin, key, parent.depth + 1);
+            }
+            let node = &mut self.nodes[t as usize];
+            node.alive = false;
+            node.first = first;
+            node.count = pieces.len() as u8;
         }
-        self.triangles.extend_from_slice(&old_tris[copied..]);
-        self.origin.extend_from_slice(&old_origin[copied..]);
-        for &i in &chosen {
-            let [a, b] = segments[i].nodes.map(vid);
+        let mut edges = 0;
+        for &i in chosen {
+            let [a, b] = zs.segments[i].nodes.map(vid);
             if a != b && self.cut.insert(key(a, b)) {
-                outcome.edges += 1;
+                edges += 1;
             }
             self.pinned[a as usize] = true;
             self.pinned[b as usize] = true;
         }
-        outcome
+        edges
+    }
+
+    /// Makes a triangle; its number.
+    fn add(&mut self, corners: [u32; 3], origin: u32, key: u128, depth: u8) -> u32 {
+        let c = corners.map(|v| self.positions[v as usize]);
+        self.nodes.push(Node {
+            corners,
+            origin,
+            alive: true,
+            key,
+            depth,
+            first: NONE,
+            count: 0,
+            extra: NONE,
+            next: NONE,
+            label: 0,
+            lo: c[0].min(c[1]).min(c[2]),
+            hi: c[0].max(c[1]).max(c[2]),
+        });
+        (self.nodes.len() - 1) as u32
+    }
+
+    /// Makes a triangle at the end of the order, split off triangle `from` by a point.
+    fn add_last(&mut self, corners: [u32; 3], from: u32) {
+        let rank = u128::from(self.next_rank);
+        self.next_rank += 1;
+        let origin = self.nodes[from as usize].origin;
+        let t = self.add(corners, origin, rank << 64, 0);
+        self.tops.push(t);
+        let extra = self.nodes[from as usize].extra;
+        self.nodes[t as usize].next = extra;
+        self.nodes[from as usize].extra = t;
+    }
+
+    /// Numbers every triangle afresh, in order, as a top-level one would be (when pieces of
+    /// pieces are too deep for their keys).
+    fn renumber(&mut self) {
+        for (i, t) in self.in_order().into_iter().enumerate() {
+            let node = &mut self.nodes[t as usize];
+            node.key = (i as u128) << 64;
+            node.depth = 0;
+            self.next_rank = i as u64 + 1;
+        }
     }
 
     /// Inserts a vertex at the point of current triangle `t` with barycentrics `bary`: an
     /// existing corner when close to one, a split edge when close to an edge, else the
     /// triangle split in three. Returns the vertex.
-    pub(crate) fn insert_point(&mut self, t: usize, bary: [f64; 3]) -> u32 {
-        let tri = self.triangles[t];
+    pub(crate) fn insert_point(&mut self, t: u32, bary: [f64; 3]) -> u32 {
+        let tri = self.corners(t);
         if let Some(i) = (0..3).find(|&i| bary[i] > 1.0 - SNAP) {
             self.pinned[tri[i] as usize] = true;
             return tri[i];
@@ -476,23 +1017,26 @@ impl CutMesh {
             let (u, v) = (tri[(i + 1) % 3], tri[(i + 2) % 3]);
             let (pu, pv) = (self.positions[u as usize], self.positions[v as usize]);
             let along = crate::geom::segment_param(p, pu, pv);
-            self.positions[w as usize] = pu.lerp(pv, along);
-            let faces: Vec<u32> = (0..self.triangles.len() as u32)
+            let q = pu.lerp(pv, along);
+            self.positions[w as usize] = q;
+            // Every triangle with the edge holds the point: those near it are looked at.
+            let reach = 4.0 * self.tiny;
+            let faces: Vec<u32> = self
+                .near(DVec3::X, q, f64::INFINITY, q, reach)
+                .into_iter()
                 .filter(|&f| {
-                    let t = self.triangles[f as usize];
+                    let t = self.corners(f);
                     t.contains(&u) && t.contains(&v)
                 })
                 .collect();
             for f in faces {
-                let f = f as usize;
-                let ft = self.triangles[f];
+                let ft = self.corners(f);
                 let Some(j) = (0..3).find(|&j| key(ft[j], ft[(j + 1) % 3]) == key(u, v)) else {
                     continue;
                 };
                 let (a, b, c) = (ft[j], ft[(j + 1) % 3], ft[(j + 2) % 3]);
-                self.triangles[f] = [a, w, c];
-                self.triangles.push([w, b, c]);
-                self.origin.push(self.origin[f]);
+                self.nodes[f as usize].corners = [a, w, c];
+                self.add_last([w, b, c], f);
             }
             if self.cut.remove(&key(u, v)) {
                 self.cut.insert(key(u, w));
@@ -500,25 +1044,38 @@ impl CutMesh {
             }
         } else {
             let [a, b, c] = tri;
-            self.triangles[t] = [a, b, w];
-            self.triangles.push([b, c, w]);
-            self.triangles.push([c, a, w]);
-            let o = self.origin[t];
-            self.origin.push(o);
-            self.origin.push(o);
+            self.nodes[t as usize].corners = [a, b, w];
+            self.add_last([b, c, w], t);
+            self.add_last([c, a, w], t);
         }
         w
     }
 
     /// The current triangle cut from input triangle `source` nearest to `p`, with the
     /// barycentrics of the nearest point.
-    pub(crate) fn locate(&self, source: u32, p: DVec3) -> Option<(usize, [f64; 3])> {
-        let mut best: Option<(f64, usize, [f64; 3])> = None;
-        for (t, &o) in self.origin.iter().enumerate() {
-            if o != source {
+    pub(crate) fn locate(&self, source: u32, p: DVec3) -> Option<(u32, [f64; 3])> {
+        // Every triangle cut from it lies below it.
+        let mut from: Vec<u32> = Vec::new();
+        let mut stack = vec![source];
+        while let Some(t) = stack.pop() {
+            let Some(node) = self.nodes.get(t as usize) else {
                 continue;
+            };
+            if node.alive {
+                from.push(t);
+            } else {
+                stack.extend(node.first..node.first + u32::from(node.count));
             }
-            let tri = self.triangles[t].map(|v| self.positions[v as usize]);
+            let mut e = node.extra;
+            while e != NONE {
+                stack.push(e);
+                e = self.nodes[e as usize].next;
+            }
+        }
+        from.sort_unstable_by_key(|&t| self.nodes[t as usize].key);
+        let mut best: Option<(f64, u32, [f64; 3])> = None;
+        for t in from {
+            let tri = self.corners(t).map(|v| self.positions[v as usize]);
             let (q, bary) = closest_on_triangle(p, &tri);
             let dist = q.distance(p);
             if best.is_none_or(|b| dist < b.0) {
@@ -529,13 +1086,53 @@ impl CutMesh {
     }
 }
 
-/// Dijkstra along the zero-set graph; the segments of the path from `from` to `to`.
+/// The pieces of the zero set (in order of their first segment) as (nearest, farthest)
+/// distance of their nodes to `centre`, and the segments of those lying wholly within
+/// `radius` of it.
+fn choose_within(
+    zs: &ZeroSet,
+    local: &[u32],
+    positions: &[DVec3],
+    centre: DVec3,
+    radius: f64,
+) -> (Vec<usize>, Vec<(f64, f64)>) {
+    let mut uf = UnionFind::new(zs.verts.len() + zs.crossing_edge.len());
+    let compact = |n: u32| zs.compact(local, n);
+    for s in &zs.segments {
+        uf.union(compact(s.nodes[0]), compact(s.nodes[1]));
+    }
+    // Per piece (root): its number and nearest and farthest node distance.
+    let mut piece: FastMap<u32, usize> = FastMap::default();
+    let mut pieces: Vec<(f64, f64)> = Vec::new();
+    // Per segment, its piece.
+    let mut of: Vec<usize> = Vec::with_capacity(zs.segments.len());
+    for s in &zs.segments {
+        let r = uf.find(compact(s.nodes[0]));
+        let k = *piece.entry(r).or_insert_with(|| {
+            pieces.push((f64::INFINITY, 0.0));
+            pieces.len() - 1
+        });
+        for &n in &s.nodes {
+            let dist = zs.node_pos(positions, n).distance(centre);
+            let e = &mut pieces[k];
+            e.0 = e.0.min(dist);
+            e.1 = e.1.max(dist);
+        }
+        of.push(k);
+    }
+    let chosen = (0..zs.segments.len())
+        .filter(|&i| pieces[of[i]].1 <= radius)
+        .collect();
+    (chosen, pieces)
+}
+/// Dijkstra along the zero-set graph; the segments of the path from `from` to `to`, and its
+/// length.
 fn shortest_path(
     segments: &[Segment],
     from: u32,
     to: u32,
     node_pos: &dyn Fn(u32) -> DVec3,
-) -> Option<Vec<usize>> {
+) -> Option<(Vec<usize>, f64)> {
     let mut adj: FastMap<u32, Vec<(u32, usize)>> = FastMap::default();
     for (i, s) in segments.iter().enumerate() {
         adj.entry(s.nodes[0]).or_default().push((s.nodes[1], i));
@@ -587,7 +1184,7 @@ fn shortest_path(
         n = p;
     }
     path.reverse();
-    Some(path)
+    Some((path, dist[&to]))
 }
 
 /// Union-find with path halving.

@@ -25,7 +25,7 @@ use crate::mesh::Mesh;
 use crate::mesh::closest::{SurfaceIndex, closest_on_triangle};
 use crate::seams::{Seam, SeamFile};
 use crate::{Error, Warning};
-use cut::{CutMesh, EdgeMap, Selection, key};
+use cut::{CutMesh, EdgeMap, Refined, Selection, key};
 pub use limbs::{AUTO_BODY, AutoCut, Limb, auto_seams, cut_automatically, handle_cut};
 
 /// What kind of surface a patch is, from its boundaries and Euler characteristic.
@@ -192,6 +192,7 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
         }
     }
 
+    let cm = cm.finish();
     let (pieces, piece_of) = build::pieces(&cm);
     // Names: from the seam file, else from the groups, else "patch k" from the largest down.
     let mut names: Vec<Option<String>> = vec![None; pieces.len()];
@@ -335,7 +336,7 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
 /// bounding box comes no farther than the nearest corner seen; the nearest among them are
 /// measured exactly. When triangles of two pieces are exactly as near (the point is on a
 /// seam), the index is built and asked, as it always was.
-fn nearest_pieces(cm: &CutMesh, piece_of: &[usize], points: &[DVec3]) -> Vec<Option<usize>> {
+fn nearest_pieces(cm: &Refined, piece_of: &[usize], points: &[DVec3]) -> Vec<Option<usize>> {
     let corners = |t: usize| cm.triangles[t].map(|v| cm.positions[v as usize]);
     // Per point: the smallest distance to a corner so far (no triangle is nearer than its
     // corners, so the nearest triangle's box lies within it) and the triangles whose boxes do.
@@ -567,8 +568,13 @@ fn cut_line(
         n.try_normalize()
             .unwrap_or_else(|| (b - a).cross(c - a).normalize_or_zero())
     };
-    let (lo, hi) = mesh.bounds();
-    let reach = (3.0 * cm.mean_edge()).max(0.03 * lo.distance(hi));
+    // How far an open line's end may be moved onto a boundary or seam (a closed line has none).
+    let reach = if closed {
+        0.0
+    } else {
+        let (lo, hi) = mesh.bounds();
+        (3.0 * cm.mean_edge()).max(0.03 * lo.distance(hi))
+    };
     let mut verts: Vec<(u32, DVec3)> = Vec::new();
     for (k, p) in points.iter().enumerate() {
         let p = DVec3::from_array(*p);
@@ -644,9 +650,10 @@ fn cut_line(
         return;
     }
     if !closed {
-        let edges = EdgeMap::new(&cm.triangles);
+        let triangles: Vec<[u32; 3]> = cm.in_order().into_iter().map(|t| cm.corners(t)).collect();
+        let edges = EdgeMap::new(&triangles);
         for (k, &(v, _)) in [verts[0], verts[count - 1]].iter().enumerate() {
-            if !ends_on_cut_or_boundary(cm, &edges, v) {
+            if !ends_on_cut_or_boundary(cm, &triangles, &edges, v) {
                 warnings.push(Warning::new(format!(
                     "{label}: its {} point is not on a boundary or another seam, so the line ends inside a patch (a slit)",
                     if k == 0 { "first" } else { "last" }
@@ -658,10 +665,12 @@ fn cut_line(
 
 /// The nearest point to `p` on a cut or boundary edge of `cm`: (a triangle with that edge,
 /// barycentrics there, distance).
-fn nearest_cut_or_boundary(cm: &CutMesh, p: DVec3) -> Option<(usize, [f64; 3], f64)> {
-    let edges = EdgeMap::new(&cm.triangles);
-    let mut best: Option<(usize, [f64; 3], f64)> = None;
-    for (t, tri) in cm.triangles.iter().enumerate() {
+fn nearest_cut_or_boundary(cm: &CutMesh, p: DVec3) -> Option<(u32, [f64; 3], f64)> {
+    let order = cm.in_order();
+    let triangles: Vec<[u32; 3]> = order.iter().map(|&t| cm.corners(t)).collect();
+    let edges = EdgeMap::new(&triangles);
+    let mut best: Option<(u32, [f64; 3], f64)> = None;
+    for (&t, tri) in order.iter().zip(&triangles) {
         for i in 0..3 {
             let (u, v) = (tri[i], tri[(i + 1) % 3]);
             if !(cm.cut.contains(&key(u, v)) || edges.faces(u, v).len() == 1) {
@@ -681,9 +690,9 @@ fn nearest_cut_or_boundary(cm: &CutMesh, p: DVec3) -> Option<(usize, [f64; 3], f
     best
 }
 
-fn ends_on_cut_or_boundary(cm: &CutMesh, edges: &EdgeMap, v: u32) -> bool {
+fn ends_on_cut_or_boundary(cm: &CutMesh, triangles: &[[u32; 3]], edges: &EdgeMap, v: u32) -> bool {
     let mut others: Vec<u32> = Vec::new();
-    for tri in &cm.triangles {
+    for tri in triangles {
         if let Some(i) = tri.iter().position(|&x| x == v) {
             others.push(tri[(i + 1) % 3]);
             others.push(tri[(i + 2) % 3]);
