@@ -159,20 +159,18 @@ struct Node {
     next: u32,
     /// Its side of the zero set in the cut at hand (+1 or −1).
     label: i8,
-    /// Its bounding box when it was made (its vertices can have moved since, by at most
-    /// [`CutMesh::moved`]).
-    lo: DVec3,
-    hi: DVec3,
 }
 
-/// The input triangles by a uniform grid of their boxes, built once: a triangle is listed in
-/// every cell its box meets. Every later triangle lies within the box of the input triangle it
-/// was cut from, so it is found through that one.
+/// The input triangles by a uniform grid, built once: a triangle is listed in the cell of its
+/// box's centre (a search looks as far as the largest half box farther). Every later triangle
+/// lies within the box of the input triangle it was cut from, so it is found through that one.
 #[derive(Clone, Debug)]
 struct Grid {
     lo: DVec3,
     cell: f64,
     dims: [usize; 3],
+    /// The largest half extent of a triangle's box along each axis.
+    reach: DVec3,
     /// Cell `c`'s triangles are `items[start[c]..start[c + 1]]`.
     start: Vec<u32>,
     items: Vec<u32>,
@@ -189,6 +187,7 @@ impl Grid {
                 lo: DVec3::ZERO,
                 cell: 1.0,
                 dims: [1; 3],
+                reach: DVec3::ZERO,
                 start: vec![0, 0],
                 items: Vec::new(),
             };
@@ -210,32 +209,34 @@ impl Grid {
             }
             cell *= 1.5;
         }
+        let reach = boxes
+            .iter()
+            .fold(DVec3::ZERO, |m, b| m.max((b.1 - b.0) * 0.5));
         let mut grid = Grid {
             lo,
             cell,
             dims,
+            reach,
             start: Vec::new(),
             items: Vec::new(),
         };
         let cells = dims[0] * dims[1] * dims[2];
-        let spans: Vec<([usize; 3], [usize; 3])> = boxes
+        let of: Vec<u32> = boxes
             .iter()
-            .map(|b| (grid.index(b.0), grid.index(b.1)))
+            .map(|b| grid.cell(grid.index((b.0 + b.1) * 0.5)) as u32)
             .collect();
         let mut start = vec![0u32; cells + 1];
-        for &(a, z) in &spans {
-            grid.for_cells(a, z, |c| start[c + 1] += 1);
+        for &c in &of {
+            start[c as usize + 1] += 1;
         }
         for c in 0..cells {
             start[c + 1] += start[c];
         }
         let mut fill = start.clone();
-        let mut items = vec![0u32; start[cells] as usize];
-        for (t, &(a, z)) in spans.iter().enumerate() {
-            grid.for_cells(a, z, |c| {
-                items[fill[c] as usize] = t as u32;
-                fill[c] += 1;
-            });
+        let mut items = vec![0u32; boxes.len()];
+        for (t, &c) in of.iter().enumerate() {
+            items[fill[c as usize] as usize] = t as u32;
+            fill[c as usize] += 1;
         }
         grid.start = start;
         grid.items = items;
@@ -255,18 +256,6 @@ impl Grid {
 
     fn cell(&self, i: [usize; 3]) -> usize {
         (i[2] * self.dims[1] + i[1]) * self.dims[0] + i[0]
-    }
-
-    /// Calls `f` with every cell from index `a` to index `z` (inclusive) along every axis.
-    fn for_cells(&self, a: [usize; 3], z: [usize; 3], mut f: impl FnMut(usize)) {
-        for k in a[2]..=z[2] {
-            for j in a[1]..=z[1] {
-                let row = (k * self.dims[1] + j) * self.dims[0];
-                for i in a[0]..=z[0] {
-                    f(row + i);
-                }
-            }
-        }
     }
 
     fn items(&self, c: usize) -> &[u32] {
@@ -419,9 +408,8 @@ impl CutMesh {
             .fold(0.0f64, |m, p| m.max(p.abs().max_element()));
         let nodes = triangles
             .iter()
-            .zip(&boxes)
             .enumerate()
-            .map(|(t, (&corners, b))| Node {
+            .map(|(t, &corners)| Node {
                 corners,
                 origin: t as u32,
                 alive: true,
@@ -432,8 +420,6 @@ impl CutMesh {
                 extra: NONE,
                 next: NONE,
                 label: 0,
-                lo: b.0,
-                hi: b.1,
             })
             .collect();
         CutMesh {
@@ -515,14 +501,15 @@ impl CutMesh {
         centre: DVec3,
         radius: f64,
     ) -> Vec<u32> {
-        let grow = self.moved + self.tiny;
-        // Cells are of the input triangles' boxes: look as far as a triangle can have moved.
-        let (w, r) = (width + 2.0 * grow, radius + 2.0 * grow);
+        // No part of a triangle lies farther than this outside the box of its corners as they
+        // are, nor of those its pieces were made from.
+        let grow = 2.0 * self.moved + self.tiny;
         let grid = &self.grid;
-        let (a0, z0) = (
-            grid.index(centre - DVec3::splat(r)),
-            grid.index(centre + DVec3::splat(r)),
-        );
+        // The centres of input triangles' boxes that can hold such a part lie this much
+        // farther out.
+        let w = width + 2.0 * grow + normal.abs().dot(grid.reach);
+        let r = DVec3::splat(radius + 2.0 * grow) + grid.reach;
+        let (a0, z0) = (grid.index(centre - r), grid.index(centre + r));
         let axis = if normal.x.abs() >= normal.y.abs() && normal.x.abs() >= normal.z.abs() {
             0
         } else if normal.y.abs() >= normal.z.abs() {
@@ -570,20 +557,21 @@ impl CutMesh {
         let mut out = Vec::new();
         while let Some(t) = stack.pop() {
             let node = &self.nodes[t as usize];
-            if !box_meets(
-                node.lo, node.hi, grow, normal, origin, width, centre, radius,
-            ) {
+            // What points split off lies in the triangle as it was before: not below it now.
+            let mut e = node.extra;
+            while e != NONE {
+                stack.push(e);
+                e = self.nodes[e as usize].next;
+            }
+            let c = node.corners.map(|v| self.positions[v as usize]);
+            let (lo, hi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+            if !box_meets(lo, hi, grow, normal, origin, width, centre, radius) {
                 continue;
             }
             if node.alive {
                 out.push(t);
             } else {
                 stack.extend(node.first..node.first + u32::from(node.count));
-            }
-            let mut e = node.extra;
-            while e != NONE {
-                stack.push(e);
-                e = self.nodes[e as usize].next;
             }
         }
         out.sort_unstable_by_key(|&t| self.nodes[t as usize].key);
@@ -956,7 +944,6 @@ impl CutMesh {
 
     /// Makes a triangle; its number.
     fn add(&mut self, corners: [u32; 3], origin: u32, key: u128, depth: u8) -> u32 {
-        let c = corners.map(|v| self.positions[v as usize]);
         self.nodes.push(Node {
             corners,
             origin,
@@ -968,8 +955,6 @@ impl CutMesh {
             extra: NONE,
             next: NONE,
             label: 0,
-            lo: c[0].min(c[1]).min(c[2]),
-            hi: c[0].max(c[1]).max(c[2]),
         });
         (self.nodes.len() - 1) as u32
     }
