@@ -361,7 +361,8 @@ struct Wrapper<'a> {
     candidates: Vec<u32>,
     prev_pos: Vec<DVec3>,
     trace: march::Scratch,
-    /// Flood-fill labels for splitting the region into components.
+    /// Flood-fill labels for splitting the region into components (made the first time a
+    /// round has more than one loop).
     label_round: Vec<u32>,
     label: Vec<u32>,
 }
@@ -379,8 +380,8 @@ impl<'a> Wrapper<'a> {
             candidates: Vec::new(),
             prev_pos: Vec::new(),
             trace: march::Scratch::new(s.edge_count),
-            label_round: vec![0; nv],
-            label: vec![0; nv],
+            label_round: Vec::new(),
+            label: Vec::new(),
         }
     }
 
@@ -554,6 +555,11 @@ impl<'a> Wrapper<'a> {
         }
         if loops.is_empty() {
             return None;
+        }
+        if self.label_round.is_empty() {
+            let nv = self.s.positions.len();
+            self.label_round = vec![0; nv];
+            self.label = vec![0; nv];
         }
         // Grow the components of the remaining surface that the loops bound, all at once,
         // always the smallest so far: once all but one are complete and that one has grown

@@ -39,18 +39,21 @@ impl Surface {
         max_len: f64,
     ) -> Surface {
         let n = positions.len() as u32;
-        let mut positions = positions.to_vec();
-        let mut triangles: Vec<[u32; 3]> = triangles
-            .iter()
-            .copied()
-            .filter(|t| {
-                t.iter().all(|&v| v < n)
-                    && t[0] != t[1]
-                    && t[1] != t[2]
-                    && t[2] != t[0]
-                    && t.iter().all(|&v| positions[v as usize].is_finite())
-            })
-            .collect();
+        // Room for the midpoints the refinement adds (growing the list copies it).
+        let mut kept = Vec::with_capacity(2 * positions.len());
+        kept.extend_from_slice(positions);
+        let mut positions = kept;
+        // Nearly always every position is finite: then no corner needs looking at.
+        let finite = positions.iter().all(|p| p.is_finite());
+        let mut kept = Vec::with_capacity(triangles.len());
+        kept.extend(triangles.iter().copied().filter(|t| {
+            t.iter().all(|&v| v < n)
+                && t[0] != t[1]
+                && t[1] != t[2]
+                && t[2] != t[0]
+                && (finite || t.iter().all(|&v| positions[v as usize].is_finite()))
+        }));
+        let mut triangles = kept;
         let mut boundary: Vec<u32> = boundary.iter().copied().filter(|&v| v < n).collect();
         let max_sq = if max_len.is_finite() && max_len > 0.0 {
             max_len * max_len
@@ -266,7 +269,8 @@ fn refine(
     let mut longest: f64 = 0.0;
     // The triangles still to split, with the mask of their long edges.
     let mut active: Vec<([u32; 3], u8)> = Vec::new();
-    let mut done: Vec<[u32; 3]> = Vec::with_capacity(triangles.len());
+    // Room for the triangles splitting adds (growing the list copies it).
+    let mut done: Vec<[u32; 3]> = Vec::with_capacity(2 * triangles.len());
     for &t in triangles.iter() {
         match long_edges(positions, t, max_sq) {
             (0, l2) => {
