@@ -239,6 +239,7 @@ fn radix_sort<T: Copy + Default>(
 
 /// Which of a triangle's edges (`t[i]`–`t[i + 1]`, bit `i`) are longer than `sqrt(max_sq)`,
 /// and the longest one's squared length.
+#[inline(always)]
 fn long_edges(p: &[DVec3], t: [u32; 3], max_sq: f64) -> (u8, f64) {
     let mut mask = 0;
     let mut longest: f64 = 0.0;
