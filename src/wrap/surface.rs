@@ -46,13 +46,19 @@ impl Surface {
         // Nearly always every position is finite: then no corner needs looking at.
         let finite = positions.iter().all(|p| p.is_finite());
         let mut kept = Vec::with_capacity(triangles.len());
-        kept.extend(triangles.iter().copied().filter(|t| {
-            t.iter().all(|&v| v < n)
-                && t[0] != t[1]
-                && t[1] != t[2]
-                && t[2] != t[0]
+        for &t in triangles {
+            let [a, b, c] = t;
+            if a < n
+                && b < n
+                && c < n
+                && a != b
+                && b != c
+                && c != a
                 && (finite || t.iter().all(|&v| positions[v as usize].is_finite()))
-        }));
+            {
+                kept.push(t);
+            }
+        }
         let mut triangles = kept;
         let mut boundary: Vec<u32> = boundary.iter().copied().filter(|&v| v < n).collect();
         let max_sq = if max_len.is_finite() && max_len > 0.0 {
