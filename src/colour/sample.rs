@@ -164,6 +164,7 @@ impl<'a> FacePaint<'a> {
 
 /// Bilinear lookup of `texture` at `(u, v)`; v = 0 is the bottom row of the image (OBJ).
 /// Coordinates outside 0..1 repeat. `None` for an empty or malformed texture.
+#[inline]
 pub fn sample_texture(texture: &Texture, u: f64, v: f64) -> Option<[u8; 3]> {
     let (w, h) = (texture.width as usize, texture.height as usize);
     if w == 0 || h == 0 || texture.rgb.len() < w * h * 3 || !u.is_finite() || !v.is_finite() {
