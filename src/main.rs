@@ -245,6 +245,7 @@ fn parse_swatch(text: &str) -> std::result::Result<Swatch, String> {
 }
 
 fn main() -> ExitCode {
+    keep_freed_memory();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
@@ -256,6 +257,25 @@ fn main() -> ExitCode {
             // Not eprintln!: it panics when standard error is closed.
             let _ = writeln!(std::io::stderr(), "knit3d: {e}");
             ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+/// Asks glibc's allocator to keep the memory a run frees for the run's next allocations. By
+/// default a block of 128 KiB or more is mapped on its own and unmapped when freed, and free
+/// memory at the heap's top is handed back past 128 KiB: `generate` makes and drops buffers of
+/// that size patch after patch, and every one came back as fresh pages, each faulted in and
+/// cleared by the kernel again (a fifth of Spot's page faults). A run is short, so holding on
+/// to what it freed costs nothing after it exits. Elsewhere (musl, macOS) there is no such knob.
+fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        // Blocks up to 32 MiB come from the heap; up to 64 MiB of free top stays mapped.
+        // SAFETY: mallopt only sets the allocator's parameters, before anything is allocated
+        // on another thread.
+        unsafe {
+            libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+            libc::mallopt(libc::M_TRIM_THRESHOLD, 64 << 20);
         }
     }
 }
