@@ -168,6 +168,8 @@ struct Node {
 struct Grid {
     lo: DVec3,
     cell: f64,
+    /// 1 / `cell`.
+    inverse: f64,
     dims: [usize; 3],
     /// The largest half extent of a triangle's box along each axis.
     reach: DVec3,
@@ -177,15 +179,14 @@ struct Grid {
 }
 
 impl Grid {
-    fn new(boxes: &[(DVec3, DVec3)]) -> Grid {
-        let (lo, hi) = boxes.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(lo, hi), b| (lo.min(b.0), hi.max(b.1)),
-        );
-        if boxes.is_empty() {
+    /// The grid of triangles with box centres `centres`, all boxes within `lo..hi`, none with a
+    /// half extent above `reach`.
+    fn new(centres: &[DVec3], lo: DVec3, hi: DVec3, reach: DVec3) -> Grid {
+        if centres.is_empty() {
             return Grid {
                 lo: DVec3::ZERO,
                 cell: 1.0,
+                inverse: 1.0,
                 dims: [1; 3],
                 reach: DVec3::ZERO,
                 start: vec![0, 0],
@@ -197,7 +198,7 @@ impl Grid {
         // About one cell a triangle, at most four.
         let floor = (diag * 1e-3).max(f64::MIN_POSITIVE);
         let volume = extent.x.max(floor) * extent.y.max(floor) * extent.z.max(floor);
-        let n = boxes.len();
+        let n = centres.len();
         let mut cell = (volume / n as f64).cbrt().max(diag * 1e-4);
         let mut dims;
         loop {
@@ -209,21 +210,19 @@ impl Grid {
             }
             cell *= 1.5;
         }
-        let reach = boxes
-            .iter()
-            .fold(DVec3::ZERO, |m, b| m.max((b.1 - b.0) * 0.5));
         let mut grid = Grid {
             lo,
             cell,
+            inverse: 1.0 / cell,
             dims,
             reach,
             start: Vec::new(),
             items: Vec::new(),
         };
         let cells = dims[0] * dims[1] * dims[2];
-        let of: Vec<u32> = boxes
+        let of: Vec<u32> = centres
             .iter()
-            .map(|b| grid.cell(grid.index((b.0 + b.1) * 0.5)) as u32)
+            .map(|&c| grid.cell(grid.index(c)) as u32)
             .collect();
         let mut start = vec![0u32; cells + 1];
         for &c in &of {
@@ -233,7 +232,7 @@ impl Grid {
             start[c + 1] += start[c];
         }
         let mut fill = start.clone();
-        let mut items = vec![0u32; boxes.len()];
+        let mut items = vec![0u32; n];
         for (t, &c) in of.iter().enumerate() {
             items[fill[c as usize] as usize] = t as u32;
             fill[c as usize] += 1;
@@ -251,7 +250,7 @@ impl Grid {
     /// The cell of coordinate `x` along `axis`, clamped to the grid (a cast saturates: below
     /// the grid and NaN give 0).
     fn along(&self, axis: usize, x: f64) -> usize {
-        (((x - self.lo[axis]) / self.cell) as usize).min(self.dims[axis] - 1)
+        (((x - self.lo[axis]) * self.inverse) as usize).min(self.dims[axis] - 1)
     }
 
     fn cell(&self, i: [usize; 3]) -> usize {
@@ -291,6 +290,8 @@ pub(crate) struct CutMesh {
     search: u32,
     /// The number of the next top-level triangle's place (see [`Node::key`]).
     next_rank: u64,
+    /// After [`CutMesh::finish`], per triangle, its number in the flat list.
+    index_of: Vec<u32>,
 }
 
 /// The cut mesh as a flat list of triangles, in order, when cutting is done.
@@ -395,14 +396,21 @@ fn box_meets(
 impl CutMesh {
     pub(crate) fn new(positions: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> CutMesh {
         let n = positions.len();
-        let boxes: Vec<(DVec3, DVec3)> = triangles
-            .iter()
-            .map(|t| {
-                let c = t.map(|v| positions[v as usize]);
-                (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
-            })
-            .collect();
-        let longest = boxes.iter().map(|b| b.0.distance(b.1)).fold(0.0, f64::max);
+        // One pass over the triangles' boxes: their centres, bounds, largest half extent.
+        let mut centres: Vec<DVec3> = Vec::with_capacity(triangles.len());
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        let mut half = DVec3::ZERO;
+        let mut diagonal = 0.0f64;
+        for t in &triangles {
+            let c = t.map(|v| positions[v as usize]);
+            let (a, b) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+            centres.push((a + b) * 0.5);
+            lo = lo.min(a);
+            hi = hi.max(b);
+            half = half.max((b - a) * 0.5);
+            diagonal = diagonal.max((b - a).length_squared());
+        }
+        let longest = diagonal.sqrt();
         let scale = positions
             .iter()
             .fold(0.0f64, |m, p| m.max(p.abs().max_element()));
@@ -423,7 +431,7 @@ impl CutMesh {
             })
             .collect();
         CutMesh {
-            grid: Grid::new(&boxes),
+            grid: Grid::new(&centres, lo, hi, half),
             tops: (0..triangles.len() as u32).collect(),
             seen: vec![0; triangles.len()],
             nodes,
@@ -433,6 +441,7 @@ impl CutMesh {
             local: vec![NONE; n],
             search: 0,
             next_rank: triangles.len() as u64,
+            index_of: Vec::new(),
             positions,
             cut: FastSet::default(),
             pinned: vec![false; n],
@@ -462,18 +471,82 @@ impl CutMesh {
         out
     }
 
-    /// The cut mesh as a flat list of triangles, in order.
-    pub(crate) fn finish(self) -> Refined {
+    /// The cut mesh as a flat list of triangles, in order (the cut mesh is kept to answer
+    /// [`CutMesh::nearest_candidates`] in its numbers).
+    pub(crate) fn finish(&mut self) -> Refined {
         let order = self.in_order();
+        self.index_of = vec![NONE; self.nodes.len()];
+        for (i, &t) in order.iter().enumerate() {
+            self.index_of[t as usize] = i as u32;
+        }
         Refined {
             triangles: order.iter().map(|&t| self.corners(t)).collect(),
             origin: order
                 .iter()
                 .map(|&t| self.nodes[t as usize].origin)
                 .collect(),
-            positions: self.positions,
-            cut: self.cut,
+            positions: self.positions.clone(),
+            cut: self.cut.clone(),
         }
+    }
+
+    /// After [`CutMesh::finish`]: the smallest squared distance from `p` to a corner of a
+    /// triangle, and the triangles (by their numbers in the flat list, increasing) whose boxes
+    /// come no farther than it (squared); `None` for a point that is not finite or a mesh with
+    /// no triangle. The balls searched grow from a cell until they hold a triangle.
+    pub(crate) fn nearest_candidates(&mut self, p: DVec3) -> Option<(f64, Vec<u32>)> {
+        if !p.is_finite() || self.tops.is_empty() {
+            return None;
+        }
+        let far =
+            self.grid.lo + DVec3::from_array(self.grid.dims.map(|d| d as f64)) * self.grid.cell;
+        let whole = (p - self.grid.lo).abs().max((far - p).abs()).length()
+            + self.longest
+            + 2.0 * self.moved;
+        let corner = |positions: &[DVec3], tri: [u32; 3]| {
+            tri.iter()
+                .map(|&v| positions[v as usize].distance_squared(p))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mut reach = self.grid.cell;
+        let first = loop {
+            let found = self.near(DVec3::X, p, f64::INFINITY, p, reach);
+            if !found.is_empty() || reach > whole {
+                break found;
+            }
+            reach *= 2.0;
+        };
+        // No corner is nearer than the nearest of any triangle's: the one nearest of all has a
+        // box within that distance.
+        let start = first
+            .iter()
+            .map(|&t| corner(&self.positions, self.corners(t)))
+            .fold(f64::INFINITY, f64::min);
+        if !start.is_finite() {
+            // Too far for squares: every triangle is measured.
+            return Some((start, (0..self.in_order().len() as u32).collect()));
+        }
+        let near = self.near(
+            DVec3::X,
+            p,
+            f64::INFINITY,
+            p,
+            start.sqrt() * (1.0 + 1e-9) + self.tiny,
+        );
+        let bound = near
+            .iter()
+            .map(|&t| corner(&self.positions, self.corners(t)))
+            .fold(f64::INFINITY, f64::min);
+        let within = near
+            .into_iter()
+            .filter(|&t| {
+                let c = self.corners(t).map(|v| self.positions[v as usize]);
+                let (lo, hi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+                (lo - p).max(p - hi).max(DVec3::ZERO).length_squared() <= bound
+            })
+            .map(|t| self.index_of[t as usize])
+            .collect();
+        Some((bound, within))
     }
 
     /// Mean edge length (over triangle sides), 0 for an empty mesh.

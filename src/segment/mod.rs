@@ -192,7 +192,8 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
         }
     }
 
-    let cm = cm.finish();
+    let mut cut = cm;
+    let cm = cut.finish();
     let (pieces, piece_of) = build::pieces(&cm);
     // Names: from the seam file, else from the groups, else "patch k" from the largest down.
     let mut names: Vec<Option<String>> = vec![None; pieces.len()];
@@ -205,7 +206,7 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
             .iter()
             .map(|named| DVec3::from_array(named.inside))
             .collect();
-        let nearest = nearest_pieces(&cm, &piece_of, &points);
+        let nearest = nearest_pieces(&mut cut, &cm, &piece_of, &points);
         for (k, named) in file.patches.iter().enumerate() {
             let Some(p) = nearest[k] else {
                 continue;
@@ -332,50 +333,24 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
 
 /// For each point, the piece of the cut mesh's triangle nearest to it (`None` for a point that
 /// is not finite, or an empty mesh): the piece of the triangle [`SurfaceIndex::closest`]
-/// finds. One pass over the triangles for all the points keeps, per point, those whose
-/// bounding box comes no farther than the nearest corner seen; the nearest among them are
-/// measured exactly. When triangles of two pieces are exactly as near (the point is on a
-/// seam), the index is built and asked, as it always was.
-fn nearest_pieces(cm: &Refined, piece_of: &[usize], points: &[DVec3]) -> Vec<Option<usize>> {
+/// finds. The triangles whose boxes come no farther than the nearest corner of any triangle
+/// (found through the cut's grid) are measured exactly. When triangles of two pieces are
+/// exactly as near (the point is on a seam), the index is built and asked, as it always was.
+fn nearest_pieces(
+    cut: &mut CutMesh,
+    cm: &Refined,
+    piece_of: &[usize],
+    points: &[DVec3],
+) -> Vec<Option<usize>> {
     let corners = |t: usize| cm.triangles[t].map(|v| cm.positions[v as usize]);
-    // Per point: the smallest distance to a corner so far (no triangle is nearer than its
-    // corners, so the nearest triangle's box lies within it) and the triangles whose boxes do.
-    let mut bound = vec![f64::INFINITY; points.len()];
-    let mut candidates: Vec<Vec<(f64, u32)>> = vec![Vec::new(); points.len()];
-    for t in 0..cm.triangles.len() {
-        let c = corners(t);
-        let (lo, hi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
-        for (k, &p) in points.iter().enumerate() {
-            let to_box = (lo - p).max(p - hi).max(DVec3::ZERO).length_squared();
-            if to_box > bound[k] {
-                continue;
-            }
-            let corner = c
-                .iter()
-                .map(|q| q.distance_squared(p))
-                .fold(f64::INFINITY, f64::min);
-            if corner < bound[k] {
-                bound[k] = corner;
-                let b = corner;
-                candidates[k].retain(|&(d, _)| d <= b);
-            }
-            candidates[k].push((to_box, t as u32));
-        }
-    }
     let mut index: Option<SurfaceIndex> = None;
     points
         .iter()
-        .enumerate()
-        .map(|(k, &p)| {
-            if !p.is_finite() || cm.triangles.is_empty() {
-                return None;
-            }
+        .map(|&p| {
+            let (_, candidates) = cut.nearest_candidates(p)?;
             // The exact nearest distance, and whether every triangle at it is in one piece.
             let mut best: Option<(f64, usize, bool)> = None;
-            for &(to_box, t) in &candidates[k] {
-                if to_box > bound[k] {
-                    continue;
-                }
+            for t in candidates {
                 let (q, _) = closest_on_triangle(p, &corners(t as usize));
                 let d = q.distance(p);
                 let piece = piece_of[t as usize];
