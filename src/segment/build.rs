@@ -127,34 +127,41 @@ fn links(tris: &[[u32; 3]], across: &[[u32; 3]], sides: &[u8]) -> (Vec<u32>, Vec
     }
     // Round each vertex across linked sides: the sides at corner j are j and j + 2.
     let mut wedge_of = vec![NONE; 3 * nt];
+    // The corner of triangle `o` at vertex `v`.
+    let corner_at = |o: u32, v: u32| {
+        let other = tris[o as usize];
+        3 * o
+            + if other[0] == v {
+                0
+            } else if other[1] == v {
+                1
+            } else {
+                2
+            }
+    };
     for seed in 0..3 * nt as u32 {
         if wedge_of[seed as usize] != NONE {
             continue;
         }
         wedge_of[seed as usize] = seed;
-        stack.push(seed);
-        while let Some(c) = stack.pop() {
+        let mut c = seed;
+        loop {
             let (t, j) = ((c / 3) as usize, (c % 3) as usize);
             let v = tris[t][j];
             let bits = sides[t];
-            for side in [j, (j + 2) % 3] {
-                if bits & (8 << side) == 0 {
-                    continue;
+            let before = if j == 0 { 2 } else { j - 1 };
+            for side in [j, before] {
+                if bits & (8 << side) != 0 {
+                    let oc = corner_at(across[t][side], v);
+                    if wedge_of[oc as usize] == NONE {
+                        wedge_of[oc as usize] = seed;
+                        stack.push(oc);
+                    }
                 }
-                let o = across[t][side];
-                let other = tris[o as usize];
-                let k = if other[0] == v {
-                    0
-                } else if other[1] == v {
-                    1
-                } else {
-                    2
-                };
-                let oc = 3 * o + k;
-                if wedge_of[oc as usize] == NONE {
-                    wedge_of[oc as usize] = seed;
-                    stack.push(oc);
-                }
+            }
+            match stack.pop() {
+                Some(next) => c = next,
+                None => break,
             }
         }
     }
@@ -265,19 +272,22 @@ fn build_piece(sides: &Sides, local_of_wedge: &mut [u32], pi: usize, members: Ve
         wedge_of,
     } = *sides;
     let tris = &mesh.triangles;
-    let mut positions: Vec<DVec3> = Vec::new();
+    // A closed patch has about half as many vertices as triangles.
+    let mut positions: Vec<DVec3> = Vec::with_capacity(members.len() / 2 + 3);
     let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(members.len());
     let mut area = 0.0;
     for &t in &members {
         let tri = tris[t as usize];
-        let local = [0, 1, 2].map(|i| {
-            let w = wedge_of[3 * t as usize + i] as usize;
+        let wedges = &wedge_of[3 * t as usize..3 * t as usize + 3];
+        let mut local = [0u32; 3];
+        for i in 0..3 {
+            let w = wedges[i] as usize;
             if local_of_wedge[w] == u32::MAX {
+                local_of_wedge[w] = positions.len() as u32;
                 positions.push(mesh.positions[tri[i] as usize]);
-                local_of_wedge[w] = (positions.len() - 1) as u32;
             }
-            local_of_wedge[w]
-        });
+            local[i] = local_of_wedge[w];
+        }
         let [a, b, c] = tri.map(|v| mesh.positions[v as usize]);
         area += 0.5 * (b - a).cross(c - a).length();
         triangles.push(local);
