@@ -162,8 +162,9 @@ struct Node {
 }
 
 /// The input triangles by a uniform grid, built once: a triangle is listed in the cell of its
-/// box's centre (a search looks as far as the largest half box farther). Every later triangle
-/// lies within the box of the input triangle it was cut from, so it is found through that one.
+/// box's centre (a search looks as far as the largest half box farther), but for the few
+/// larger than half a cell, which every search looks at. Every later triangle lies within the
+/// box of the input triangle it was cut from, so it is found through that one.
 #[derive(Clone, Debug)]
 struct Grid {
     lo: DVec3,
@@ -171,17 +172,19 @@ struct Grid {
     /// 1 / `cell`.
     inverse: f64,
     dims: [usize; 3],
-    /// The largest half extent of a triangle's box along each axis.
+    /// The largest half extent of a listed triangle's box along each axis.
     reach: DVec3,
+    /// The triangles larger than half a cell along some axis.
+    big: Vec<u32>,
     /// Cell `c`'s triangles are `items[start[c]..start[c + 1]]`.
     start: Vec<u32>,
     items: Vec<u32>,
 }
 
 impl Grid {
-    /// The grid of triangles with box centres `centres`, all boxes within `lo..hi`, none with a
-    /// half extent above `reach`.
-    fn new(centres: &[DVec3], lo: DVec3, hi: DVec3, reach: DVec3) -> Grid {
+    /// The grid of triangles with box centres `centres` and half extents `halves`, all boxes
+    /// within `lo..hi`, their mean largest half extent `mean`.
+    fn new(centres: &[DVec3], halves: &[DVec3], lo: DVec3, hi: DVec3, mean: f64) -> Grid {
         if centres.is_empty() {
             return Grid {
                 lo: DVec3::ZERO,
@@ -189,6 +192,7 @@ impl Grid {
                 inverse: 1.0,
                 dims: [1; 3],
                 reach: DVec3::ZERO,
+                big: Vec::new(),
                 start: vec![0, 0],
                 items: Vec::new(),
             };
@@ -199,7 +203,10 @@ impl Grid {
         let floor = (diag * 1e-3).max(f64::MIN_POSITIVE);
         let volume = extent.x.max(floor) * extent.y.max(floor) * extent.z.max(floor);
         let n = centres.len();
-        let mut cell = (volume / n as f64).cbrt().max(diag * 1e-4);
+        // Cells about four times a triangle's mean half extent (but not too many).
+        let mut cell = (4.0 * mean)
+            .max((volume / (4 * n) as f64).cbrt())
+            .max(diag * 1e-4);
         let mut dims;
         loop {
             dims = extent
@@ -215,16 +222,29 @@ impl Grid {
             cell,
             inverse: 1.0 / cell,
             dims,
-            reach,
+            reach: DVec3::ZERO,
+            big: Vec::new(),
             start: Vec::new(),
             items: Vec::new(),
         };
         let cells = dims[0] * dims[1] * dims[2];
+        let limit = 0.5 * cell;
+        // Per triangle, its cell (`cells` for a big one: listed apart).
         let of: Vec<u32> = centres
             .iter()
-            .map(|&c| grid.cell(grid.index(c)) as u32)
+            .zip(halves)
+            .enumerate()
+            .map(|(t, (&c, &h))| {
+                if h.max_element() > limit {
+                    grid.big.push(t as u32);
+                    cells as u32
+                } else {
+                    grid.reach = grid.reach.max(h);
+                    grid.cell(grid.index(c)) as u32
+                }
+            })
             .collect();
-        let mut start = vec![0u32; cells + 1];
+        let mut start = vec![0u32; cells + 2];
         for &c in &of {
             start[c as usize + 1] += 1;
         }
@@ -232,11 +252,14 @@ impl Grid {
             start[c + 1] += start[c];
         }
         let mut fill = start.clone();
-        let mut items = vec![0u32; n];
+        let mut items = vec![0u32; n - grid.big.len()];
         for (t, &c) in of.iter().enumerate() {
-            items[fill[c as usize] as usize] = t as u32;
-            fill[c as usize] += 1;
+            if (c as usize) < cells {
+                items[fill[c as usize] as usize] = t as u32;
+                fill[c as usize] += 1;
+            }
         }
+        start.truncate(cells + 1);
         grid.start = start;
         grid.items = items;
         grid
@@ -399,17 +422,20 @@ impl CutMesh {
         // One pass over the triangles' boxes: their centres, bounds, largest half extent.
         let mut centres: Vec<DVec3> = Vec::with_capacity(triangles.len());
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-        let mut half = DVec3::ZERO;
+        let mut halves: Vec<DVec3> = Vec::with_capacity(triangles.len());
+        let mut mean = 0.0f64;
         let mut diagonal = 0.0f64;
         for t in &triangles {
             let c = t.map(|v| positions[v as usize]);
             let (a, b) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
             centres.push((a + b) * 0.5);
+            halves.push((b - a) * 0.5);
             lo = lo.min(a);
             hi = hi.max(b);
-            half = half.max((b - a) * 0.5);
+            mean += 0.5 * (b - a).max_element();
             diagonal = diagonal.max((b - a).length_squared());
         }
+        let mean = mean / triangles.len().max(1) as f64;
         let longest = diagonal.sqrt();
         let scale = positions
             .iter()
@@ -431,7 +457,7 @@ impl CutMesh {
             })
             .collect();
         CutMesh {
-            grid: Grid::new(&centres, lo, hi, half),
+            grid: Grid::new(&centres, &halves, lo, hi, mean),
             tops: (0..triangles.len() as u32).collect(),
             seen: vec![0; triangles.len()],
             nodes,
@@ -598,7 +624,10 @@ impl CutMesh {
             self.seen.fill(0);
             self.search = 1;
         }
-        let mut stack: Vec<u32> = Vec::new();
+        let mut stack: Vec<u32> = grid.big.clone();
+        for &t in &grid.big {
+            self.seen[t as usize] = self.search;
+        }
         let span = |axis: usize, i: usize| {
             let x0 = grid.lo[axis] + i as f64 * grid.cell;
             let (p, q) = (normal[axis] * x0, normal[axis] * (x0 + grid.cell));
@@ -614,8 +643,8 @@ impl CutMesh {
                 // na · x_a lies in [no − w − (most of the rest), no + w − (least of it)].
                 let (p, q) = ((no - w - sb.1 - sc.1) / na, (no + w - sb.0 - sc.0) / na);
                 let (x0, x1) = (p.min(q), p.max(q));
-                let ka = grid.along(axis, x0).saturating_sub(1).max(a0[axis]);
-                let kz = grid.along(axis, x1).saturating_add(1).min(z0[axis]);
+                let ka = grid.along(axis, x0 - grow).max(a0[axis]);
+                let kz = grid.along(axis, x1 + grow).min(z0[axis]);
                 for ka in ka..=kz {
                     at[axis] = ka;
                     for &t in grid.items(grid.cell(at)) {
