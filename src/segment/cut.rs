@@ -536,7 +536,7 @@ impl CutMesh {
         };
         let mut reach = self.grid.cell;
         let first = loop {
-            let found = self.near(DVec3::X, p, f64::INFINITY, p, reach);
+            let found = self.near_any(DVec3::X, p, f64::INFINITY, p, reach);
             if !found.is_empty() || reach > whole {
                 break found;
             }
@@ -552,7 +552,7 @@ impl CutMesh {
             // Too far for squares: every triangle is measured.
             return Some((start, (0..self.in_order().len() as u32).collect()));
         }
-        let near = self.near(
+        let near = self.near_any(
             DVec3::X,
             p,
             f64::INFINITY,
@@ -563,7 +563,7 @@ impl CutMesh {
             .iter()
             .map(|&t| corner(&self.positions, self.corners(t)))
             .fold(f64::INFINITY, f64::min);
-        let within = near
+        let mut within = near
             .into_iter()
             .filter(|&t| {
                 let c = self.corners(t).map(|v| self.positions[v as usize]);
@@ -571,7 +571,8 @@ impl CutMesh {
                 (lo - p).max(p - hi).max(DVec3::ZERO).length_squared() <= bound
             })
             .map(|t| self.index_of[t as usize])
-            .collect();
+            .collect::<Vec<u32>>();
+        within.sort_unstable();
         Some((bound, within))
     }
 
@@ -590,9 +591,10 @@ impl CutMesh {
     }
 
     /// The triangles alive whose boxes (grown by how far vertices moved) meet the slab
-    /// `|normal · (p − origin)| <= width` and the ball of `radius` around `centre`, in order:
-    /// the grid's cells along the plane within the ball, then down from their input triangles.
-    fn near(
+    /// `|normal · (p − origin)| <= width` and the ball of `radius` around `centre`, in no
+    /// order: the grid's cells along the plane within the ball, then down from their input
+    /// triangles.
+    fn near_any(
         &mut self,
         normal: DVec3,
         origin: DVec3,
@@ -676,6 +678,19 @@ impl CutMesh {
                 stack.extend(node.first..node.first + u32::from(node.count));
             }
         }
+        out
+    }
+
+    /// [`CutMesh::near_any`] in order.
+    fn near(
+        &mut self,
+        normal: DVec3,
+        origin: DVec3,
+        width: f64,
+        centre: DVec3,
+        radius: f64,
+    ) -> Vec<u32> {
+        let mut out = self.near_any(normal, origin, width, centre, radius);
         out.sort_unstable_by_key(|&t| self.nodes[t as usize].key);
         out
     }
