@@ -18,15 +18,15 @@ pub(crate) struct EdgePoint {
 /// Buffers [`trace`] works in, kept from one call to the next.
 #[derive(Default)]
 pub(crate) struct Scratch {
-    /// One entry per surface edge, all `u32::MAX` between calls: the point on each edge.
-    edge_point: Vec<u32>,
+    /// The point on each edge met so far in this call.
+    edge_points: EdgePoints,
     points: Vec<EdgePoint>,
-    used_edges: Vec<u32>,
     /// Up to two segments meet at a point; `links[p]` are the points joined to it.
     links: Vec<[u32; 2]>,
     segments: Vec<(u32, u32)>,
     visited: Vec<bool>,
     starts: Vec<usize>,
+    cycles: Vec<usize>,
     /// The loops' points one after the other, loop `l` at `walks[walk_start[l]..walk_start[l + 1]]`.
     walks: Vec<u32>,
     walk_start: Vec<usize>,
@@ -35,11 +35,66 @@ pub(crate) struct Scratch {
     votes: Vec<i64>,
 }
 
-impl Scratch {
-    pub fn new(edge_count: usize) -> Scratch {
-        Scratch {
-            edge_point: vec![u32::MAX; edge_count],
-            ..Scratch::default()
+/// The points found on edges in one call of [`trace`], by edge: an open-addressing table keyed
+/// by the edge's corners. A round's contour crosses a few hundred edges, so a table of its own
+/// size costs less than a slot per surface edge (to fill at the start and to find the edge's
+/// number in a neighbour list for each point); an entry counts only where it carries the
+/// call's number, so the table is never cleared.
+#[derive(Default)]
+struct EdgePoints {
+    slots: Vec<Slot>,
+    /// log2 of the number of slots.
+    bits: u32,
+    call: u32,
+}
+
+#[derive(Clone, Copy, Default)]
+struct Slot {
+    key: u64,
+    point: u32,
+    call: u32,
+}
+
+impl EdgePoints {
+    /// Starts a call that will hold at most `room` points.
+    fn begin(&mut self, room: usize) {
+        // At most half full, so a search ends after a probe or two.
+        let want = (2 * room).next_power_of_two().max(64);
+        if self.slots.len() < want || self.call == u32::MAX {
+            self.slots.clear();
+            self.slots.resize(want, Slot::default());
+            self.bits = want.trailing_zeros();
+            self.call = 0;
+        }
+        self.call += 1;
+    }
+
+    /// The point on the edge `a`–`b`: the one found before in this call, else `new()`'s.
+    #[inline(always)]
+    fn get_or(&mut self, a: u32, b: u32, new: impl FnOnce() -> u32) -> u32 {
+        let key = if a < b {
+            ((a as u64) << 32) | b as u64
+        } else {
+            ((b as u64) << 32) | a as u64
+        };
+        let mask = self.slots.len() - 1;
+        // Fibonacci hashing: the top bits of the key times 2^64 / φ.
+        let mut i = (key.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - self.bits)) as usize;
+        loop {
+            let slot = &mut self.slots[i];
+            if slot.call != self.call {
+                let point = new();
+                *slot = Slot {
+                    key,
+                    point,
+                    call: self.call,
+                };
+                return point;
+            }
+            if slot.key == key {
+                return slot.point;
+            }
+            i = (i + 1) & mask;
         }
     }
 }
@@ -60,13 +115,13 @@ pub(crate) fn trace(
     scratch: &mut Scratch,
 ) -> Vec<Vec<EdgePoint>> {
     let Scratch {
-        edge_point,
+        edge_points,
         points,
-        used_edges,
         links,
         segments,
         visited,
         starts,
+        cycles,
         walks,
         walk_start,
         at,
@@ -74,27 +129,22 @@ pub(crate) fn trace(
         votes,
     } = scratch;
     points.clear();
-    used_edges.clear();
     links.clear();
     segments.clear();
+    // A triangle puts a point on two of its edges.
+    edge_points.begin(2 * candidates.len());
 
     let mut point_on = |a: u32, b: u32, points: &mut Vec<EdgePoint>, links: &mut Vec<[u32; 2]>| {
-        let Some(e) = surface.edge(a, b) else {
-            return u32::MAX;
-        };
-        let slot = &mut edge_point[e as usize];
-        if *slot == u32::MAX {
+        edge_points.get_or(a, b, || {
             let (out, inn) = if inside(a) { (b, a) } else { (a, b) };
-            *slot = points.len() as u32;
             points.push(EdgePoint {
                 out,
                 inn,
                 pos: crossing(out, inn),
             });
             links.push([u32::MAX; 2]);
-            used_edges.push(e);
-        }
-        *slot
+            points.len() as u32 - 1
+        })
     };
 
     for &t in candidates {
@@ -112,7 +162,7 @@ pub(crate) fn trace(
         };
         let next = point_on(v[i], v[(i + 1) % 3], points, links);
         let prev = point_on(v[(i + 2) % 3], v[i], points, links);
-        if next == u32::MAX || prev == u32::MAX || next == prev {
+        if next == prev {
             continue;
         }
         // Inside on the left: leave a lone inside corner toward its preceding edge, enter a
@@ -132,9 +182,6 @@ pub(crate) fn trace(
             }
         }
     }
-    for &e in used_edges.iter() {
-        edge_point[e as usize] = u32::MAX;
-    }
 
     // Walk the links: open chains (only where a contour meets a mesh border, which a filled
     // patch does not have) from their ends first, then the cycles.
@@ -143,8 +190,15 @@ pub(crate) fn trace(
     visited.resize(n, false);
     let degree = |p: usize| links[p].iter().filter(|&&x| x != u32::MAX).count();
     starts.clear();
-    starts.extend((0..n).filter(|&p| degree(p) == 1));
-    starts.extend((0..n).filter(|&p| degree(p) == 2));
+    cycles.clear();
+    for p in 0..n {
+        match degree(p) {
+            1 => starts.push(p),
+            2 => cycles.push(p),
+            _ => {}
+        }
+    }
+    starts.append(cycles);
     walks.clear();
     walk_start.clear();
     walk_start.push(0);
@@ -214,5 +268,14 @@ pub(crate) fn loop_length(points: &[DVec3]) -> f64 {
     let n = points.len();
     (0..n)
         .map(|i| points[i].distance(points[(i + 1) % n]))
+        .sum()
+}
+
+/// The length of a contour: what [`loop_length`] gives for its points' positions (the same
+/// sums in the same order), without a list of them.
+pub(crate) fn contour_length(points: &[EdgePoint]) -> f64 {
+    let n = points.len();
+    (0..n)
+        .map(|i| points[i].pos.distance(points[(i + 1) % n].pos))
         .sum()
 }

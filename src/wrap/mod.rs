@@ -21,7 +21,7 @@ use glam::DVec3;
 use crate::Warning;
 use crate::segment::{Patch, Topology};
 
-use march::{EdgePoint, loop_length};
+use march::{EdgePoint, contour_length, loop_length};
 use nearest::PolylineDistance;
 use surface::Surface;
 
@@ -379,7 +379,7 @@ impl<'a> Wrapper<'a> {
             outside_seeds: Vec::new(),
             candidates: Vec::new(),
             prev_pos: Vec::new(),
-            trace: march::Scratch::new(s.edge_count),
+            trace: march::Scratch::default(),
             label_round: Vec::new(),
             label: Vec::new(),
         }
@@ -547,9 +547,7 @@ impl<'a> Wrapper<'a> {
         loops: Vec<Vec<EdgePoint>>,
         round: u32,
     ) -> Option<(Vec<EdgePoint>, Vec<Other>)> {
-        let valid = |l: &Vec<EdgePoint>| {
-            l.len() >= 3 && loop_length(&l.iter().map(|p| p.pos).collect::<Vec<_>>()) > 1e-9
-        };
+        let valid = |l: &Vec<EdgePoint>| l.len() >= 3 && contour_length(l) > 1e-9;
         if loops.len() == 1 && valid(&loops[0]) {
             return loops.into_iter().next().map(|l| (l, Vec::new()));
         }
@@ -665,10 +663,7 @@ impl<'a> Wrapper<'a> {
                 }
             }
         }
-        let lengths: Vec<f64> = loops
-            .iter()
-            .map(|l| loop_length(&l.iter().map(|p| p.pos).collect::<Vec<_>>()))
-            .collect();
+        let lengths: Vec<f64> = loops.iter().map(|l| contour_length(l)).collect();
         // The component still growing (if any) is larger than every complete one.
         let area_of = |c: u32| {
             let comp = &comps[c as usize];

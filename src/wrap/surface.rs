@@ -17,14 +17,13 @@ pub(crate) struct Surface {
     pub vertex_area: Vec<f64>,
     /// Longest edge after refinement.
     pub max_edge: f64,
-    /// CSR adjacency: the neighbours of `v` are `nbr[nbr_start[v]..nbr_start[v + 1]]`, sorted.
-    /// The edge from `a` to a larger `b` is numbered by the place of `b` in `nbr`.
-    nbr_start: Vec<u32>,
+    /// Adjacency: the neighbours of `v` are `nbr[r[0]..r[1]]` for `r = nbr_range[v]`, sorted
+    /// (each list has room for two entries per triangle round its vertex, and some left unused).
+    nbr_range: Vec<[u32; 2]>,
     nbr: Vec<u32>,
     /// CSR vertex to triangles.
     tri_start: Vec<u32>,
     tri: Vec<u32>,
-    pub edge_count: usize,
 }
 
 impl Surface {
@@ -45,59 +44,57 @@ impl Surface {
         let mut positions = kept;
         // Nearly always every position is finite: then no corner needs looking at.
         let finite = positions.iter().all(|p| p.is_finite());
-        let mut kept = Vec::with_capacity(triangles.len());
-        for &t in triangles {
+        let valid = |t: [u32; 3], positions: &[DVec3]| {
             let [a, b, c] = t;
-            if a < n
+            a < n
                 && b < n
                 && c < n
                 && a != b
                 && b != c
                 && c != a
                 && (finite || t.iter().all(|&v| positions[v as usize].is_finite()))
-            {
-                kept.push(t);
-            }
-        }
-        let mut triangles = kept;
+        };
         let mut boundary: Vec<u32> = boundary.iter().copied().filter(|&v| v < n).collect();
         let max_sq = if max_len.is_finite() && max_len > 0.0 {
             max_len * max_len
         } else {
             f64::INFINITY
         };
-        let max_edge = refine(&mut positions, &mut triangles, &mut boundary, max_sq).sqrt();
+        let Finished {
+            triangles,
+            count,
+            area: vertex_area,
+            longest,
+        } = refine(&mut positions, triangles, valid, &mut boundary, max_sq);
+        let max_edge = longest.sqrt();
         let nv = positions.len();
-        let mut tri_start = vec![0u32; nv + 1];
-        for t in &triangles {
-            for &v in t {
-                tri_start[v as usize + 1] += 1;
-            }
-        }
-        for i in 0..nv {
-            tri_start[i + 1] += tri_start[i];
-        }
-        let mut fill = tri_start.clone();
-        let mut tri = vec![0u32; triangles.len() * 3];
-        let mut vertex_area = vec![0.0; nv];
+        // Vertex to triangles by counting (the counts came with the triangles): each list in
+        // triangle order. Beside each entry, the triangle's two other corners in its winding,
+        // so the adjacency below reads them in order instead of looking the triangle up.
+        let mut tri_start = Vec::with_capacity(nv + 1);
+        tri_start.push(0u32);
+        let mut sum = 0;
+        tri_start.extend(count.iter().map(|&c| {
+            sum += c;
+            sum
+        }));
+        let mut fill = count;
+        fill.copy_from_slice(&tri_start[..nv]);
+        let mut tri = vec![0u32; 3 * triangles.len()];
+        let mut others = vec![[0u32; 2]; 3 * triangles.len()];
         for (ti, t) in triangles.iter().enumerate() {
-            let (a, b, c) = (
-                positions[t[0] as usize],
-                positions[t[1] as usize],
-                positions[t[2] as usize],
-            );
-            let third = (b - a).cross(c - a).length() / 6.0;
-            for &v in t {
-                tri[fill[v as usize] as usize] = ti as u32;
-                fill[v as usize] += 1;
-                vertex_area[v as usize] += third;
+            for (v, o) in [
+                (t[0], [t[1], t[2]]),
+                (t[1], [t[2], t[0]]),
+                (t[2], [t[0], t[1]]),
+            ] {
+                let f = &mut fill[v as usize];
+                tri[*f as usize] = ti as u32;
+                others[*f as usize] = o;
+                *f += 1;
             }
         }
-        let Adjacency {
-            nbr_start,
-            nbr,
-            edge_count,
-        } = Adjacency::new(&triangles, &tri_start, &tri);
+        let Adjacency { nbr_range, nbr } = Adjacency::new(&tri_start, &others);
 
         Surface {
             positions,
@@ -105,91 +102,62 @@ impl Surface {
             boundary,
             vertex_area,
             max_edge,
-            nbr_start,
+            nbr_range,
             nbr,
             tri_start,
             tri,
-            edge_count: edge_count as usize,
         }
     }
 
     pub fn neighbours(&self, v: u32) -> &[u32] {
-        &self.nbr[self.nbr_start[v as usize] as usize..self.nbr_start[v as usize + 1] as usize]
+        let [lo, hi] = self.nbr_range[v as usize];
+        &self.nbr[lo as usize..hi as usize]
     }
 
     pub fn triangles_of(&self, v: u32) -> &[u32] {
         &self.tri[self.tri_start[v as usize] as usize..self.tri_start[v as usize + 1] as usize]
     }
-
-    /// The index of the edge between `a` and `b`, if they are neighbours.
-    pub fn edge(&self, a: u32, b: u32) -> Option<u32> {
-        let (a, b) = if a < b { (a, b) } else { (b, a) };
-        let lo = self.nbr_start[a as usize] as usize;
-        let hi = self.nbr_start[a as usize + 1] as usize;
-        // A list is a handful long: a scan beats halving.
-        self.nbr[lo..hi]
-            .iter()
-            .position(|&x| x == b)
-            .map(|k| (lo + k) as u32)
-    }
 }
 
-/// Vertex adjacency in CSR form, built by counting (no sort at all). Every undirected edge is
-/// numbered by its place in the smaller vertex's list.
+/// Vertex adjacency, built by counting (no sort at all).
 struct Adjacency {
-    nbr_start: Vec<u32>,
+    nbr_range: Vec<[u32; 2]>,
     nbr: Vec<u32>,
-    edge_count: u32,
 }
 
 impl Adjacency {
-    /// From the triangles and the triangles round each vertex (`tri[tri_start[v]..]`).
+    /// From the triangles round each vertex: `others[tri_start[v]..tri_start[v + 1]]` holds, for
+    /// each triangle round `v`, its two other corners.
     #[inline(never)]
-    fn new(triangles: &[[u32; 3]], tri_start: &[u32], tri: &[u32]) -> Adjacency {
+    fn new(tri_start: &[u32], others: &[[u32; 2]]) -> Adjacency {
         let nv = tri_start.len() - 1;
-        // Each vertex's list with repeats: the two other corners of every triangle round it.
         // Going through the vertices in order and appending each to the lists of the other
         // corners of its triangles fills every list in ascending order, repeats side by side
-        // (a list gets `b` once for each triangle it shares with `b`): sorted without sorting,
-        // then compacted.
-        let mut fill: Vec<u32> = tri_start[..nv].iter().map(|&s| 2 * s).collect();
-        let mut sorted = vec![0u32; 2 * tri.len()];
+        // (a list gets `b` once for each triangle it shares with `b`): sorted without sorting.
+        // A repeat is the list's last entry, so it is dropped as it comes. Each list has room
+        // for two entries per triangle round its vertex, and stays where it is (closing the
+        // gaps would cost a pass over every list); while filling, a list's range holds where
+        // its next entry goes and the last entry it got.
+        let mut nbr_range: Vec<[u32; 2]> =
+            tri_start[..nv].iter().map(|&s| [2 * s, u32::MAX]).collect();
+        let mut nbr = vec![0u32; 2 * others.len()];
         for b in 0..nv {
             let v = b as u32;
-            for &t in &tri[tri_start[b] as usize..tri_start[b + 1] as usize] {
-                let [x, y, z] = triangles[t as usize];
-                let (p, q) = if x == v {
-                    (y, z)
-                } else if y == v {
-                    (z, x)
-                } else {
-                    (x, y)
-                };
-                for a in [p, q] {
-                    let f = &mut fill[a as usize];
-                    sorted[*f as usize] = v;
-                    *f += 1;
+            for pq in &others[tri_start[b] as usize..tri_start[b + 1] as usize] {
+                for &a in pq {
+                    let c = &mut nbr_range[a as usize];
+                    if c[1] != v {
+                        nbr[c[0] as usize] = v;
+                        c[0] += 1;
+                        c[1] = v;
+                    }
                 }
             }
         }
-        let mut nbr_start = vec![0u32; nv + 1];
-        let mut nbr = Vec::with_capacity(tri.len() + nv);
-        for v in 0..nv {
-            let mut last = u32::MAX;
-            for &u in &sorted[2 * tri_start[v] as usize..2 * tri_start[v + 1] as usize] {
-                if u != last {
-                    nbr.push(u);
-                    last = u;
-                }
-            }
-            nbr_start[v + 1] = nbr.len() as u32;
+        for (r, &s) in nbr_range.iter_mut().zip(tri_start) {
+            *r = [2 * s, r[0]];
         }
-        let edge_count = nbr.len() as u32;
-        Adjacency {
-            nbr_start,
-            nbr,
-            edge_count,
-        }
+        Adjacency { nbr_range, nbr }
     }
 }
 
@@ -199,101 +167,188 @@ fn edge_key(a: u32, b: u32) -> u64 {
     ((lo as u64) << 32) | hi as u64
 }
 
-/// Sorts `items` by `key` ascending (as `sort_unstable_by_key` does, but stable), a byte at
-/// a time from the lowest, passing over the bytes every key has alike (edge keys of a mesh
-/// of fewer than 65 536 vertices differ in four). `scratch` is working space.
-fn radix_sort<T: Copy + Default>(
-    items: &mut Vec<T>,
-    scratch: &mut Vec<T>,
-    key: impl Fn(&T) -> u64,
-) {
-    if items.len() < 64 {
-        items.sort_unstable_by_key(|x| key(x));
-        return;
-    }
-    let (mut any, mut all) = (0u64, u64::MAX);
-    for x in items.iter() {
-        let k = key(x);
-        any |= k;
-        all &= k;
-    }
-    let varying = any ^ all;
-    scratch.clear();
-    scratch.resize(items.len(), T::default());
-    for shift in (0..64).step_by(8) {
-        if (varying >> shift) & 0xff == 0 {
-            continue;
+/// Numbers the midpoints of a pass's long edges in the order of their keys, by counting:
+/// the edges are put in lists by their smaller corner (a counting sort over the corners'
+/// range), each list (a vertex's few long edges) is sorted by the larger corner by insertion,
+/// and the lists are read in order. Cheaper than sorting the keys: one counting pass, not one
+/// per byte that varies. Its buffers are kept from pass to pass.
+#[derive(Default)]
+struct Numbering {
+    /// Where each smaller corner's list ends, once filled.
+    end: Vec<u32>,
+    /// The edges by smaller corner: the larger corner and the place.
+    by_lo: Vec<[u32; 2]>,
+}
+
+impl Numbering {
+    /// For the long edges `long` (`[smaller corner, larger corner, place]`), lists the distinct
+    /// edges' keys in `split`, ascending, and sets `mids[place]` to `base` plus its edge's
+    /// place there.
+    fn number(&mut self, long: &[[u32; 3]], base: u32, split: &mut Vec<u64>, mids: &mut [u32]) {
+        split.clear();
+        let Some(lo_min) = long.iter().map(|e| e[0]).min() else {
+            return;
+        };
+        let lo_max = long.iter().map(|e| e[0]).max().unwrap_or(lo_min);
+        let span = (lo_max - lo_min) as usize + 1;
+        let end = &mut self.end;
+        end.clear();
+        end.resize(span, 0);
+        for e in long {
+            end[(e[0] - lo_min) as usize] += 1;
         }
-        let mut count = [0usize; 256];
-        for x in items.iter() {
-            count[((key(x) >> shift) & 0xff) as usize] += 1;
-        }
+        // Each list's start, then (each entry moving its list's cursor on) each list's end.
         let mut sum = 0;
-        for c in count.iter_mut() {
+        for c in end.iter_mut() {
             let here = *c;
             *c = sum;
             sum += here;
         }
-        for x in items.iter() {
-            let slot = &mut count[((key(x) >> shift) & 0xff) as usize];
-            scratch[*slot] = *x;
-            *slot += 1;
+        let by_lo = &mut self.by_lo;
+        by_lo.clear();
+        by_lo.resize(long.len(), [0; 2]);
+        for e in long {
+            let c = &mut end[(e[0] - lo_min) as usize];
+            by_lo[*c as usize] = [e[1], e[2]];
+            *c += 1;
         }
-        std::mem::swap(items, scratch);
+        let mut begin = 0;
+        for (i, &stop) in end.iter().enumerate() {
+            // Most corners in the range have no long edge.
+            if stop as usize == begin {
+                continue;
+            }
+            let list = &mut by_lo[begin..stop as usize];
+            begin = stop as usize;
+            for k in 1..list.len() {
+                let x = list[k];
+                let mut j = k;
+                while j > 0 && list[j - 1][0] > x[0] {
+                    list[j] = list[j - 1];
+                    j -= 1;
+                }
+                list[j] = x;
+            }
+            let lo = lo_min as u64 + i as u64;
+            let mut last = u32::MAX;
+            for &[hi, place] in list.iter() {
+                if hi != last {
+                    split.push((lo << 32) | hi as u64);
+                    last = hi;
+                }
+                mids[place as usize] = base + split.len() as u32 - 1;
+            }
+        }
     }
 }
 
-/// Which of a triangle's edges (`t[i]`–`t[i + 1]`, bit `i`) are longer than `sqrt(max_sq)`,
-/// and the longest one's squared length.
+/// A triangle measured: which of its edges (`t[i]`–`t[i + 1]`, bit `i`) are longer than
+/// `sqrt(max_sq)`, the longest one's squared length, and the two sides from its first corner
+/// (a finished triangle's area comes from them, so its corners are read once).
+struct Measured {
+    mask: u8,
+    longest: f64,
+    ab: DVec3,
+    ac: DVec3,
+}
+
 #[inline(always)]
-fn long_edges(p: &[DVec3], t: [u32; 3], max_sq: f64) -> (u8, f64) {
+fn measure(p: &[DVec3], t: [u32; 3], max_sq: f64) -> Measured {
+    let (a, b, c) = (p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]);
+    let (ab, ac) = (b - a, c - a);
+    // Each squared length has the bits `distance_squared` gives either way round (a difference
+    // taken the other way only changes its components' signs).
+    let l2 = [
+        ab.length_squared(),
+        (c - b).length_squared(),
+        ac.length_squared(),
+    ];
     let mut mask = 0;
     let mut longest: f64 = 0.0;
-    for i in 0..3 {
-        let l2 = p[t[i] as usize].distance_squared(p[t[(i + 1) % 3] as usize]);
-        if l2 > max_sq {
+    for (i, &l) in l2.iter().enumerate() {
+        if l > max_sq {
             mask |= 1 << i;
         }
-        longest = longest.max(l2);
+        longest = longest.max(l);
     }
-    (mask, longest)
+    Measured {
+        mask,
+        longest,
+        ab,
+        ac,
+    }
+}
+
+/// The triangles the refinement has finished, in their final order, and what is tallied per
+/// vertex as each is finished (in that order, so every sum comes out as a later pass over the
+/// triangles would make it, without that pass reading the positions again).
+struct Finished {
+    triangles: Vec<[u32; 3]>,
+    /// How many triangles are round each vertex.
+    count: Vec<u32>,
+    /// A third of the area of every triangle round each vertex.
+    area: Vec<f64>,
+    /// The squared length of the longest edge.
+    longest: f64,
+}
+
+impl Finished {
+    /// Finishes `t`, measured as `m`.
+    #[inline(always)]
+    fn push(&mut self, t: [u32; 3], m: &Measured) {
+        self.longest = self.longest.max(m.longest);
+        let third = m.ab.cross(m.ac).length() / 6.0;
+        for v in t {
+            self.count[v as usize] += 1;
+            self.area[v as usize] += third;
+        }
+        self.triangles.push(t);
+    }
 }
 
 /// Splits every edge longer than `sqrt(max_sq)` at its midpoint, pass after pass, keeping the
 /// mesh conforming (a triangle with one, two or three split edges becomes two, three or four)
 /// and the winding of every triangle. The boundary loop gets the midpoints of its split edges.
+/// Only the `input` triangles that are `valid` are kept.
 /// A triangle whose edges are all short is never looked at again (both triangles of a long
 /// edge have it), so a few long fan edges cost passes over their own triangles only.
-/// Returns the squared length of the longest edge of the refined mesh (each of its triangles'
-/// edges is measured as the triangle is made, so no pass over the edges is needed after).
+/// Each triangle's edges are measured as the triangle is made, so no pass over the edges is
+/// needed after.
 #[inline(never)]
 fn refine(
     positions: &mut Vec<DVec3>,
-    triangles: &mut Vec<[u32; 3]>,
+    input: &[[u32; 3]],
+    valid: impl Fn([u32; 3], &[DVec3]) -> bool,
     boundary: &mut Vec<u32>,
     max_sq: f64,
-) -> f64 {
-    let mut longest: f64 = 0.0;
+) -> Finished {
+    // Room for the triangles splitting adds (growing the list copies it).
+    // Sized for the vertices as they come (with room for the midpoints, as the positions).
+    let mut done = Finished {
+        triangles: Vec::with_capacity(2 * input.len()),
+        count: Vec::with_capacity(positions.capacity()),
+        area: Vec::with_capacity(positions.capacity()),
+        longest: 0.0,
+    };
+    done.count.resize(positions.len(), 0);
+    done.area.resize(positions.len(), 0.0);
     // The triangles still to split, with the mask of their long edges.
     let mut active: Vec<([u32; 3], u8)> = Vec::new();
-    // Room for the triangles splitting adds (growing the list copies it).
-    let mut done: Vec<[u32; 3]> = Vec::with_capacity(2 * triangles.len());
-    for &t in triangles.iter() {
-        match long_edges(positions, t, max_sq) {
-            (0, l2) => {
-                longest = longest.max(l2);
-                done.push(t);
-            }
-            (mask, _) => active.push((t, mask)),
+    for &t in input {
+        if !valid(t, positions) {
+            continue;
+        }
+        match measure(positions, t, max_sq) {
+            m if m.mask == 0 => done.push(t, &m),
+            m => active.push((t, m.mask)),
         }
     }
-    *triangles = done;
-    // The split edges, sorted, and the long edges of the active triangles (the key and the
-    // place `3 * triangle + edge`) sorted by key: each one's midpoint is numbered by its key's
-    // place among the split edges, with no search.
+    // The split edges, sorted, and the long edges of the active triangles (their corners,
+    // smaller first, and the place `3 * triangle + edge`): each one's midpoint is numbered by
+    // its edge's place among the split edges, with no search.
     let mut split: Vec<u64> = Vec::new();
-    let mut long: Vec<(u64, u32)> = Vec::new();
-    let mut sorting: Vec<(u64, u32)> = Vec::new();
+    let mut long: Vec<[u32; 3]> = Vec::new();
+    let mut numbering = Numbering::default();
     let mut mids: Vec<u32> = Vec::new();
     let mut next: Vec<([u32; 3], u8)> = Vec::new();
     // Each pass halves the longest edge; 40 passes cover any ratio of sizes a float holds.
@@ -305,22 +360,17 @@ fn refine(
         for (ti, &(t, mask)) in active.iter().enumerate() {
             for i in 0..3 {
                 if mask & (1 << i) != 0 {
-                    long.push((edge_key(t[i], t[(i + 1) % 3]), (3 * ti + i) as u32));
+                    let (a, b) = (t[i], t[(i + 1) % 3]);
+                    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+                    long.push([lo, hi, (3 * ti + i) as u32]);
                 }
             }
         }
-        radix_sort(&mut long, &mut sorting, |&(k, _)| k);
         let base = positions.len() as u32;
-        split.clear();
         mids.clear();
         mids.resize(3 * active.len(), u32::MAX);
-        for &(k, place) in &long {
-            if split.last() != Some(&k) {
-                split.push(k);
-            }
-            mids[place as usize] = base + split.len() as u32 - 1;
-        }
-        if triangles.len() + active.len() + 3 * split.len() > MAX_TRIANGLES {
+        numbering.number(&long, base, &mut split, &mut mids);
+        if done.triangles.len() + active.len() + 3 * split.len() > MAX_TRIANGLES {
             break;
         }
         positions.reserve(split.len());
@@ -328,6 +378,8 @@ fn refine(
             let (a, b) = ((k >> 32) as usize, (k & 0xffff_ffff) as usize);
             positions.push(0.5 * (positions[a] + positions[b]));
         }
+        done.count.resize(positions.len(), 0);
+        done.area.resize(positions.len(), 0.0);
         // Only a long edge can have been split (every long edge of an active triangle was).
         let mid = |a: u32, b: u32| -> Option<u32> {
             split
@@ -336,7 +388,7 @@ fn refine(
                 .map(|i| base + i as u32)
         };
         next.clear();
-        triangles.reserve(active.len() * 2);
+        done.triangles.reserve(active.len() * 2);
         for (ti, &(v, mask)) in active.iter().enumerate() {
             let mid_of = |i: usize| (mask & (1 << i) != 0).then(|| mids[3 * ti + i]);
             // Not `[0, 1, 2].map`: that calls the closure through a function per corner.
@@ -386,12 +438,9 @@ fn refine(
                 }
             };
             for &t in &out[..count] {
-                match long_edges(positions, t, max_sq) {
-                    (0, l2) => {
-                        longest = longest.max(l2);
-                        triangles.push(t);
-                    }
-                    (mask, _) => next.push((t, mask)),
+                match measure(positions, t, max_sq) {
+                    m if m.mask == 0 => done.push(t, &m),
+                    m => next.push((t, m.mask)),
                 }
             }
         }
@@ -411,10 +460,9 @@ fn refine(
     }
     // Whatever the guard left unrefined stays as it is.
     for &(t, _) in &active {
-        longest = longest.max(long_edges(positions, t, max_sq).1);
-        triangles.push(t);
+        done.push(t, &measure(positions, t, max_sq));
     }
-    longest
+    done
 }
 
 #[cfg(test)]
@@ -422,26 +470,31 @@ mod tests {
     use super::*;
 
     #[test]
-    fn radix_sort_sorts_as_sort_unstable() {
+    fn midpoints_are_numbered_in_the_order_of_their_keys() {
         let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
-        for len in [0, 5, 63, 64, 100, 1000, 5000] {
-            let keys: Vec<u64> = (0..len)
-                .map(|i| {
+        let mut numbering = Numbering::default();
+        for len in [0, 1, 5, 64, 100, 1000, 5000] {
+            // Edges among 300 vertices (many repeated), as a pass lists them.
+            let long: Vec<[u32; 3]> = (0..len)
+                .map(|place| {
                     x ^= x << 13;
                     x ^= x >> 7;
                     x ^= x << 17;
-                    match i % 3 {
-                        0 => x & 0x0000_ffff_0000_ffff,
-                        1 => x & 0x0f0f,
-                        _ => x,
-                    }
+                    let (a, b) = ((x % 300) as u32, ((x >> 20) % 299) as u32);
+                    let b = if b >= a { b + 1 } else { b };
+                    [a.min(b), a.max(b), place as u32]
                 })
                 .collect();
-            let mut expected = keys.clone();
-            expected.sort_unstable();
-            let mut sorted = keys;
-            radix_sort(&mut sorted, &mut Vec::new(), |&k| k);
-            assert_eq!(sorted, expected, "{len} keys");
+            let mut keys: Vec<u64> = long.iter().map(|e| edge_key(e[0], e[1])).collect();
+            keys.sort_unstable();
+            keys.dedup();
+            let (mut split, mut mids) = (Vec::new(), vec![u32::MAX; len]);
+            numbering.number(&long, 1000, &mut split, &mut mids);
+            assert_eq!(split, keys, "{len} edges");
+            for e in &long {
+                let k = keys.binary_search(&edge_key(e[0], e[1])).unwrap();
+                assert_eq!(mids[e[2] as usize], 1000 + k as u32);
+            }
         }
     }
 
@@ -472,7 +525,7 @@ mod tests {
         assert!((len - (8.0 + 4.0 * 2f64.sqrt())).abs() < 1e-9, "{len}");
         for i in 0..s.boundary.len() {
             let (a, b) = (s.boundary[i], s.boundary[(i + 1) % s.boundary.len()]);
-            assert!(s.edge(a, b).is_some());
+            assert!(s.neighbours(a).contains(&b) && s.neighbours(b).contains(&a));
         }
     }
 }
