@@ -107,16 +107,17 @@ fn diagonal(mesh: &Mesh) -> f64 {
 }
 
 /// Welds vertices within the tolerance on a grid of cell size = tolerance: a vertex only
-/// needs to look at its own and the 26 neighbouring cells. Greedy: each vertex joins the
+/// joins a vertex in its own or one of the 26 neighbouring cells. Greedy: each vertex joins the
 /// first earlier representative within reach — the first in the order of the cells (x, then
 /// y, then z) and, within a cell, the earliest — so the result follows the file's order.
 ///
 /// The vertices within reach of each other are found first, in one sweep over the vertices
-/// sorted by cell (nine pointers, one per neighbouring column of cells, only move forward);
-/// nearly every vertex has none, and the greedy pass then needs no lookups for it. A cell
-/// `(x, y, z)` is packed into one number, `x << 42 | y << 21 | z`, which orders as the triple:
-/// every coordinate lies in `0..=10^6` (a vertex is at most the diagonal, 10^6 tolerances,
-/// from the lowest corner), below 2^21.
+/// in order along a slanted direction (no axis, so that the many vertices a flat side or a
+/// grid puts at one coordinate are spread along it): a vertex within reach lies less than
+/// twice the reach further along it (more than rounding could make up), and nearly every
+/// vertex has none, so the greedy pass then needs no lookups for it. A cell `(x, y, z)` is packed into one number,
+/// `x << 42 | y << 21 | z`, which orders as the triple: every coordinate lies in `0..=10^6`
+/// (a vertex is at most the diagonal, 10^6 tolerances, from the lowest corner), below 2^21.
 fn weld(mut mesh: Mesh) -> Mesh {
     let tol = WELD_TOLERANCE * diagonal(&mesh);
     let n = mesh.positions.len();
@@ -132,42 +133,40 @@ fn weld(mut mesh: Mesh) -> Mesh {
             let [x, y, z] = [c.x, c.y, c.z].map(|v| (v as u64).min(MASK - 1));
             x << (2 * BITS) | y << BITS | z
         };
-        // Cell and vertex in one number: sorting it sorts by cell, then by vertex.
-        let mut sorted: Vec<u128> = mesh
-            .positions
+        let positions = &mesh.positions;
+        let cells: Vec<u64> = positions.iter().map(|&p| cell(p)).collect();
+        // Whether two cells are the same or neighbours: each coordinate at most one apart.
+        let neighbours = |a: u64, b: u64| {
+            (0..3).all(|k| ((a >> (BITS * k)) & MASK).abs_diff((b >> (BITS * k)) & MASK) <= 1)
+        };
+        // The slanted direction (weights 1, ρ⁻¹, ρ⁻² of the plastic number ρ, which no
+        // small whole numbers relate), measured from the lowest corner: never negative, so its
+        // bits order as it does. How far two vertices within reach can be along it.
+        const SLANT: DVec3 = DVec3::new(1.0, 0.754_877_666_246_693, 0.569_840_290_998_053);
+        let along: Vec<f64> = positions.iter().map(|&p| (p - lo).dot(SLANT)).collect();
+        let window = 2.0 * (SLANT.x + SLANT.y + SLANT.z) * tol;
+        // Position along the direction and vertex in one number: sorting it sorts by both.
+        let mut order: Vec<u128> = along
             .iter()
             .enumerate()
-            .map(|(i, &p)| u128::from(cell(p)) << 32 | i as u128)
+            .map(|(i, s)| u128::from(s.to_bits()) << 32 | i as u128)
             .collect();
-        sorted.sort_unstable();
+        order.sort_unstable();
         // (vertex, the cell of an earlier vertex within reach, that vertex).
         let mut near: Vec<(u32, u64, u32)> = Vec::new();
-        let mut column = [0usize; 9];
-        for &e in &sorted {
-            let (c, i) = ((e >> 32) as u64, e as u32);
-            let (x, y, z) = (c >> (2 * BITS), c >> BITS & MASK, c & MASK);
-            let p = mesh.positions[i as usize];
-            for (k, at) in column.iter_mut().enumerate() {
-                // A column at -1 holds no vertex.
-                let (Some(cx), Some(cy)) = (
-                    (x + k as u64 / 3).checked_sub(1),
-                    (y + k as u64 % 3).checked_sub(1),
-                ) else {
-                    continue;
-                };
-                let column = cx << (2 * BITS) | cy << BITS;
-                let (first, last) = (column | z.saturating_sub(1), column | (z + 1));
-                while *at < sorted.len() && ((sorted[*at] >> 32) as u64) < first {
-                    *at += 1;
+        for (at, &e) in order.iter().enumerate() {
+            let i = e as u32;
+            let s = along[i as usize];
+            for &f in &order[at + 1..] {
+                let k = f as u32;
+                if along[k as usize] - s > window {
+                    break;
                 }
-                for &f in sorted[*at..]
-                    .iter()
-                    .take_while(|f| (*f >> 32) as u64 <= last)
+                let (i, j) = (i.max(k), i.min(k));
+                if neighbours(cells[i as usize], cells[j as usize])
+                    && positions[j as usize].distance(positions[i as usize]) <= tol
                 {
-                    let j = f as u32;
-                    if j < i && mesh.positions[j as usize].distance(p) <= tol {
-                        near.push((i, (f >> 32) as u64, j));
-                    }
+                    near.push((i, cells[j as usize], j));
                 }
             }
         }
@@ -892,6 +891,33 @@ mod tests {
         let reps = map.iter().max().unwrap() + 1;
         assert!((reps as usize) < positions.len() * 2 / 3, "{reps}");
         assert_eq!(welded.positions.len(), reps as usize);
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            assert_eq!(welded.triangles[t], tri.map(|v| map[v as usize]));
+        }
+    }
+
+    #[test]
+    fn welding_a_flat_grid_follows_the_rule() {
+        // Every vertex of a grid on the plane x = 0 (all at one x, in rows at one y and
+        // columns at one z), each written twice, the second a little off or a tolerance away.
+        let mut positions = Vec::new();
+        for k in 0..3 {
+            for (i, j) in (0..30).flat_map(|i| (0..30).map(move |j| (i, j))) {
+                let off = [0.0, 3e-7, 1.5e-6][k] * (1 + (i * j) % 3) as f64;
+                positions.push(DVec3::new(0.0, i as f64 / 29.0 + off, j as f64 / 29.0));
+            }
+        }
+        let n = positions.len() as u32;
+        let mesh = Mesh {
+            triangles: (0..n / 3).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
+            positions: positions.clone(),
+            ..Mesh::default()
+        };
+        let (lo, _) = mesh.bounds();
+        let tol = WELD_TOLERANCE * diagonal(&mesh);
+        let map = weld_map_by_rule(&positions, tol, lo, true);
+        let welded = weld(mesh.clone());
+        assert!(welded.positions.len() < positions.len(), "nothing welded");
         for (t, tri) in mesh.triangles.iter().enumerate() {
             assert_eq!(welded.triangles[t], tri.map(|v| map[v as usize]));
         }

@@ -39,6 +39,20 @@ pub(crate) fn counts(
     round: &[bool],
     min_round: usize,
 ) -> Vec<usize> {
+    counts_bounded(want, chain, ring, step, round, min_round, true)
+}
+
+/// [`counts`], with the bound of the states worth measuring (`bounded`) or without (every
+/// state measured, for the tests to compare with).
+fn counts_bounded(
+    want: &[usize],
+    chain: Option<usize>,
+    ring: usize,
+    step: usize,
+    round: &[bool],
+    min_round: usize,
+    bounded: bool,
+) -> Vec<usize> {
     let len = want.len();
     if len == 0 {
         return Vec::new();
@@ -105,31 +119,82 @@ pub(crate) fn counts(
     };
     cost.push((lo[0]..=hi[0]).map(|c| fidelity(0, c) + start(c)).collect());
     from.push(vec![0; hi[0] - lo[0] + 1]);
+    // The counts the round below may have for a count c of round r.
+    let reach_below = |r: usize, c: usize| {
+        if r == 1 {
+            (c.div_ceil(2), 2 * c)
+        } else {
+            (
+                c.saturating_sub(step).max(c.div_ceil(2)),
+                (c + step).min(2 * c),
+            )
+        }
+    };
+    // Whether round r wants clean repeats, and what a repeat that is not clean costs there.
+    let repeats = |r: usize| (round.get(r).copied().unwrap_or(false), clean_penalty(r));
+    // The cost of count c worked over count p below, from `below`, the cost of p: the change
+    // and, where clean repeats are wanted, the penalty of one that is not.
+    let over = |below: f64, p: usize, c: usize, (even, penalty): (bool, f64)| -> f64 {
+        let d = c.abs_diff(p);
+        let mut k = below + CHANGE * d as f64;
+        if even && d > 0 && (d == 1 || !p.is_multiple_of(d)) {
+            k += penalty;
+        }
+        k
+    };
+    // Costs only grow along a path, so a (round, count) dearer than some whole path is on no
+    // cheapest one: it is left at infinity (not worked out) and, as the round below, not
+    // looked at. The chosen path's states cost no more than that path, so each is found as
+    // it would be without the bound, while any other state can only come out dearer (a least
+    // over fewer candidates): the same counts, from far fewer states measured.
+    let bound = if !bounded {
+        f64::INFINITY
+    } else {
+        // The path: round 1 at its cheapest count, each next round at the count nearest its
+        // own that can be worked over the last (none: no bound).
+        let row0 = |c: usize| cost[0][c - lo[0]];
+        let mut p = (lo[0]..=hi[0])
+            .min_by(|&a, &b| row0(a).total_cmp(&row0(b)))
+            .unwrap_or(lo[0]);
+        let mut total = row0(p);
+        for r in 1..len {
+            let reachable = |c: &usize| {
+                let (p_lo, p_hi) = reach_below(r, *c);
+                (p_lo..=p_hi).contains(&p)
+            };
+            let Some(c) = (lo[r]..=hi[r])
+                .filter(reachable)
+                .min_by_key(|c| c.abs_diff(target[r]))
+            else {
+                total = f64::INFINITY;
+                break;
+            };
+            total = over(total, p, c, repeats(r)) + fidelity(r, c);
+            p = c;
+        }
+        // Worked out as the programme works out the same path, it is no less than what the
+        // programme finds; the margin is only for safety.
+        total * (1.0 + 1e-9)
+    };
     for r in 1..len {
         let mut row = Vec::with_capacity(hi[r] - lo[r] + 1);
         let mut back = Vec::with_capacity(hi[r] - lo[r] + 1);
-        // Whether this round wants clean repeats, and what a repeat that is not clean costs.
-        let even = round.get(r).copied().unwrap_or(false);
-        let penalty = clean_penalty(r);
+        let wants = repeats(r);
+        // The counts of the round below that are not dearer than the bound lie in first..=last.
+        let below = &cost[r - 1];
+        let alive = |p: &usize| below[p - lo[r - 1]] <= bound;
+        let first = (lo[r - 1]..=hi[r - 1]).find(alive).unwrap_or(usize::MAX);
+        let last = (lo[r - 1]..=hi[r - 1]).rfind(alive).unwrap_or(0);
         for c in lo[r]..=hi[r] {
             let mut best = (f64::INFINITY, lo[r - 1]);
-            // Counts of the round below that c can be worked into.
-            let (p_lo, p_hi) = if r == 1 {
-                (c.div_ceil(2), 2 * c)
-            } else {
-                (
-                    c.saturating_sub(step).max(c.div_ceil(2)),
-                    (c + step).min(2 * c),
-                )
-            };
-            for p in p_lo.max(lo[r - 1])..=p_hi.min(hi[r - 1]) {
-                let mut k = cost[r - 1][p - lo[r - 1]] + CHANGE * c.abs_diff(p) as f64;
-                let d = c.abs_diff(p);
-                if even && d > 0 && (d == 1 || p % d != 0) {
-                    k += penalty;
-                }
-                if k < best.0 {
-                    best = (k, p);
+            // A count whose own fidelity is dearer than the bound is on no cheapest path.
+            if fidelity(r, c) <= bound {
+                let (p_lo, p_hi) = reach_below(r, c);
+                for p in p_lo.max(first)..=p_hi.min(last) {
+                    let k = over(below[p - lo[r - 1]], p, c, wants);
+                    if k < best.0 {
+                        best = (k, p);
+                    }
                 }
             }
             row.push(best.0 + fidelity(r, c));
@@ -177,6 +242,45 @@ mod tests {
             if r >= 2 {
                 assert!(c[r].abs_diff(c[r - 1]) <= step, "{c:?}");
             }
+        }
+    }
+
+    /// The bound leaves every count as measuring every state gives it, on random contours'
+    /// counts (smooth, jumping, noisy; magic rings and chains; clean repeats wanted or not).
+    #[test]
+    fn the_bound_changes_no_count() {
+        let mut seed = 11u64;
+        let mut next = |n: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % n
+        };
+        for case in 0..3000 {
+            let len = 1 + next(30) as usize;
+            let mut w = 3 + next(20) as i64;
+            let want: Vec<usize> = (0..len)
+                .map(|_| {
+                    w += match next(10) {
+                        0 => next(60) as i64 - 30,
+                        1..=5 => next(9) as i64 - 2,
+                        _ => next(3) as i64 - 1,
+                    };
+                    w = w.clamp(3, 400);
+                    w as usize
+                })
+                .collect();
+            let chain = (case % 4 == 0).then(|| 2 + next(20) as usize);
+            let ring = 3 + next(10) as usize;
+            let step = 1 + next(12) as usize;
+            let round: Vec<bool> = (0..len).map(|_| next(2) == 0).collect();
+            let min_round = 3;
+            let args = (&want[..], chain, ring, step, &round[..], min_round);
+            assert_eq!(
+                counts_bounded(args.0, args.1, args.2, args.3, args.4, args.5, true),
+                counts_bounded(args.0, args.1, args.2, args.3, args.4, args.5, false),
+                "{want:?} {chain:?} {ring} {step} {round:?}"
+            );
         }
     }
 

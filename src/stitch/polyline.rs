@@ -55,8 +55,9 @@ impl Closed {
         let mut cum = Vec::with_capacity(n + 1);
         let mut s = 0.0;
         cum.push(0.0);
-        for i in 0..n {
-            s += points[i].distance(points[(i + 1) % n]);
+        // Segment i runs from point i to the next, the last back to the first.
+        for (i, p) in points.iter().enumerate() {
+            s += p.distance(points[next(i, n)]);
             cum.push(s);
         }
         let rising = cum.windows(2).all(|w| w[0] < w[1]);
@@ -64,7 +65,7 @@ impl Closed {
             .map(|c| {
                 let first = points[c * CHUNK];
                 (c * CHUNK + 1..=((c + 1) * CHUNK).min(n))
-                    .map(|i| points[i % n])
+                    .map(|i| points[if i == n { 0 } else { i }])
                     .fold((first, first), |(lo, hi), q| (lo.min(q), hi.max(q)))
             })
             .collect();
@@ -141,7 +142,7 @@ impl Closed {
         } else {
             0.0
         };
-        self.points[i].lerp(self.points[(i + 1) % n], t)
+        self.points[i].lerp(self.points[next(i, n)], t)
     }
 
     /// Arc length of the point of the loop nearest to `p`: of its segment nearest to `p`, the
@@ -162,17 +163,21 @@ impl Closed {
             let gap = (lo - p).max(p - hi).max(DVec3::ZERO) - DVec3::splat(tol);
             gap.max(DVec3::ZERO).length_squared() * (1.0 - 1e-12)
         };
-        let nearest_box = (0..self.boxes.len())
-            .map(|c| (bound(self.boxes[c]), c))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map_or(0, |(_, c)| c);
+        // Each box's bound is worked out once, for choosing the first box and for passing over
+        // the others.
+        let bounds: Vec<f64> = self.boxes.iter().map(|&b| bound(b)).collect();
+        let nearest_box = bounds
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .map_or(0, |(c, _)| c);
         let n = self.points.len();
         // (squared distance, segment, arc length); segment n: none yet.
         let mut best = (f64::INFINITY, n, 0.0);
         let scan = |c: usize, best: &mut (f64, usize, f64)| {
             for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                 let a = self.points[i];
-                let b = self.points[(i + 1) % n];
+                let b = self.points[next(i, n)];
                 let t = segment_param(p, a, b);
                 let d = p.distance_squared(a + (b - a) * t);
                 if d < best.0 || (d == best.0 && i < best.1 && best.1 < n) {
@@ -181,8 +186,8 @@ impl Closed {
             }
         };
         scan(nearest_box, &mut best);
-        for c in 0..self.boxes.len() {
-            if c != nearest_box && bound(self.boxes[c]) <= best.0 {
+        for (c, &bound) in bounds.iter().enumerate() {
+            if c != nearest_box && bound <= best.0 {
                 scan(c, &mut best);
             }
         }
@@ -216,7 +221,13 @@ impl Closed {
             (0..count)
                 .map(|j| {
                     let s = (s0 + (j as f64 + offset) * step).rem_euclid(len);
-                    i = self.segment_from(i, s);
+                    // The first point's segment is searched for (not walked to from the
+                    // start): the same segment, fewer steps.
+                    i = if j == 0 {
+                        self.segment_at(s)
+                    } else {
+                        self.segment_from(i, s)
+                    };
                     self.point_on(i, s)
                 })
                 .collect()
@@ -241,6 +252,12 @@ impl Closed {
             .sum();
         sum / self.length().max(f64::MIN_POSITIVE)
     }
+}
+
+/// The point after point `i` of a closed polyline of `n` points (without a division, which
+/// costs more than the rest of a segment's arithmetic).
+fn next(i: usize, n: usize) -> usize {
+    if i + 1 == n { 0 } else { i + 1 }
 }
 
 /// Whether loop `b` runs the same way round as loop `a` (for loops nested on one surface):
