@@ -99,18 +99,18 @@ impl EdgePoints {
     }
 }
 
-/// Traces the iso-line between the vertices for which `inside` holds and the others, through
-/// the triangles `candidates` (every triangle with vertices on both sides must be among them).
-/// `crossing(out, inn)` places the iso-line's point on the edge from an outside to an inside
-/// vertex.
+/// Traces the iso-line between the vertices inside and the others, through the triangles
+/// `candidates`, each with the mask of its corners inside (bit `i` for corner `i`): every
+/// triangle with corners on both sides must be among them, in the order their points are to be
+/// found (a triangle with all its corners on one side is passed over). `crossing(out, inn)`
+/// places the iso-line's point on the edge from an outside to an inside vertex.
 ///
 /// Returns closed loops, each running with the inside to its left seen from the side the
-/// triangles' winding faces (the convention of a patch's boundary). `scratch` was made for
-/// this surface.
+/// triangles' winding faces (the convention of a patch's boundary). `scratch` may come from any
+/// earlier call.
 pub(crate) fn trace(
     surface: &Surface,
-    candidates: &[u32],
-    inside: impl Fn(u32) -> bool,
+    candidates: &[(u32, u8)],
     crossing: impl Fn(u32, u32) -> DVec3,
     scratch: &mut Scratch,
 ) -> Vec<Vec<EdgePoint>> {
@@ -134,34 +134,36 @@ pub(crate) fn trace(
     // A triangle puts a point on two of its edges.
     edge_points.begin(2 * candidates.len());
 
-    let mut point_on = |a: u32, b: u32, points: &mut Vec<EdgePoint>, links: &mut Vec<[u32; 2]>| {
-        edge_points.get_or(a, b, || {
-            let (out, inn) = if inside(a) { (b, a) } else { (a, b) };
-            points.push(EdgePoint {
-                out,
-                inn,
-                pos: crossing(out, inn),
-            });
-            links.push([u32::MAX; 2]);
-            points.len() as u32 - 1
-        })
-    };
+    // The point on the edge from `a` (inside when `a_in`) to `b`, on the other side.
+    let mut point_on =
+        |a: u32, a_in: bool, b: u32, points: &mut Vec<EdgePoint>, links: &mut Vec<[u32; 2]>| {
+            edge_points.get_or(a, b, || {
+                let (out, inn) = if a_in { (b, a) } else { (a, b) };
+                points.push(EdgePoint {
+                    out,
+                    inn,
+                    pos: crossing(out, inn),
+                });
+                links.push([u32::MAX; 2]);
+                points.len() as u32 - 1
+            })
+        };
 
-    for &t in candidates {
-        let v = surface.triangles[t as usize];
-        let ins = [inside(v[0]), inside(v[1]), inside(v[2])];
-        let count = ins.iter().filter(|&&x| x).count();
+    for &(t, mask) in candidates {
+        let count = mask.count_ones();
         if count == 0 || count == 3 {
             continue;
         }
+        let v = surface.triangles[t as usize];
+        let ins = [mask & 1 != 0, mask & 2 != 0, mask & 4 != 0];
         // The odd vertex out: the one inside if only one is, else the one outside.
         let i = if count == 1 {
             ins.iter().position(|&x| x).unwrap_or(0)
         } else {
             ins.iter().position(|&x| !x).unwrap_or(0)
         };
-        let next = point_on(v[i], v[(i + 1) % 3], points, links);
-        let prev = point_on(v[(i + 2) % 3], v[i], points, links);
+        let next = point_on(v[i], ins[i], v[(i + 1) % 3], points, links);
+        let prev = point_on(v[(i + 2) % 3], ins[(i + 2) % 3], v[i], points, links);
         if next == prev {
             continue;
         }
@@ -265,17 +267,23 @@ pub(crate) fn trace(
 
 /// The length of a closed polyline.
 pub(crate) fn loop_length(points: &[DVec3]) -> f64 {
-    let n = points.len();
-    (0..n)
-        .map(|i| points[i].distance(points[(i + 1) % n]))
-        .sum()
+    closed_length(points, |p| *p)
 }
 
-/// The length of a contour: what [`loop_length`] gives for its points' positions (the same
-/// sums in the same order), without a list of them.
+/// The length of a contour: what [`loop_length`] gives for its points' positions, without a
+/// list of them.
 pub(crate) fn contour_length(points: &[EdgePoint]) -> f64 {
-    let n = points.len();
-    (0..n)
-        .map(|i| points[i].pos.distance(points[(i + 1) % n].pos))
+    closed_length(points, |p| p.pos)
+}
+
+/// The length of the closed polyline through `pos` of each of `points`: the segments summed in
+/// order, the closing one last (no division per point to wrap round).
+fn closed_length<T>(points: &[T], pos: impl Fn(&T) -> DVec3) -> f64 {
+    let segment = |a: &T, b: &T| pos(a).distance(pos(b));
+    let closing = points.last().zip(points.first());
+    points
+        .windows(2)
+        .map(|w| segment(&w[0], &w[1]))
+        .chain(closing.map(|(a, b)| segment(a, b)))
         .sum()
 }

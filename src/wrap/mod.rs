@@ -358,7 +358,7 @@ struct Wrapper<'a> {
     band: Vec<u32>,
     /// Buffers kept from round to round.
     outside_seeds: Vec<u32>,
-    candidates: Vec<u32>,
+    candidates: Vec<(u32, u8)>,
     prev_pos: Vec<DVec3>,
     trace: march::Scratch,
     /// Flood-fill labels for splitting the region into components (made the first time a
@@ -445,23 +445,39 @@ impl<'a> Wrapper<'a> {
             }
         }
 
+        // The triangles the iso-line crosses, each with the mask of its corners inside (ahead of
+        // the new contour): every such triangle has a corner in the band or behind the contour
+        // (a seed), so it is among theirs. Each is measured the first time it is met; the
+        // corner it was met from is not inside.
         let mut candidates = std::mem::take(&mut self.candidates);
         candidates.clear();
-        for &v in queue.iter().chain(&outside_seeds) {
-            for &t in s.triangles_of(v) {
-                if self.tri_stamp[t as usize] != round {
-                    self.tri_stamp[t as usize] = round;
-                    candidates.push(t);
+        {
+            let vertex = &self.vertex;
+            let inside = |v: u32| {
+                let v = &vertex[v as usize];
+                !v.covered && (v.stamp != round || v.d >= h)
+            };
+            // Two plain loops (a chained iterator checks which half it is in at every step).
+            for part in [&queue, &outside_seeds] {
+                for &v in part.iter() {
+                    for &t in s.triangles_of(v) {
+                        if self.tri_stamp[t as usize] != round {
+                            self.tri_stamp[t as usize] = round;
+                            let c = s.triangles[t as usize];
+                            let mask = (c[0] != v && inside(c[0])) as u8
+                                | ((c[1] != v && inside(c[1])) as u8) << 1
+                                | ((c[2] != v && inside(c[2])) as u8) << 2;
+                            if mask != 0 {
+                                candidates.push((t, mask));
+                            }
+                        }
+                    }
                 }
             }
         }
         let beyond = h + s.max_edge;
         let loops = {
             let vertex = &self.vertex;
-            let inside = |v: u32| {
-                let v = &vertex[v as usize];
-                !v.covered && (v.stamp != round || v.d >= h)
-            };
             let value = |v: u32| {
                 let v = &vertex[v as usize];
                 if v.stamp == round {
@@ -524,7 +540,7 @@ impl<'a> Wrapper<'a> {
                 }
                 po.lerp(pi, t.clamp(0.0, 1.0))
             };
-            march::trace(s, &candidates, inside, crossing, &mut self.trace)
+            march::trace(s, &candidates, crossing, &mut self.trace)
         };
         drop(tree);
         let mut area = 0.0;

@@ -181,20 +181,22 @@ struct Numbering {
 }
 
 impl Numbering {
-    /// For the long edges `long` (`[smaller corner, larger corner, place]`), lists the distinct
-    /// edges' keys in `split`, ascending, and sets `mids[place]` to `base` plus its edge's
-    /// place there.
-    fn number(&mut self, long: &[[u32; 3]], base: u32, split: &mut Vec<u64>, mids: &mut [u32]) {
+    /// For the long edges `long` (`[smaller corner, larger corner, place in long]`), lists the
+    /// distinct edges' keys in `split`, ascending, and replaces each edge's place by `base` plus
+    /// the place of its key there.
+    fn number(&mut self, long: &mut [[u32; 3]], base: u32, split: &mut Vec<u64>) {
         split.clear();
-        let Some(lo_min) = long.iter().map(|e| e[0]).min() else {
+        let (lo_min, lo_max) = long
+            .iter()
+            .fold((u32::MAX, 0), |(a, b), e| (a.min(e[0]), b.max(e[0])));
+        if long.is_empty() {
             return;
-        };
-        let lo_max = long.iter().map(|e| e[0]).max().unwrap_or(lo_min);
+        }
         let span = (lo_max - lo_min) as usize + 1;
         let end = &mut self.end;
         end.clear();
         end.resize(span, 0);
-        for e in long {
+        for e in long.iter() {
             end[(e[0] - lo_min) as usize] += 1;
         }
         // Each list's start, then (each entry moving its list's cursor on) each list's end.
@@ -207,7 +209,7 @@ impl Numbering {
         let by_lo = &mut self.by_lo;
         by_lo.clear();
         by_lo.resize(long.len(), [0; 2]);
-        for e in long {
+        for e in long.iter() {
             let c = &mut end[(e[0] - lo_min) as usize];
             by_lo[*c as usize] = [e[1], e[2]];
             *c += 1;
@@ -236,7 +238,7 @@ impl Numbering {
                     split.push((lo << 32) | hi as u64);
                     last = hi;
                 }
-                mids[place as usize] = base + split.len() as u32 - 1;
+                long[place as usize][2] = base + split.len() as u32 - 1;
             }
         }
     }
@@ -332,8 +334,9 @@ fn refine(
     };
     done.count.resize(positions.len(), 0);
     done.area.resize(positions.len(), 0.0);
-    // The triangles still to split, with the mask of their long edges.
-    let mut active: Vec<([u32; 3], u8)> = Vec::new();
+    // The triangles still to split, with the mask of their long edges (room for all: growing
+    // the list copies it).
+    let mut active: Vec<([u32; 3], u8)> = Vec::with_capacity(input.len());
     for &t in input {
         if !valid(t, positions) {
             continue;
@@ -344,12 +347,12 @@ fn refine(
         }
     }
     // The split edges, sorted, and the long edges of the active triangles (their corners,
-    // smaller first, and the place `3 * triangle + edge`): each one's midpoint is numbered by
-    // its edge's place among the split edges, with no search.
+    // smaller first, and their place in the list, which the numbering replaces by the
+    // midpoint's number): each midpoint is numbered by its edge's place among the split edges,
+    // with no search.
     let mut split: Vec<u64> = Vec::new();
     let mut long: Vec<[u32; 3]> = Vec::new();
     let mut numbering = Numbering::default();
-    let mut mids: Vec<u32> = Vec::new();
     let mut next: Vec<([u32; 3], u8)> = Vec::new();
     // Each pass halves the longest edge; 40 passes cover any ratio of sizes a float holds.
     for _ in 0..40 {
@@ -357,19 +360,18 @@ fn refine(
             break;
         }
         long.clear();
-        for (ti, &(t, mask)) in active.iter().enumerate() {
+        long.reserve(3 * active.len());
+        for &(t, mask) in &active {
             for i in 0..3 {
                 if mask & (1 << i) != 0 {
                     let (a, b) = (t[i], t[(i + 1) % 3]);
                     let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-                    long.push([lo, hi, (3 * ti + i) as u32]);
+                    long.push([lo, hi, long.len() as u32]);
                 }
             }
         }
         let base = positions.len() as u32;
-        mids.clear();
-        mids.resize(3 * active.len(), u32::MAX);
-        numbering.number(&long, base, &mut split, &mut mids);
+        numbering.number(&mut long, base, &mut split);
         if done.triangles.len() + active.len() + 3 * split.len() > MAX_TRIANGLES {
             break;
         }
@@ -388,9 +390,18 @@ fn refine(
                 .map(|i| base + i as u32)
         };
         next.clear();
+        next.reserve(4 * active.len());
         done.triangles.reserve(active.len() * 2);
-        for (ti, &(v, mask)) in active.iter().enumerate() {
-            let mid_of = |i: usize| (mask & (1 << i) != 0).then(|| mids[3 * ti + i]);
+        // The long edges come in the order of the triangles, each one's in the order of its edges.
+        let mut long_mids = long.iter().map(|e| e[2]);
+        for &(v, mask) in &active {
+            let mut mid_of = |i: usize| {
+                if mask & (1 << i) != 0 {
+                    long_mids.next()
+                } else {
+                    None
+                }
+            };
             // Not `[0, 1, 2].map`: that calls the closure through a function per corner.
             let m = [mid_of(0), mid_of(1), mid_of(2)];
             let mut out = [[0u32; 3]; 4];
@@ -488,12 +499,14 @@ mod tests {
             let mut keys: Vec<u64> = long.iter().map(|e| edge_key(e[0], e[1])).collect();
             keys.sort_unstable();
             keys.dedup();
-            let (mut split, mut mids) = (Vec::new(), vec![u32::MAX; len]);
-            numbering.number(&long, 1000, &mut split, &mut mids);
+            let mut numbered = long.clone();
+            let mut split = Vec::new();
+            numbering.number(&mut numbered, 1000, &mut split);
             assert_eq!(split, keys, "{len} edges");
-            for e in &long {
+            for (e, n) in long.iter().zip(&numbered) {
                 let k = keys.binary_search(&edge_key(e[0], e[1])).unwrap();
-                assert_eq!(mids[e[2] as usize], 1000 + k as u32);
+                assert_eq!(n[..2], e[..2]);
+                assert_eq!(n[2], 1000 + k as u32);
             }
         }
     }
