@@ -1,6 +1,6 @@
 //! Wrapping speed: a 150 mm hemisphere (5 mm rows) at three mesh resolutions, each next with
 //! about twice the vertices, and the patches of Spot and the Bunny (found by `tests/support`, cut
-//! along `tests/fixtures/*.seams.ron`) at 150 mm.
+//! along `tests/fixtures/*.seams.ron`) at 150 mm, Spot's at 3 mm rows too.
 
 #[path = "../tests/wrap_support/shapes.rs"]
 mod shapes;
@@ -88,6 +88,18 @@ fn bench(c: &mut Criterion) {
                 }
             })
         });
+        // At 3 mm rows the refinement splits most of Spot's triangles (about four times the
+        // vertices), so building the refined surface weighs more against the rounds.
+        if name == "spot" {
+            let label = format!("{name} 150 mm at 3 mm stitches, {} patches", patches.len());
+            group.bench_function(label, |b| {
+                b.iter(|| {
+                    for p in &patches {
+                        std::hint::black_box(wrap(p, 3.0, 3.0));
+                    }
+                })
+            });
+        }
     }
     group.finish();
 }

@@ -44,16 +44,6 @@ impl Surface {
         let mut positions = kept;
         // Nearly always every position is finite: then no corner needs looking at.
         let finite = positions.iter().all(|p| p.is_finite());
-        let valid = |t: [u32; 3], positions: &[DVec3]| {
-            let [a, b, c] = t;
-            a < n
-                && b < n
-                && c < n
-                && a != b
-                && b != c
-                && c != a
-                && (finite || t.iter().all(|&v| positions[v as usize].is_finite()))
-        };
         let mut boundary: Vec<u32> = boundary.iter().copied().filter(|&v| v < n).collect();
         let max_sq = if max_len.is_finite() && max_len > 0.0 {
             max_len * max_len
@@ -65,7 +55,7 @@ impl Surface {
             count,
             area: vertex_area,
             longest,
-        } = refine(&mut positions, triangles, valid, &mut boundary, max_sq);
+        } = refine(&mut positions, triangles, finite, &mut boundary, max_sq);
         let max_edge = longest.sqrt();
         let nv = positions.len();
         // Vertex to triangles by counting (the counts came with the triangles): each list in
@@ -256,7 +246,12 @@ struct Measured {
 
 #[inline(always)]
 fn measure(p: &[DVec3], t: [u32; 3], max_sq: f64) -> Measured {
-    let (a, b, c) = (p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]);
+    measure_corners(p[t[0] as usize], p[t[1] as usize], p[t[2] as usize], max_sq)
+}
+
+/// [`measure`] of the triangle with corners `a`, `b`, `c`.
+#[inline(always)]
+fn measure_corners(a: DVec3, b: DVec3, c: DVec3, max_sq: f64) -> Measured {
     let (ab, ac) = (b - a, c - a);
     // Each squared length has the bits `distance_squared` gives either way round (a difference
     // taken the other way only changes its components' signs).
@@ -311,7 +306,8 @@ impl Finished {
 /// Splits every edge longer than `sqrt(max_sq)` at its midpoint, pass after pass, keeping the
 /// mesh conforming (a triangle with one, two or three split edges becomes two, three or four)
 /// and the winding of every triangle. The boundary loop gets the midpoints of its split edges.
-/// Only the `input` triangles that are `valid` are kept.
+/// Of the `input` triangles, those with a corner out of range or repeated are dropped, and
+/// (unless every position is `finite`) those with a corner not finite.
 /// A triangle whose edges are all short is never looked at again (both triangles of a long
 /// edge have it), so a few long fan edges cost passes over their own triangles only.
 /// Each triangle's edges are measured as the triangle is made, so no pass over the edges is
@@ -320,7 +316,7 @@ impl Finished {
 fn refine(
     positions: &mut Vec<DVec3>,
     input: &[[u32; 3]],
-    valid: impl Fn([u32; 3], &[DVec3]) -> bool,
+    finite: bool,
     boundary: &mut Vec<u32>,
     max_sq: f64,
 ) -> Finished {
@@ -338,10 +334,21 @@ fn refine(
     // the list copies it).
     let mut active: Vec<([u32; 3], u8)> = Vec::with_capacity(input.len());
     for &t in input {
-        if !valid(t, positions) {
+        let [a, b, c] = t;
+        // Looking the corners up checks their range; then no flag is branched on alone.
+        let (Some(&pa), Some(&pb), Some(&pc)) = (
+            positions.get(a as usize),
+            positions.get(b as usize),
+            positions.get(c as usize),
+        ) else {
+            continue;
+        };
+        if (a == b) | (b == c) | (c == a)
+            || !(finite || pa.is_finite() && pb.is_finite() && pc.is_finite())
+        {
             continue;
         }
-        match measure(positions, t, max_sq) {
+        match measure_corners(pa, pb, pc, max_sq) {
             m if m.mask == 0 => done.push(t, &m),
             m => active.push((t, m.mask)),
         }
