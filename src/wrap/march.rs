@@ -287,3 +287,60 @@ fn closed_length<T>(points: &[T], pos: impl Fn(&T) -> DVec3) -> f64 {
         .chain(closing.map(|(a, b)| segment(a, b)))
         .sum()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_edge_keeps_its_point_within_a_call_and_forgets_it_after() {
+        let mut table = EdgePoints::default();
+        for (call, room) in [(0u32, 0usize), (1, 5), (2, 3000), (3, 10)] {
+            table.begin(room);
+            let mut made = 0u32;
+            let mut new = || {
+                made += 1;
+                made - 1
+            };
+            // `room` edges of a strip, each asked for both ways round.
+            let edges: Vec<(u32, u32)> = (0..room as u32)
+                .map(|i| (i / 2, i / 2 + 1 + i % 2))
+                .collect();
+            for &(a, b) in &edges {
+                let p = table.get_or(a, b, &mut new);
+                assert_eq!(
+                    table.get_or(b, a, || unreachable!("call {call}: {b}-{a}")),
+                    p
+                );
+            }
+            assert_eq!(made as usize, room, "call {call}: one point per edge");
+        }
+    }
+
+    #[test]
+    fn loop_lengths_are_the_sums_in_order() {
+        let points: Vec<DVec3> = (0..7)
+            .map(|i| {
+                DVec3::new(
+                    (i as f64 * 0.7).cos(),
+                    (i as f64 * 1.3).sin(),
+                    i as f64 / 7.0,
+                )
+            })
+            .collect();
+        for n in 0..points.len() {
+            let p = &points[..n];
+            let naive: f64 = (0..n).map(|i| p[i].distance(p[(i + 1) % n])).sum();
+            assert_eq!(loop_length(p).to_bits(), naive.to_bits(), "{n} points");
+            let contour: Vec<EdgePoint> = p
+                .iter()
+                .map(|&pos| EdgePoint {
+                    out: 0,
+                    inn: 0,
+                    pos,
+                })
+                .collect();
+            assert_eq!(contour_length(&contour).to_bits(), naive.to_bits());
+        }
+    }
+}
