@@ -281,7 +281,10 @@ impl<'a> PolylineDistance<'a> {
     /// to the hint if it is in it, else to the kd-tree; then the segments around the vertex.
     fn answer(&self, q: DVec3, hint: Option<u32>, mut found: Nearest) -> (f64, u32) {
         self.search(q, &mut found);
+        // Every vertex as near as the nearest was offered, so where there is no tie no other
+        // vertex is as near: the hint can be in a tie only where there is one.
         if let Some(h) = hint
+            && found.tie
             && h != found.index
             && self.points[h as usize].distance_squared(q) == found.d2
         {
@@ -365,24 +368,56 @@ impl<'a> PolylineDistance<'a> {
         }
     }
 
-    /// Offers the vertices of leaf `k`: none when all are farther than the best so far (then
-    /// no offer would change it).
+    /// Offers the vertices of leaf `k` as [`Nearest::offer`] would one by one, in order: the
+    /// least of them is taken if it is nearer than the best so far (the first one at that
+    /// distance, a tie if another is too), a tie noted if it is as near (and not the best
+    /// itself); nothing when all are farther.
     #[inline(always)]
     fn scan(&self, q: DVec3, k: usize, best: &mut Nearest) {
         let l = k - self.first_leaf;
         let d = self.leaves[l].distances2(q);
-        let bound = best.d2;
-        let mut near = false;
+        // The least, passing over NaN as an offer does (a NaN is never nearer, nor as near).
+        let mut m = f64::INFINITY;
         for &x in &d {
-            near |= x <= bound;
+            m = if x < m { x } else { m };
         }
+        // (False for a NaN best too, as an offer would leave it.)
+        let near = m <= best.d2;
         if !near {
             return;
         }
         let lo = l * LEAF;
         let count = self.points.len().saturating_sub(lo).min(LEAF);
-        for (i, &x) in d[..count].iter().enumerate() {
-            best.offer(x, (lo + i) as u32);
+        if m == f64::INFINITY {
+            // Only where everything is infinitely far (the padding past the polyline's end is
+            // too): offer the real vertices one by one.
+            for (i, &x) in d[..count].iter().enumerate() {
+                best.offer(x, (lo + i) as u32);
+            }
+            return;
+        }
+        // The vertices at the least distance, a bit each (the padding is infinitely far, so
+        // never among them).
+        let mut at = 0u32;
+        for (i, &x) in d.iter().enumerate() {
+            at |= u32::from(x == m) << i;
+        }
+        let first = at.trailing_zeros();
+        if m < best.d2 {
+            *best = Nearest {
+                d2: m,
+                index: (lo as u32) + first,
+                tie: at.count_ones() > 1,
+            };
+        } else {
+            // As near as the best: a tie unless the best is the only one.
+            let own = best.index.wrapping_sub(lo as u32);
+            let others = if own < LEAF as u32 {
+                at & !(1 << own)
+            } else {
+                at
+            };
+            best.tie |= others != 0;
         }
     }
 }
