@@ -626,4 +626,92 @@ mod tests {
             }
         }
     }
+
+    /// The search leaves what offering every vertex one by one would: the least squared
+    /// distance, whether another vertex is as near, and the vertex where none is; on a contour
+    /// with points repeated (exact ties), asked from its points and from between them.
+    #[test]
+    fn search_leaves_what_one_by_one_offers_would() {
+        let mut pts: Vec<DVec3> = Vec::new();
+        for i in 0..90 {
+            let a = i as f64 / 90.0 * std::f64::consts::TAU;
+            let p = DVec3::new(6.0 * a.cos(), 4.0 * a.sin(), 0.5 * (3.0 * a).cos());
+            pts.push(p);
+            if i % 4 == 1 {
+                pts.push(p);
+            }
+            if i % 9 == 0 {
+                pts.push(p);
+                pts.push(p);
+            }
+        }
+        let n = pts.len();
+        let tree = PolylineDistance::new(&pts);
+        for k in 0..600 {
+            let q = if k % 3 == 0 {
+                pts[k % n]
+            } else {
+                DVec3::new(
+                    (k as f64 * 0.37).sin() * 8.0,
+                    (k as f64 * 0.91).cos() * 6.0,
+                    (k as f64 * 0.13).sin() * 2.0,
+                )
+            };
+            let warm = k * 7 % n;
+            let mut found = Nearest {
+                d2: pts[warm].distance_squared(q),
+                index: warm as u32,
+                tie: false,
+            };
+            tree.search(q, &mut found);
+            let mut one_by_one = Nearest {
+                d2: f64::INFINITY,
+                index: 0,
+                tie: true,
+            };
+            for (i, p) in pts.iter().enumerate() {
+                one_by_one.offer(p.distance_squared(q), i as u32);
+            }
+            assert_eq!(
+                (found.d2.to_bits(), found.tie),
+                (one_by_one.d2.to_bits(), one_by_one.tie),
+                "query {k}"
+            );
+            if !found.tie {
+                assert_eq!(found.index, one_by_one.index, "query {k}");
+            }
+        }
+    }
+
+    /// A segment's distance is the projection's bit for bit: at either end, between, before
+    /// and past them, on segments of no length and of lengths far apart.
+    #[test]
+    fn segment_distance_is_the_projections() {
+        let ends = [
+            (DVec3::new(1.0, 2.0, 3.0), DVec3::new(4.0, -1.0, 0.5)),
+            (DVec3::new(-0.0, 0.0, 1e-9), DVec3::new(1e-9, -2e-9, 0.0)),
+            (DVec3::new(3.0, 3.0, 3.0), DVec3::new(3.0, 3.0, 3.0)),
+            (DVec3::new(-5.0, 0.1, 7.0), DVec3::new(120.0, 80.0, -40.0)),
+            (DVec3::new(0.0, 0.0, 0.0), DVec3::new(1e-170, 0.0, 0.0)),
+        ];
+        for (a, b) in ends {
+            let s = Segment::new(a, b);
+            for k in 0..200 {
+                let t = k as f64 / 50.0 - 1.5;
+                let off = DVec3::new((k as f64).sin(), (k as f64 * 1.7).cos(), 0.3);
+                for q in [
+                    a + (b - a) * t + off * (k % 5) as f64,
+                    a,
+                    b,
+                    a + (b - a) * t,
+                ] {
+                    assert_eq!(
+                        s.distance2(q).to_bits(),
+                        segment_distance_squared(q, a, b).to_bits(),
+                        "{a} {b} {q}"
+                    );
+                }
+            }
+        }
+    }
 }
