@@ -330,9 +330,10 @@ fn refine(
     };
     done.count.resize(positions.len(), 0);
     done.area.resize(positions.len(), 0.0);
-    // The triangles still to split, with the mask of their long edges (room for all: growing
-    // the list copies it).
-    let mut active: Vec<([u32; 3], u8)> = Vec::with_capacity(input.len());
+    // The triangles still to split, with the mask of their long edges. (Room for all of them
+    // up front, and for four children each in `next`, saved copying but raised the peak memory
+    // of a 500 mm Spot at 3 mm rows by 5.5 MB: the lists grow as they are filled.)
+    let mut active: Vec<([u32; 3], u8)> = Vec::new();
     for &t in input {
         let [a, b, c] = t;
         // Looking the corners up checks their range; then no flag is branched on alone.
@@ -397,7 +398,6 @@ fn refine(
                 .map(|i| base + i as u32)
         };
         next.clear();
-        next.reserve(4 * active.len());
         done.triangles.reserve(active.len() * 2);
         // The long edges come in the order of the triangles, each one's in the order of its edges.
         let mut long_mids = long.iter().map(|e| e[2]);
