@@ -22,58 +22,110 @@ pub struct Hit {
 /// A spatial index over a triangle mesh for nearest-point queries.
 #[derive(Clone, Debug)]
 pub struct SurfaceIndex {
+    /// The corners of the listed triangles, in the order of their numbers.
     corners: Vec<[DVec3; 3]>,
+    /// The number of each listed triangle in the mesh, when not all are listed ([`around`]);
+    /// empty when every triangle is (then `corners[t]` is triangle `t`'s).
+    ///
+    /// [`around`]: SurfaceIndex::around
+    numbers: Vec<u32>,
+    /// How many triangles the mesh has with all their corners (all indexed by `new`).
+    indexed: usize,
     origin: DVec3,
     cell: f64,
     dims: [usize; 3],
-    /// CSR layout: triangles of cell `c` are `items[starts[c]..starts[c + 1]]`.
+    /// The lowest and highest cell (in each coordinate) of the block of cells whose triangles
+    /// are listed: every cell, but in an index made [`around`](SurfaceIndex::around) points.
+    listed: [[usize; 3]; 2],
+    /// CSR layout: triangles of cell `c` are `items[starts[c]..starts[c + 1]]` (indices into
+    /// `corners`).
     starts: Vec<u32>,
     items: Vec<u32>,
 }
 
+/// The corners of triangle `t`, if they all exist.
+fn corners_of(positions: &[DVec3], t: &[u32; 3]) -> Option<[DVec3; 3]> {
+    Some([
+        *positions.get(t[0] as usize)?,
+        *positions.get(t[1] as usize)?,
+        *positions.get(t[2] as usize)?,
+    ])
+}
+
+/// The cells where a search must look are not all listed (an index made
+/// [`around`](SurfaceIndex::around) points was asked about a point too far from them).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Unlisted;
+
 impl SurfaceIndex {
     /// Builds the index. Triangles referring to missing vertices are skipped.
     pub fn new(positions: &[DVec3], triangles: &[[u32; 3]]) -> SurfaceIndex {
-        let corners: Vec<[DVec3; 3]> = if triangles
+        SurfaceIndex::build(positions, triangles, None)
+    }
+
+    /// An index of the same grid as [`SurfaceIndex::new`]'s that lists only the triangles of
+    /// the cells within `rings` cells of the box round `points`: for a few points, far cheaper
+    /// to build. [`closest_listed`](SurfaceIndex::closest_listed) answers as the whole index
+    /// would (the same cells searched in the same order, the same triangles in each), or says
+    /// that it cannot.
+    pub fn around(
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+        points: &[DVec3],
+        rings: usize,
+    ) -> SurfaceIndex {
+        SurfaceIndex::build(positions, triangles, Some((points, rings)))
+    }
+
+    fn build(
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+        around: Option<(&[DVec3], usize)>,
+    ) -> SurfaceIndex {
+        let corners_of = |t: &[u32; 3]| corners_of(positions, t);
+        let all_present = triangles
             .iter()
             .flatten()
-            .all(|&v| (v as usize) < positions.len())
-        {
-            // The usual case, collected at its exact size.
-            triangles
-                .iter()
-                .map(|t| t.map(|v| positions[v as usize]))
-                .collect()
-        } else {
-            triangles
-                .iter()
-                .filter_map(|t| {
-                    Some([
-                        *positions.get(t[0] as usize)?,
-                        *positions.get(t[1] as usize)?,
-                        *positions.get(t[2] as usize)?,
-                    ])
-                })
-                .collect()
-        };
+            .all(|&v| (v as usize) < positions.len());
+        // The triangles indexed (those whose corners exist), numbered in order.
+        let mut corners: Vec<[DVec3; 3]> = Vec::new();
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
         let mut extent_sum = 0.0;
-        for c in &corners {
+        let mut count = 0usize;
+        let mut measure = |c: &[DVec3; 3]| {
             let (tlo, thi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
             lo = lo.min(tlo);
             hi = hi.max(thi);
             extent_sum += (thi - tlo).max_element();
+            count += 1;
+        };
+        if around.is_none() && all_present {
+            // The usual case, collected at its exact size.
+            corners = triangles
+                .iter()
+                .map(|t| t.map(|v| positions[v as usize]))
+                .collect();
+            corners.iter().for_each(&mut measure);
+        } else if around.is_none() {
+            corners = triangles.iter().filter_map(corners_of).collect();
+            corners.iter().for_each(&mut measure);
+        } else {
+            // Only measured here; the listed ones are kept below.
+            triangles
+                .iter()
+                .filter_map(corners_of)
+                .for_each(|c| measure(&c));
         }
-        if corners.is_empty() {
+        if count == 0 {
             lo = DVec3::ZERO;
             hi = DVec3::ZERO;
         }
         let size = (hi - lo).max(DVec3::splat(1e-12));
         // Cells about twice the mean triangle size keep a few triangles per cell; never more
         // than ~4 cells per triangle in all, so memory stays linear.
-        let mean = extent_sum / corners.len().max(1) as f64;
+        let mean = extent_sum / count.max(1) as f64;
         let mut cell = (2.0 * mean).max(size.max_element() / 512.0).max(1e-12);
-        let budget = 4.0 * corners.len().max(1) as f64 + 64.0;
+        let budget = 4.0 * count.max(1) as f64 + 64.0;
         while (size.x / cell + 1.0) * (size.y / cell + 1.0) * (size.z / cell + 1.0) > budget {
             cell *= 1.25;
         }
@@ -84,29 +136,93 @@ impl SurfaceIndex {
         ];
         let mut index = SurfaceIndex {
             corners,
+            numbers: Vec::new(),
+            indexed: count,
             origin: lo,
             cell,
             dims,
+            listed: [[0; 3], dims.map(|d| d - 1)],
             starts: Vec::new(),
             items: Vec::new(),
         };
+        if let Some((points, rings)) = around {
+            index.list_around(positions, triangles, points, rings);
+        }
         index.fill();
         index
     }
 
+    /// Narrows the listed block to the cells within `rings` of the box round `points` and
+    /// keeps the triangles whose boxes may reach it (the others can list in none of its cells).
+    fn list_around(
+        &mut self,
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+        points: &[DVec3],
+        rings: usize,
+    ) {
+        let finite = || points.iter().filter(|p| p.is_finite());
+        let (plo, phi) = finite().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        if plo.cmpgt(phi).any() {
+            // No point to search round: nothing is listed.
+            self.listed = [self.dims, [0; 3]];
+            return;
+        }
+        let (a, b) = (self.cell_of(plo), self.cell_of(phi));
+        let low = a.map(|c| c.saturating_sub(rings));
+        let high = [0, 1, 2].map(|k| (b[k] + rings).min(self.dims[k] - 1));
+        self.listed = [low, high];
+        // The block's box, a cell wider all round than rounding in `cell_of` could need.
+        let box_lo = self.origin + DVec3::from_array(low.map(|c| c as f64 - 1.0)) * self.cell;
+        let box_hi = self.origin + DVec3::from_array(high.map(|c| c as f64 + 2.0)) * self.cell;
+        let mut numbers = Vec::new();
+        let mut corners = Vec::new();
+        for (t, tri) in triangles.iter().enumerate() {
+            let Some(c) = corners_of(positions, tri) else {
+                continue;
+            };
+            let (tlo, thi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+            if tlo.cmple(box_hi).all() && thi.cmpge(box_lo).all() {
+                numbers.push(t as u32);
+                corners.push(c);
+            }
+        }
+        self.numbers = numbers;
+        self.corners = corners;
+    }
+
     fn fill(&mut self) {
-        let ncells = self.dims[0] * self.dims[1] * self.dims[2];
+        let [low, high] = self.listed;
+        // Cells are numbered within the listed block (the whole grid, but for an index made
+        // round some points).
+        let dims = self.block_dims();
+        let ncells = dims[0] * dims[1] * dims[2];
         let mut counts = vec![0u32; ncells + 1];
+        // Each triangle's cells within the listed block (an empty range when none).
         let ranges: Vec<([usize; 3], [usize; 3])> = self
             .corners
             .iter()
             .map(|c| {
                 let lo = self.cell_of(c[0].min(c[1]).min(c[2]));
                 let hi = self.cell_of(c[0].max(c[1]).max(c[2]));
-                (lo, hi)
+                let (lo, hi) = (
+                    [0, 1, 2].map(|k| lo[k].max(low[k])),
+                    [0, 1, 2].map(|k| hi[k].min(high[k])),
+                );
+                // Numbered within the block; a triangle beside the block has no cell in it.
+                if (0..3).all(|k| lo[k] <= hi[k]) {
+                    (
+                        [0, 1, 2].map(|k| lo[k] - low[k]),
+                        [0, 1, 2].map(|k| hi[k] - low[k]),
+                    )
+                } else {
+                    ([1; 3], [0; 3])
+                }
             })
             .collect();
-        let dims = self.dims;
         // Generic rather than `dyn`, so that each use is inlined (it runs for every cell of
         // every triangle, twice).
         fn for_cells(
@@ -140,6 +256,12 @@ impl SurfaceIndex {
         self.items = items;
     }
 
+    /// How many cells the listed block has along each axis (none when it is empty).
+    fn block_dims(&self) -> [usize; 3] {
+        let [low, high] = self.listed;
+        [0, 1, 2].map(|k| (high[k] + 1).saturating_sub(low[k]))
+    }
+
     fn cell_of(&self, p: DVec3) -> [usize; 3] {
         let q = (p - self.origin) / self.cell;
         let clamp = |v: f64, n: usize| (v.max(0.0) as usize).min(n - 1);
@@ -150,13 +272,14 @@ impl SurfaceIndex {
         ]
     }
 
-    /// Number of triangles indexed.
+    /// Number of triangles indexed (those with all their corners; in an index made
+    /// [`around`](SurfaceIndex::around) points, not all of them are listed).
     pub fn len(&self) -> usize {
-        self.corners.len()
+        self.indexed
     }
 
     pub fn is_empty(&self) -> bool {
-        self.corners.is_empty()
+        self.indexed == 0
     }
 
     /// The nearest surface point to `p`, or `None` for an empty mesh or a non-finite `p`.
@@ -168,8 +291,22 @@ impl SurfaceIndex {
     /// [`closest`](Self::closest) then), else `None`. Searches only the cells within `reach`,
     /// so asking whether a far point is near the surface costs little.
     pub fn closest_within(&self, p: DVec3, reach: f64) -> Option<Hit> {
-        if self.corners.is_empty() || !p.is_finite() || reach.is_nan() || reach < 0.0 {
-            return None;
+        // A whole index lists every cell.
+        self.search(p, reach).unwrap_or(None)
+    }
+
+    /// [`closest`](SurfaceIndex::closest) from an index made [`around`](SurfaceIndex::around)
+    /// points: the same answer, or [`Unlisted`] when it would need cells the index does not
+    /// list.
+    pub fn closest_listed(&self, p: DVec3) -> Result<Option<Hit>, Unlisted> {
+        self.search(p, f64::INFINITY)
+    }
+
+    /// [`closest_within`](SurfaceIndex::closest_within), or [`Unlisted`] as soon as the block
+    /// of cells searched so far would grow past the listed block.
+    fn search(&self, p: DVec3, reach: f64) -> Result<Option<Hit>, Unlisted> {
+        if self.indexed == 0 || !p.is_finite() || reach.is_nan() || reach < 0.0 {
+            return Ok(None);
         }
         let grid_hi = self.origin
             + DVec3::new(
@@ -180,14 +317,18 @@ impl SurfaceIndex {
         // Every triangle lies inside the grid's box: a point farther from it is near none.
         let outside = (self.origin - p).max(p - grid_hi).max(DVec3::ZERO);
         if outside.length() > reach {
-            return None;
+            return Ok(None);
         }
         let centre = self.cell_of(p);
+        let block = self.block_dims();
         let mut best: Option<Hit> = None;
         let max_ring = self.dims.iter().copied().max().unwrap_or(1);
         for ring in 0..=max_ring {
             let lo = centre.map(|c| c.saturating_sub(ring));
             let hi = [0, 1, 2].map(|a| (centre[a] + ring).min(self.dims[a] - 1));
+            if (0..3).any(|a| lo[a] < self.listed[0][a] || hi[a] > self.listed[1][a]) {
+                return Err(Unlisted);
+            }
             for z in lo[2]..=hi[2] {
                 for y in lo[1]..=hi[1] {
                     for x in lo[0]..=hi[0] {
@@ -213,14 +354,16 @@ impl SurfaceIndex {
                                 continue;
                             }
                         }
-                        let c = x + self.dims[0] * (y + self.dims[1] * z);
+                        let [bx, by, _] = block;
+                        let [x0, y0, z0] = self.listed[0];
+                        let c = (x - x0) + bx * ((y - y0) + by * (z - z0));
                         for &t in &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
                         {
                             let (point, bary) = closest_on_triangle(p, &self.corners[t as usize]);
                             let distance = point.distance(p);
                             if best.is_none_or(|b| distance < b.distance) {
                                 best = Some(Hit {
-                                    triangle: t,
+                                    triangle: self.numbers.get(t as usize).copied().unwrap_or(t),
                                     bary,
                                     point,
                                     distance,
@@ -250,7 +393,7 @@ impl SurfaceIndex {
                 break;
             }
         }
-        best.filter(|b| b.distance <= reach)
+        Ok(best.filter(|b| b.distance <= reach))
     }
 }
 
@@ -413,6 +556,45 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn an_index_round_some_points_answers_as_the_whole_one() {
+        let (pos, tris) = sphere(3);
+        let whole = SurfaceIndex::new(&pos, &tris);
+        let mut answered = 0;
+        for (k, around) in [
+            vec![DVec3::new(0.9, 0.3, 0.1), DVec3::new(0.8, 0.5, 0.0)],
+            vec![DVec3::new(-0.2, -0.95, 0.3)],
+            vec![DVec3::splat(3.0)],
+            vec![],
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let near = SurfaceIndex::around(&pos, &tris, &around, k);
+            assert_eq!(near.len(), whole.len());
+            for i in 0..300 {
+                let t = i as f64 * 0.731;
+                let dir =
+                    DVec3::new(t.sin() * (2.0 * t).cos(), t.cos(), (3.0 * t).sin()).normalize();
+                // Points on and off the sphere, and the points themselves moved a little.
+                let p = match around.get(i % 3) {
+                    Some(&q) if i % 2 == 0 => q + dir * 0.02 * (i % 5) as f64,
+                    _ => dir * [0.0, 0.9, 1.0, 1.3][i % 4],
+                };
+                if let Ok(hit) = near.closest_listed(p) {
+                    assert_eq!(hit, whole.closest(p), "query {p}");
+                    answered += 1;
+                }
+            }
+            // Every point near the surface it was made round is answered (one far off
+            // searches more rings than it lists).
+            for &q in around.iter().filter(|q| q.length() < 1.1) {
+                assert_eq!(near.closest_listed(q), Ok(whole.closest(q)));
+            }
+        }
+        assert!(answered > 100, "{answered}");
     }
 
     #[test]

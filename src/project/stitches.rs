@@ -7,22 +7,27 @@
 //! hexadecimal numbers, `NaN`) leaves the whole text to `ron`, so what is read never differs.
 //!
 //! Writing is the same split the other way: `ron` writes the project with every round's list
-//! empty, and the lists are written into those places here, in `ron`'s own form (its pretty
-//! configuration's indentation, its `{:?}` floats), so the file is byte for byte what `ron`
-//! alone would write (a test compares them).
+//! empty, and every seam's curve (most of the rest: a few hundred points), and the lists are
+//! written into those places here, in `ron`'s own form (its pretty configuration's
+//! indentation, its `{:?}` floats), so the file is byte for byte what `ron` alone would write
+//! (a test compares them).
 
 use std::fmt::Write as _;
 
 use serde::Deserialize;
 use serde::de::IntoDeserializer;
 
-use super::Project;
+use super::{Project, Seam};
 use crate::pattern::{PatchPattern, Round, Stitch, StitchKind};
 
 /// How a round's stitch list stands in the text `ron` writes when it is empty: on a line of its
 /// own at the round's depth (five levels of one-space indent). A string's text cannot hold it,
 /// since `ron` writes a string's line breaks as `\n`.
 const EMPTY: &str = "\n     stitches: [],\n";
+
+/// How a seam's curve stands in the text `ron` writes when it is empty (at a seam's depth:
+/// three levels).
+const EMPTY_CURVE: &str = "\n   curve: [],\n";
 
 /// The project's text with its stitch lists written here and the rest by `ron`; `None` (for
 /// `ron` to write it all) should the empty lists not be found one for each round.
@@ -42,7 +47,15 @@ pub(super) fn write(project: &Project) -> Option<String> {
                 rounds: vec![Round::default(); p.rounds.len()],
             })
             .collect(),
-        seams: project.seams.clone(),
+        seams: project
+            .seams
+            .iter()
+            .map(|s| Seam {
+                patches: s.patches.clone(),
+                curve: Vec::new(),
+                applique: s.applique,
+            })
+            .collect(),
         palette: project.palette.clone(),
         warnings: project.warnings.clone(),
         timings: project.timings.clone(),
@@ -53,31 +66,56 @@ pub(super) fn write(project: &Project) -> Option<String> {
     let text = super::ron_text(&skeleton);
     let rounds = project.patches.iter().flat_map(|p| &p.rounds);
     let stitches: usize = rounds.clone().map(|r| r.stitches.len()).sum();
-    // Each stitch's line is under a hundred bytes.
-    let mut out = String::with_capacity(text.len() + stitches * 100);
+    let points: usize = project.seams.iter().map(|s| s.curve.len()).sum();
+    // Each stitch's line is under a hundred bytes, each point's under fifty.
+    let mut out = String::with_capacity(text.len() + stitches * 100 + points * 50);
+    let mut shortest = zmij::Buffer::new();
     let mut rest = text.as_str();
     for round in rounds {
-        let at = rest.find(EMPTY)?;
-        // Up to and with `stitches: [`.
-        let open = at + EMPTY.len() - "],\n".len();
-        out.push_str(&rest[..open]);
-        if !round.stitches.is_empty() {
-            for stitch in &round.stitches {
-                out.push_str("\n      ");
-                write_stitch(&mut out, stitch);
-                out.push(',');
-            }
-            out.push_str("\n     ");
-        }
-        rest = &rest[open..];
+        let list = (EMPTY, "\n      ", &round.stitches[..]);
+        rest = fill_list(&mut out, rest, list, write_stitch, &mut shortest)?;
     }
     (!rest.contains(EMPTY)).then_some(())?;
+    // The seams come after the patches.
+    for seam in &project.seams {
+        let list = (EMPTY_CURVE, "\n    ", &seam.curve[..]);
+        rest = fill_list(&mut out, rest, list, write_floats, &mut shortest)?;
+    }
+    (!rest.contains(EMPTY_CURVE)).then_some(())?;
     out.push_str(rest);
     Some(out)
 }
 
+/// Copies `rest` up to and with the `[` of its next list written `empty` into `out`, then
+/// the `items` (each written by `write`), each on a line of its own after `indent` (one level
+/// deeper than the list) and followed by a comma, then the line break and indent before the
+/// `]` (`ron` writes an empty list as `[]`). Returns the rest of the text, from that `]` on;
+/// `None` when there is no such list.
+fn fill_list<'t, T>(
+    out: &mut String,
+    rest: &'t str,
+    (empty, indent, items): (&str, &str, &[T]),
+    write: fn(&mut String, &T, &mut zmij::Buffer),
+    shortest: &mut zmij::Buffer,
+) -> Option<&'t str> {
+    let at = rest.find(empty)?;
+    // Up to and with the `[`.
+    let open = at + empty.len() - "],\n".len();
+    out.push_str(&rest[..open]);
+    if !items.is_empty() {
+        for item in items {
+            out.push_str(indent);
+            write(out, item, shortest);
+            out.push(',');
+        }
+        // The `]` one level up.
+        out.push_str(&indent[..indent.len() - 1]);
+    }
+    Some(&rest[open..])
+}
+
 /// One stitch as `ron` writes it past its depth limit: on one line, `, ` between fields.
-fn write_stitch(out: &mut String, s: &Stitch) {
+fn write_stitch(out: &mut String, s: &Stitch, shortest: &mut zmij::Buffer) {
     out.push_str(match s.kind {
         StitchKind::Sc => "(kind: sc, into: ",
         StitchKind::Inc => "(kind: inc, into: ",
@@ -89,9 +127,15 @@ fn write_stitch(out: &mut String, s: &Stitch) {
     out.push_str(digits.format(s.makes));
     out.push_str(", colour: ");
     out.push_str(digits.format(s.colour));
-    out.push_str(", pos: (");
-    let mut shortest = zmij::Buffer::new();
-    for (k, &v) in s.pos.iter().enumerate() {
+    out.push_str(", pos: ");
+    write_floats(out, &s.pos, shortest);
+    out.push(')');
+}
+
+/// Three floats as `ron` writes an `[f32; 3]`: `(x, y, z)`.
+fn write_floats(out: &mut String, v: &[f32; 3], shortest: &mut zmij::Buffer) {
+    out.push('(');
+    for (k, &v) in v.iter().enumerate() {
         if k > 0 {
             out.push_str(", ");
         }
@@ -99,14 +143,14 @@ fn write_stitch(out: &mut String, s: &Stitch) {
         if v.is_nan() && v.is_sign_negative() {
             out.push('-');
         }
-        match debug_text(v, &mut shortest) {
+        match debug_text(v, shortest) {
             Some(text) => out.push_str(text),
             None => {
                 let _ = write!(out, "{v:?}");
             }
         }
     }
-    out.push_str("))");
+    out.push(')');
 }
 
 /// `v` as `{:?}` writes it, from zmij's shortest digits, where they are provably the same
@@ -306,6 +350,27 @@ mod tests {
         odd.patches[0].rounds[2].stitches[0].pos = [1.0, 1e16, 123456.79];
         odd.patches[0].rounds.push(crate::pattern::Round::default());
         odd.patches[0].name = "ball\n     stitches: [],\n".into();
+        // Seams: one with odd floats, one with no curve, one whose name holds the text of an
+        // empty curve, one sewn on flat.
+        let seam = |name: &str, curve: Vec<[f32; 3]>, applique: bool| Seam {
+            patches: [name.into(), "ball".into()],
+            curve,
+            applique,
+        };
+        odd.seams = vec![
+            seam(
+                "a",
+                vec![[1e-7, -3.4e38, f32::NAN], [-f32::NAN, 0.5, -0.0]],
+                false,
+            ),
+            seam("b", Vec::new(), false),
+            seam(
+                "c\n   curve: [],\n",
+                vec![[f32::from_bits(0x468003a0), 1.0, 2.5]],
+                false,
+            ),
+            seam("d", vec![[0.1, 0.2, 0.3]; 3], true),
+        ];
         for project in [samples::ball(), samples::large_project(500), odd] {
             let fast = write(&project).expect("the lists are found");
             assert_eq!(fast, super::super::ron_text(&project));

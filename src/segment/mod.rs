@@ -184,9 +184,32 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
                     }
                 }
                 Seam::Line { points, closed, .. } => {
-                    let index = index
-                        .get_or_insert_with(|| SurfaceIndex::new(&mesh.positions, &mesh.triangles));
-                    cut_line(&mut cm, mesh, index, points, *closed, &label, &mut warnings);
+                    // A line's few points are looked up in an index of the cells round them
+                    // alone, far cheaper to build than the whole mesh's; that is built (once)
+                    // only should a point lie too far from the others for it.
+                    let near = index.is_none().then(|| {
+                        let at: Vec<DVec3> = points.iter().map(|p| DVec3::from_array(*p)).collect();
+                        SurfaceIndex::around(&mesh.positions, &mesh.triangles, &at, LINE_RINGS)
+                    });
+                    let mut closest = |p: DVec3| {
+                        if let Some(Ok(hit)) = near.as_ref().map(|n| n.closest_listed(p)) {
+                            return hit;
+                        }
+                        index
+                            .get_or_insert_with(|| {
+                                SurfaceIndex::new(&mesh.positions, &mesh.triangles)
+                            })
+                            .closest(p)
+                    };
+                    cut_line(
+                        &mut cm,
+                        mesh,
+                        &mut closest,
+                        points,
+                        *closed,
+                        &label,
+                        &mut warnings,
+                    );
                 }
             }
         }
@@ -512,13 +535,17 @@ fn plane_miss(label: &str, radius: f64, pieces: &[(f64, f64)]) -> String {
     }
 }
 
-/// Cuts a line drawn on the surface: snaps its points, then joins consecutive points along the
-/// intersection of the surface with the plane through both points that contains their
-/// averaged normal.
+/// How many cells round a line's points the index its points are snapped by lists (a point
+/// a little off the surface still finds it within them).
+const LINE_RINGS: usize = 3;
+
+/// Cuts a line drawn on the surface: snaps its points (`closest`: the nearest point of the
+/// surface as loaded), then joins consecutive points along the intersection of the surface
+/// with the plane through both points that contains their averaged normal.
 fn cut_line(
     cm: &mut CutMesh,
     mesh: &Mesh,
-    index: &SurfaceIndex,
+    closest: &mut dyn FnMut(DVec3) -> Option<crate::mesh::closest::Hit>,
     points: &[[f64; 3]],
     closed: bool,
     label: &str,
@@ -553,7 +580,7 @@ fn cut_line(
     let mut verts: Vec<(u32, DVec3)> = Vec::new();
     for (k, p) in points.iter().enumerate() {
         let p = DVec3::from_array(*p);
-        let Some(hit) = index.closest(p) else {
+        let Some(hit) = closest(p) else {
             warnings.push(Warning::new(format!(
                 "{label}: point {} cannot be placed on the surface; the line is skipped",
                 k + 1
