@@ -104,8 +104,10 @@ pub(crate) fn nearest_indices(round: &[DVec3], points: &[DVec3], mids: &[DVec3])
 /// `2n` in `halves`): its fractional index and squared distance.
 fn refine_on_segments(halves: &[DVec3], n: usize, k: usize, p: DVec3) -> (f64, f64) {
     let mut result = (f64::INFINITY, k as f64 / 2.0);
+    // Half-sample `v` (below 4n) round the loop, without a division.
+    let at = |v: usize| halves[if v >= 2 * n { v - 2 * n } else { v }];
     for (a, b) in [(k + 2 * n - 1, k), (k, k + 1)] {
-        let (pa, pb) = (halves[a % (2 * n)], halves[b % (2 * n)]);
+        let (pa, pb) = (at(a), at(b));
         let s = crate::geom::segment_param(p, pa, pb);
         let d = p.distance_squared(pa + (pb - pa) * s);
         if d < result.0 {
@@ -567,7 +569,9 @@ fn distance_to_shaped(shaped: &[bool], n: usize) -> Vec<f64> {
     for backward in [false, true] {
         let mut last = f64::INFINITY;
         for j in 0..2 * n {
-            let i = (if backward { 2 * n - 1 - j } else { j }) % n;
+            let i = if backward { 2 * n - 1 - j } else { j };
+            // Round the loop (below 2n), without a division.
+            let i = if i >= n { i - n } else { i };
             last = if shaped.get(i).copied().unwrap_or(false) {
                 0.0
             } else {

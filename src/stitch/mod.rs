@@ -513,11 +513,12 @@ fn next_round(
         .count();
     let room = 3 * shaping <= below.count();
     let mut next_marks = vec![Mark::default(); points.len()];
+    // The mark of loop `i` of the round below (`i` at most its count: the last wraps round to
+    // the first, without a division).
     let mark = |i: usize| {
-        marks
-            .get(i % marks.len().max(1))
-            .copied()
-            .unwrap_or_default()
+        let len = marks.len();
+        let i = if len > 0 && i >= len { i % len } else { i };
+        marks.get(i).copied().unwrap_or_default()
     };
     for cell in &cells {
         let under = [mark(cell.below), mark(cell.below + 1)];

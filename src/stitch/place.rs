@@ -106,8 +106,11 @@ pub(crate) fn amounts(excess: &[f64], d: usize, apart: bool) -> Vec<f64> {
     let mut w = vec![0.0; len];
     for (i, wi) in w.iter_mut().enumerate() {
         let mut s = 0.0;
-        for k in 0..=2 * half_width {
-            s += e[(i + len + k - half_width) % len];
+        // The window's slots round the loop: one division for the first, then a step each.
+        let mut at = (i + len - half_width) % len;
+        for _ in 0..=2 * half_width {
+            s += e[at];
+            at = if at + 1 == len { 0 } else { at + 1 };
         }
         *wi = s / (2 * half_width + 1) as f64 + floor;
     }
