@@ -876,24 +876,31 @@ mod tests {
                 positions.push(centre + jitter * 3.0 * tol);
             }
         }
+        let (map, welded, lo, tol) = welded_by_the_rule(&positions);
+        // The points are close enough for the order of the cells to matter.
+        assert_ne!(map, weld_map_by_rule(&positions, tol, lo, false));
+        let reps = map.iter().max().unwrap() + 1;
+        assert!((reps as usize) < positions.len() * 2 / 3, "{reps}");
+        assert_eq!(welded.positions.len(), reps as usize);
+    }
+
+    /// Welds `positions` (three at a time a face) and checks each face's vertices against the
+    /// rule's; returns the rule's map, the welded mesh, its lowest corner and tolerance.
+    fn welded_by_the_rule(positions: &[DVec3]) -> (Vec<u32>, Mesh, DVec3, f64) {
         let n = positions.len() as u32;
         let mesh = Mesh {
             triangles: (0..n / 3).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
-            positions: positions.clone(),
+            positions: positions.to_vec(),
             ..Mesh::default()
         };
         let (lo, _) = mesh.bounds();
         let tol = WELD_TOLERANCE * diagonal(&mesh);
-        let map = weld_map_by_rule(&positions, tol, lo, true);
-        // The points are close enough for the order of the cells to matter.
-        assert_ne!(map, weld_map_by_rule(&positions, tol, lo, false));
+        let map = weld_map_by_rule(positions, tol, lo, true);
         let welded = weld(mesh.clone());
-        let reps = map.iter().max().unwrap() + 1;
-        assert!((reps as usize) < positions.len() * 2 / 3, "{reps}");
-        assert_eq!(welded.positions.len(), reps as usize);
         for (t, tri) in mesh.triangles.iter().enumerate() {
             assert_eq!(welded.triangles[t], tri.map(|v| map[v as usize]));
         }
+        (map, welded, lo, tol)
     }
 
     #[test]
@@ -907,19 +914,7 @@ mod tests {
                 positions.push(DVec3::new(0.0, i as f64 / 29.0 + off, j as f64 / 29.0));
             }
         }
-        let n = positions.len() as u32;
-        let mesh = Mesh {
-            triangles: (0..n / 3).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
-            positions: positions.clone(),
-            ..Mesh::default()
-        };
-        let (lo, _) = mesh.bounds();
-        let tol = WELD_TOLERANCE * diagonal(&mesh);
-        let map = weld_map_by_rule(&positions, tol, lo, true);
-        let welded = weld(mesh.clone());
+        let (_, welded, _, _) = welded_by_the_rule(&positions);
         assert!(welded.positions.len() < positions.len(), "nothing welded");
-        for (t, tri) in mesh.triangles.iter().enumerate() {
-            assert_eq!(welded.triangles[t], tri.map(|v| map[v as usize]));
-        }
     }
 }
