@@ -359,7 +359,19 @@ impl SurfaceIndex {
                         let c = (x - x0) + bx * ((y - y0) + by * (z - z0));
                         for &t in &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
                         {
-                            let (point, bary) = closest_on_triangle(p, &self.corners[t as usize]);
+                            let corners = &self.corners[t as usize];
+                            // The same test for the triangle's own box: a cell holds triangles
+                            // reaching far beyond it, most of them farther than the best.
+                            if let Some(b) = best {
+                                let lo = corners[0].min(corners[1]).min(corners[2]);
+                                let hi = corners[0].max(corners[1]).max(corners[2]);
+                                let gap = (lo - p).max(p - hi).max(DVec3::ZERO);
+                                let bound = b.distance + 1e-6 * self.cell;
+                                if gap.length_squared() > bound * bound {
+                                    continue;
+                                }
+                            }
+                            let (point, bary) = closest_on_triangle(p, corners);
                             let distance = point.distance(p);
                             if best.is_none_or(|b| distance < b.distance) {
                                 best = Some(Hit {
