@@ -315,10 +315,24 @@ fn sew(skin: &mut Skin, seen: &mut Seen, project: &Project, firsts: &[usize], h:
 /// stitch of the other patch was quadratic).
 pub(super) struct PointGrid {
     cell: f64,
-    cells: HashMap<[i64; 3], Vec<u32>, foldhash::fast::FixedState>,
+    cells: HashMap<CellKey, Vec<u32>, foldhash::fast::FixedState>,
     /// The range of cell coordinates in use, to know when a search has seen every cell.
     lo: [i64; 3],
     hi: [i64; 3],
+}
+
+/// A grid cell's coordinates, hashed as three words: the derived hash of `[i64; 3]` hands the
+/// hasher a 24-byte slice, which foldhash takes through its long-input path (a tenth of the
+/// stuffing's time went there).
+#[derive(Clone, Copy, PartialEq, Eq)]
+struct CellKey([i64; 3]);
+
+impl std::hash::Hash for CellKey {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        for c in self.0 {
+            state.write_u64(c as u64);
+        }
+    }
 }
 
 impl PointGrid {
@@ -340,7 +354,7 @@ impl PointGrid {
                 grid.lo[k] = grid.lo[k].min(c);
                 grid.hi[k] = grid.hi[k].max(c);
             }
-            grid.cells.entry(key).or_default().push(v as u32);
+            grid.cells.entry(CellKey(key)).or_default().push(v as u32);
         }
         grid
     }
@@ -366,7 +380,8 @@ impl PointGrid {
                         &mut [-r, r].into_iter()
                     };
                     for dz in dzs {
-                        let Some(vs) = self.cells.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) else {
+                        let Some(vs) = self.cells.get(&CellKey([c[0] + dx, c[1] + dy, c[2] + dz]))
+                        else {
                             continue;
                         };
                         for &v in vs {
