@@ -432,7 +432,9 @@ impl<'a> Wrapper<'a> {
             let hint = self.vertex[v as usize].hint;
             for &u in s.neighbours(v) {
                 let ui = u as usize;
-                if self.vertex[ui].covered || self.vertex[ui].stamp == round {
+                // One branch on both (whether a neighbour is new is as good as random).
+                let known = &self.vertex[ui];
+                if known.covered | (known.stamp == round) {
                     continue;
                 }
                 let (dist, j) = tree.distance_below(s.positions[ui], hint, h);
@@ -452,21 +454,26 @@ impl<'a> Wrapper<'a> {
         let mut candidates = std::mem::take(&mut self.candidates);
         candidates.clear();
         {
-            let vertex = &self.vertex;
+            let vertex = &self.vertex[..];
+            let tri_stamp = &mut self.tri_stamp[..];
+            // Every corner's state is read and combined without a branch: whether a corner is
+            // inside is as good as random, and a branch on it mispredicted about every third
+            // time. The corner a triangle is met from needs no exception: a band vertex is
+            // nearer than a row and a seed is covered, so neither is inside.
             let inside = |v: u32| {
                 let v = &vertex[v as usize];
-                !v.covered && (v.stamp != round || v.d >= h)
+                !v.covered & ((v.stamp != round) | (v.d >= h))
             };
             // Two plain loops (a chained iterator checks which half it is in at every step).
             for part in [&queue, &outside_seeds] {
                 for &v in part.iter() {
                     for &t in s.triangles_of(v) {
-                        if self.tri_stamp[t as usize] != round {
-                            self.tri_stamp[t as usize] = round;
+                        if tri_stamp[t as usize] != round {
+                            tri_stamp[t as usize] = round;
                             let c = s.triangles[t as usize];
-                            let mask = (c[0] != v && inside(c[0])) as u8
-                                | ((c[1] != v && inside(c[1])) as u8) << 1
-                                | ((c[2] != v && inside(c[2])) as u8) << 2;
+                            let mask = inside(c[0]) as u8
+                                | (inside(c[1]) as u8) << 1
+                                | (inside(c[2]) as u8) << 2;
                             if mask != 0 {
                                 candidates.push((t, mask));
                             }

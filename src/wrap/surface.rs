@@ -124,10 +124,13 @@ impl Adjacency {
         // Going through the vertices in order and appending each to the lists of the other
         // corners of its triangles fills every list in ascending order, repeats side by side
         // (a list gets `b` once for each triangle it shares with `b`): sorted without sorting.
-        // A repeat is the list's last entry, so it is dropped as it comes. Each list has room
-        // for two entries per triangle round its vertex, and stays where it is (closing the
-        // gaps would cost a pass over every list); while filling, a list's range holds where
-        // its next entry goes and the last entry it got.
+        // A repeat is the list's last entry, so it is dropped as it comes: every entry is
+        // written where the list's next one goes, and the list only grows past it when it is
+        // no repeat (a branch on that mispredicted about every third time). A repeat written
+        // stays within the list's room: a list gets two entries per triangle round its vertex,
+        // so while a repeat is still to come, fewer than that have been kept. Each list stays
+        // in its room (closing the gaps would cost a pass over every list); while filling, a
+        // list's range holds where its next entry goes and the last entry it got.
         let mut nbr_range: Vec<[u32; 2]> =
             tri_start[..nv].iter().map(|&s| [2 * s, u32::MAX]).collect();
         let mut nbr = vec![0u32; 2 * others.len()];
@@ -136,11 +139,9 @@ impl Adjacency {
             for pq in &others[tri_start[b] as usize..tri_start[b + 1] as usize] {
                 for &a in pq {
                     let c = &mut nbr_range[a as usize];
-                    if c[1] != v {
-                        nbr[c[0] as usize] = v;
-                        c[0] += 1;
-                        c[1] = v;
-                    }
+                    nbr[c[0] as usize] = v;
+                    c[0] += (c[1] != v) as u32;
+                    c[1] = v;
                 }
             }
         }
