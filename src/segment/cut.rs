@@ -519,8 +519,20 @@ impl CutMesh {
     /// After [`CutMesh::finish`]: the smallest squared distance from `p` to a corner of a
     /// triangle, and the triangles (by their numbers in the flat list, increasing) whose boxes
     /// come no farther than it (squared); `None` for a point that is not finite or a mesh with
-    /// no triangle. The balls searched grow from a cell until they hold a triangle.
+    /// no triangle.
     pub(crate) fn nearest_candidates(&mut self, p: DVec3) -> Option<(f64, Vec<u32>)> {
+        let (bound, near) = self.candidates(p)?;
+        let mut within: Vec<u32> = near
+            .into_iter()
+            .map(|t| self.index_of[t as usize])
+            .collect();
+        within.sort_unstable();
+        Some((bound, within))
+    }
+
+    /// [`CutMesh::nearest_candidates`] at any time, the triangles by their own numbers (in no
+    /// order): before any cut, the input triangles' numbers.
+    pub(crate) fn candidates(&mut self, p: DVec3) -> Option<(f64, Vec<u32>)> {
         if !p.is_finite() || self.tops.is_empty() {
             return None;
         }
@@ -534,23 +546,29 @@ impl CutMesh {
                 .map(|&v| positions[v as usize].distance_squared(p))
                 .fold(f64::INFINITY, f64::min)
         };
-        let mut reach = self.grid.cell;
-        let first = loop {
-            let found = self.near_any(DVec3::X, p, f64::INFINITY, p, reach);
-            if !found.is_empty() || reach > whole {
-                break found;
-            }
-            reach *= 2.0;
-        };
         // No corner is nearer than the nearest of any triangle's: the one nearest of all has a
-        // box within that distance.
-        let start = first
-            .iter()
-            .map(|&t| corner(&self.positions, self.corners(t)))
-            .fold(f64::INFINITY, f64::min);
+        // box within that distance. Any corner's distance bounds it, and the answer does not
+        // depend on which (the triangles within the bound are those whose boxes come no
+        // farther than the nearest corner): those round the nearest cell listing any give one
+        // at the cost of a few cells.
+        let mut start = self.corner_bound(p);
+        if !start.is_finite() {
+            let mut reach = self.grid.cell;
+            let first = loop {
+                let found = self.near_any(DVec3::X, p, f64::INFINITY, p, reach);
+                if !found.is_empty() || reach > whole {
+                    break found;
+                }
+                reach *= 2.0;
+            };
+            start = first
+                .iter()
+                .map(|&t| corner(&self.positions, self.corners(t)))
+                .fold(f64::INFINITY, f64::min);
+        }
         if !start.is_finite() {
             // Too far for squares: every triangle is measured.
-            return Some((start, (0..self.in_order().len() as u32).collect()));
+            return Some((start, self.in_order()));
         }
         let near = self.near_any(
             DVec3::X,
@@ -563,17 +581,89 @@ impl CutMesh {
             .iter()
             .map(|&t| corner(&self.positions, self.corners(t)))
             .fold(f64::INFINITY, f64::min);
-        let mut within = near
+        let within = near
             .into_iter()
             .filter(|&t| {
                 let c = self.corners(t).map(|v| self.positions[v as usize]);
                 let (lo, hi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
                 (lo - p).max(p - hi).max(DVec3::ZERO).length_squared() <= bound
             })
-            .map(|t| self.index_of[t as usize])
-            .collect::<Vec<u32>>();
-        within.sort_unstable();
+            .collect();
         Some((bound, within))
+    }
+
+    /// The smallest squared distance from `p` to a corner of the triangles alive below the
+    /// input triangles listed in the nearest ring of cells round `p`'s that lists any, and
+    /// below the big ones: at least the smallest of all (infinite when none is alive).
+    fn corner_bound(&self, p: DVec3) -> f64 {
+        let grid = &self.grid;
+        let mut best = f64::INFINITY;
+        let mut stack: Vec<u32> = Vec::new();
+        let mut measure = |top: u32, best: &mut f64| {
+            self.below(top, &mut stack, |t| {
+                for v in self.nodes[t as usize].corners {
+                    *best = best.min(self.positions[v as usize].distance_squared(p));
+                }
+            });
+        };
+        for &t in &grid.big {
+            measure(t, &mut best);
+        }
+        let centre = grid.index(p);
+        let rings = grid.dims.iter().copied().max().unwrap_or(1);
+        for ring in 0..=rings {
+            let lo = centre.map(|c| c.saturating_sub(ring));
+            let hi = [0, 1, 2].map(|k| (centre[k] + ring).min(grid.dims[k] - 1));
+            let mut found = false;
+            for z in lo[2]..=hi[2] {
+                for y in lo[1]..=hi[1] {
+                    // Only the cells on the ring's shell: all of a row on its faces in z or y,
+                    // else the row's two ends (those that are in the grid).
+                    let face = z.abs_diff(centre[2]) == ring || y.abs_diff(centre[1]) == ring;
+                    let ends = [centre[0].checked_sub(ring), Some(centre[0] + ring)];
+                    let mut visit = |x: usize| {
+                        for &t in grid.items(grid.cell([x, y, z])) {
+                            found = true;
+                            measure(t, &mut best);
+                        }
+                    };
+                    if face {
+                        (lo[0]..=hi[0]).for_each(&mut visit);
+                    } else {
+                        for x in ends.into_iter().flatten() {
+                            if x < grid.dims[0] {
+                                visit(x);
+                            }
+                        }
+                    }
+                }
+            }
+            if found {
+                break;
+            }
+        }
+        best
+    }
+
+    /// Calls `f` on every triangle alive below triangle `top` (its pieces, and what points
+    /// split off it), `stack` being scratch.
+    fn below(&self, top: u32, stack: &mut Vec<u32>, mut f: impl FnMut(u32)) {
+        stack.push(top);
+        while let Some(t) = stack.pop() {
+            let Some(node) = self.nodes.get(t as usize) else {
+                continue;
+            };
+            if node.alive {
+                f(t);
+            } else {
+                stack.extend(node.first..node.first + u32::from(node.count));
+            }
+            let mut e = node.extra;
+            while e != NONE {
+                stack.push(e);
+                e = self.nodes[e as usize].next;
+            }
+        }
     }
 
     /// Mean edge length (over triangle sides), 0 for an empty mesh.
@@ -635,18 +725,51 @@ impl CutMesh {
             let (p, q) = (normal[axis] * x0, normal[axis] * (x0 + grid.cell));
             (p.min(q), p.max(q))
         };
+        // Every part of a triangle listed in a cell lies within the cell grown by `pad` (its
+        // box's centre is in the cell; its pieces lie within its box as it was, but for
+        // moves): a column of cells whose square, so grown, lies farther from the ball's
+        // centre than its radius across the plane's main axis holds none in the ball, and
+        // along that axis only the cells within the ball's chord there can. A cell a hundredth
+        // wider all round, and the grid's outer cells reaching on without end (a coordinate
+        // beyond the grid is clamped into them), keep this clear of rounding.
+        let pad = grid.reach + DVec3::splat(2.0 * grow + 0.01 * grid.cell);
+        let ball = radius + self.tiny;
+        let gap = |axis: usize, i: usize| {
+            let x0 = grid.lo[axis] + i as f64 * grid.cell;
+            let lo = if i == 0 { f64::NEG_INFINITY } else { x0 };
+            let hi = if i + 1 == grid.dims[axis] {
+                f64::INFINITY
+            } else {
+                x0 + grid.cell
+            };
+            (lo - pad[axis] - centre[axis])
+                .max(centre[axis] - (hi + pad[axis]))
+                .max(0.0)
+        };
         let mut at = [0usize; 3];
         for ib in a0[b]..=z0[b] {
             let sb = span(b, ib);
+            let gb = gap(b, ib);
             at[b] = ib;
             for ic in a0[c]..=z0[c] {
+                let across = gb * gb + gap(c, ic).powi(2);
+                if across > ball * ball {
+                    continue;
+                }
+                let chord = (ball * ball - across).sqrt() + pad[axis];
                 let sc = span(c, ic);
                 at[c] = ic;
                 // na · x_a lies in [no − w − (most of the rest), no + w − (least of it)].
                 let (p, q) = ((no - w - sb.1 - sc.1) / na, (no + w - sb.0 - sc.0) / na);
                 let (x0, x1) = (p.min(q), p.max(q));
-                let ka = grid.along(axis, x0 - grow).max(a0[axis]);
-                let kz = grid.along(axis, x1 + grow).min(z0[axis]);
+                let ka = grid
+                    .along(axis, x0 - grow)
+                    .max(a0[axis])
+                    .max(grid.along(axis, centre[axis] - chord).saturating_sub(1));
+                let kz = grid
+                    .along(axis, x1 + grow)
+                    .min(z0[axis])
+                    .min(grid.along(axis, centre[axis] + chord) + 1);
                 for ka in ka..=kz {
                     at[axis] = ka;
                     for &t in grid.items(grid.cell(at)) {
@@ -658,6 +781,23 @@ impl CutMesh {
                 }
             }
         }
+        self.walk(stack, grow, normal, origin, width, centre, radius)
+    }
+
+    /// The triangles alive that [`CutMesh::near_any`] finds down from the triangles of `stack`
+    /// (input triangles, each once): those whose boxes grown by `grow` meet the slab and the
+    /// ball, below triangles that do.
+    #[allow(clippy::too_many_arguments)]
+    fn walk(
+        &self,
+        mut stack: Vec<u32>,
+        grow: f64,
+        normal: DVec3,
+        origin: DVec3,
+        width: f64,
+        centre: DVec3,
+        radius: f64,
+    ) -> Vec<u32> {
         let mut out = Vec::new();
         while let Some(t) = stack.pop() {
             let node = &self.nodes[t as usize];
@@ -1158,22 +1298,7 @@ impl CutMesh {
     pub(crate) fn locate(&self, source: u32, p: DVec3) -> Option<(u32, [f64; 3])> {
         // Every triangle cut from it lies below it.
         let mut from: Vec<u32> = Vec::new();
-        let mut stack = vec![source];
-        while let Some(t) = stack.pop() {
-            let Some(node) = self.nodes.get(t as usize) else {
-                continue;
-            };
-            if node.alive {
-                from.push(t);
-            } else {
-                stack.extend(node.first..node.first + u32::from(node.count));
-            }
-            let mut e = node.extra;
-            while e != NONE {
-                stack.push(e);
-                e = self.nodes[e as usize].next;
-            }
-        }
+        self.below(source, &mut Vec::new(), |t| from.push(t));
         from.sort_unstable_by_key(|&t| self.nodes[t as usize].key);
         let mut best: Option<(f64, u32, [f64; 3])> = None;
         for t in from {
@@ -1316,6 +1441,131 @@ impl UnionFind {
             // The smaller root wins, so results do not depend on the order of unions.
             let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
             self.parent[hi as usize] = lo;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A torus round the z axis (radii 1 and 0.4), `n` × `m` quads in two triangles each.
+    fn torus(n: usize, m: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+        let mut positions = Vec::new();
+        for i in 0..n {
+            let u = i as f64 / n as f64 * std::f64::consts::TAU;
+            for j in 0..m {
+                let v = j as f64 / m as f64 * std::f64::consts::TAU;
+                let r = 1.0 + 0.4 * v.cos();
+                positions.push(DVec3::new(r * u.cos(), r * u.sin(), 0.4 * v.sin()));
+            }
+        }
+        let at = |i: usize, j: usize| ((i % n) * m + j % m) as u32;
+        let mut triangles = Vec::new();
+        for i in 0..n {
+            for j in 0..m {
+                triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+                triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+            }
+        }
+        (positions, triangles)
+    }
+
+    /// A torus with a few plane cuts and a line's points in it: triangles split, points
+    /// inserted, vertices moved onto planes.
+    fn cut_torus() -> (CutMesh, usize) {
+        let (positions, triangles) = torus(40, 16);
+        let inputs = triangles.len();
+        let mut cm = CutMesh::new(positions, triangles);
+        for (v, normal) in [
+            (3, DVec3::new(1.0, 0.2, 0.1)),
+            (170, DVec3::new(0.1, 1.0, 0.3)),
+            (333, DVec3::new(-1.0, 1.0, 0.0)),
+            (500, DVec3::new(0.3, -1.0, 0.5)),
+        ] {
+            // Just off a vertex, so that it is moved onto the plane.
+            let normal = normal.normalize();
+            let origin = cm.positions[v] - 0.002 * normal;
+            cm.cut_plane(
+                normal,
+                origin,
+                &Selection::Within {
+                    centre: origin,
+                    radius: 1.2,
+                },
+            );
+        }
+        for t in [5u32, 77, 301, 640] {
+            let t = cm.in_order()[t as usize];
+            cm.insert_point(t, [0.3, 0.3, 0.4]);
+        }
+        assert!(cm.moved > 0.0 && cm.nodes.len() > inputs);
+        (cm, inputs)
+    }
+
+    fn random(seed: u64) -> impl FnMut() -> f64 {
+        let mut x = seed;
+        move || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    #[test]
+    fn the_grid_finds_what_a_walk_from_every_input_triangle_finds() {
+        let (mut cm, inputs) = cut_torus();
+        let mut next = random(7);
+        for k in 0..400 {
+            let mut point = || DVec3::new(next(), next(), next()) * 3.0 - 1.5;
+            let normal = point().normalize();
+            let (origin, centre) = (point(), point());
+            let width = if k % 3 == 0 {
+                f64::INFINITY
+            } else {
+                0.3 * next()
+            };
+            let radius = 2.0 * next() * next();
+            let mut got = cm.near_any(normal, origin, width, centre, radius);
+            let grow = 2.0 * cm.moved + cm.tiny;
+            let all = (0..inputs as u32).collect();
+            let mut want = cm.walk(all, grow, normal, origin, width, centre, radius);
+            got.sort_unstable();
+            want.sort_unstable();
+            assert_eq!(got, want, "query {k}");
+        }
+    }
+
+    #[test]
+    fn the_candidates_are_the_triangles_within_the_nearest_corner() {
+        let (mut cm, _) = cut_torus();
+        let alive = cm.in_order();
+        let mut next = random(11);
+        for k in 0..300 {
+            // Near the surface, inside the tube, in the hole, far outside.
+            let scale = [0.5, 1.5, 3.0, 40.0][k % 4];
+            let p = DVec3::new(next(), next(), next()) * 2.0 * scale - scale;
+            let corners = |t: u32| cm.corners(t).map(|v| cm.positions[v as usize]);
+            let nearest = alive
+                .iter()
+                .flat_map(|&t| corners(t))
+                .map(|q| q.distance_squared(p))
+                .fold(f64::INFINITY, f64::min);
+            let mut want: Vec<u32> = alive
+                .iter()
+                .copied()
+                .filter(|&t| {
+                    let c = corners(t);
+                    let (lo, hi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+                    (lo - p).max(p - hi).max(DVec3::ZERO).length_squared() <= nearest
+                })
+                .collect();
+            assert!(cm.corner_bound(p) >= nearest);
+            let (bound, mut got) = cm.candidates(p).unwrap();
+            got.sort_unstable();
+            want.sort_unstable();
+            assert_eq!((bound, got), (nearest, want), "point {k}");
         }
     }
 }

@@ -22,7 +22,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use crate::mesh::Mesh;
-use crate::mesh::closest::{SurfaceIndex, closest_on_triangle};
+use crate::mesh::closest::{Hit, SurfaceIndex, closest_on_triangle};
 use crate::seams::{Seam, SeamFile};
 use crate::{Error, Warning};
 use cut::{CutMesh, EdgeMap, Refined, Selection, key};
@@ -152,7 +152,20 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
         }
     }
     if let Some(file) = seams {
-        // Lines are snapped to the surface as loaded (not as cut so far).
+        // Lines are snapped to the surface as loaded (not as cut so far): before anything is
+        // cut, the cut mesh's grid finds their points' nearest triangles. Where two are
+        // exactly as near, an index is asked (as it always was).
+        let snapped: Vec<Vec<Option<Hit>>> = file
+            .seams
+            .iter()
+            .map(|seam| match seam {
+                Seam::Line { points, .. } => points
+                    .iter()
+                    .map(|p| nearest_alone(&mut cm, mesh, DVec3::from_array(*p)))
+                    .collect(),
+                Seam::Plane { .. } => Vec::new(),
+            })
+            .collect();
         let mut index: Option<SurfaceIndex> = None;
         for (i, seam) in file.seams.iter().enumerate() {
             let label = seam.label(i);
@@ -184,16 +197,29 @@ pub fn segment(mesh: &Mesh, seams: Option<&SeamFile>) -> crate::Result<Patches> 
                     }
                 }
                 Seam::Line { points, closed, .. } => {
-                    // A line's few points are looked up in an index of the cells round them
-                    // alone, far cheaper to build than the whole mesh's; that is built (once)
-                    // only should a point lie too far from the others for it.
-                    let near = index.is_none().then(|| {
-                        let at: Vec<DVec3> = points.iter().map(|p| DVec3::from_array(*p)).collect();
-                        SurfaceIndex::around(&mesh.positions, &mesh.triangles, &at, LINE_RINGS)
-                    });
-                    let mut closest = |p: DVec3| {
-                        if let Some(Ok(hit)) = near.as_ref().map(|n| n.closest_listed(p)) {
-                            return hit;
+                    // Else a line's few points are looked up in an index of the cells round
+                    // them alone, far cheaper to build than the whole mesh's; that is built
+                    // (once) only should a point lie too far from the others for it. Both
+                    // answer as the whole one would.
+                    let mut near: Option<SurfaceIndex> = None;
+                    let mut closest = |k: usize, p: DVec3| {
+                        if let Some(hit) = snapped[i][k] {
+                            return Some(hit);
+                        }
+                        if index.is_none() {
+                            let near = near.get_or_insert_with(|| {
+                                let at: Vec<DVec3> =
+                                    points.iter().map(|p| DVec3::from_array(*p)).collect();
+                                SurfaceIndex::around(
+                                    &mesh.positions,
+                                    &mesh.triangles,
+                                    &at,
+                                    LINE_RINGS,
+                                )
+                            });
+                            if let Ok(hit) = near.closest_listed(p) {
+                                return hit;
+                            }
                         }
                         index
                             .get_or_insert_with(|| {
@@ -395,6 +421,37 @@ fn nearest_pieces(
         .collect()
 }
 
+/// The nearest point to `p` of the surface as loaded, through the grid of `cm` before anything
+/// is cut (its triangles and positions are the mesh's then): the hit [`SurfaceIndex::closest`]
+/// gives when one triangle alone is nearest (it finds the nearest, the first of its search
+/// among equals), else `None`.
+fn nearest_alone(cm: &mut CutMesh, mesh: &Mesh, p: DVec3) -> Option<Hit> {
+    let (_, candidates) = cm.candidates(p)?;
+    // The nearest so far, and whether no other triangle is as near.
+    let mut best: Option<(Hit, bool)> = None;
+    for t in candidates {
+        let (point, bary) = closest_on_triangle(p, &mesh.corners(t as usize));
+        let distance = point.distance(p);
+        if !distance.is_finite() {
+            return None;
+        }
+        match &mut best {
+            Some((b, alone)) if distance == b.distance => *alone = false,
+            Some((b, _)) if distance > b.distance => {}
+            _ => {
+                let hit = Hit {
+                    triangle: t,
+                    bary,
+                    point,
+                    distance,
+                };
+                best = Some((hit, true));
+            }
+        }
+    }
+    best.filter(|b| b.1).map(|b| b.0)
+}
+
 /// A free edge (a boundary not shared with another patch) lies on another patch when at least
 /// this share of its points are within [`TOUCH_REACH`] of that patch's surface.
 const TOUCH_SHARE: f64 = 0.8;
@@ -545,7 +602,7 @@ const LINE_RINGS: usize = 3;
 fn cut_line(
     cm: &mut CutMesh,
     mesh: &Mesh,
-    closest: &mut dyn FnMut(DVec3) -> Option<crate::mesh::closest::Hit>,
+    closest: &mut dyn FnMut(usize, DVec3) -> Option<Hit>,
     points: &[[f64; 3]],
     closed: bool,
     label: &str,
@@ -561,7 +618,7 @@ fn cut_line(
             vertex_normal[v as usize] += n;
         }
     }
-    let surface_normal = |hit: &crate::mesh::closest::Hit| {
+    let surface_normal = |hit: &Hit| {
         let tri = mesh.triangles[hit.triangle as usize];
         let n = (0..3).fold(DVec3::ZERO, |acc, i| {
             acc + vertex_normal[tri[i] as usize].normalize_or_zero() * hit.bary[i]
@@ -580,7 +637,7 @@ fn cut_line(
     let mut verts: Vec<(u32, DVec3)> = Vec::new();
     for (k, p) in points.iter().enumerate() {
         let p = DVec3::from_array(*p);
-        let Some(hit) = closest(p) else {
+        let Some(hit) = closest(k, p) else {
             warnings.push(Warning::new(format!(
                 "{label}: point {} cannot be placed on the surface; the line is skipped",
                 k + 1
