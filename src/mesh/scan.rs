@@ -157,12 +157,19 @@ pub(crate) fn read(
         found: Found::default(),
     };
     let ascii = text.is_ascii();
-    for (i, line) in lines(text).enumerate() {
-        // The plain lines nearly every file consists of are read at once; anything else (and
-        // every problem) goes the long way, which says what is wrong.
-        if !(ascii && r.plain_line(line.as_bytes(), i + 1)) {
-            r.line(line, i + 1, ascii)?;
+    let (mut at, mut n) = (0, 0);
+    while at < text.len() {
+        n += 1;
+        // The plain lines nearly every file consists of are read at once, their end found as
+        // they are read; anything else (and every problem) goes the long way, which says what
+        // is wrong.
+        if ascii && let Some(next) = r.plain_line(text.as_bytes(), at, n) {
+            at = next;
+            continue;
         }
+        let (line, next) = line_at(text, at);
+        r.line(line, n, ascii)?;
+        at = next;
     }
     r.finish(stem, warnings)
 }
@@ -190,47 +197,64 @@ impl<'a> Iterator for Words<'a> {
 fn plain_corner(bytes: &[u8], at: &mut usize) -> Option<[Option<u64>; 3]> {
     let mut parts = [None; 3];
     let mut kind = 0;
-    let (mut value, mut digits) = (0u64, 0);
     let mut i = *at;
-    while let Some(&b) = bytes.get(i) {
-        match b {
-            b'0'..=b'9' if digits < 18 => {
-                value = value * 10 + u64::from(b - b'0');
-                digits += 1;
-            }
-            b'/' if kind < 2 => {
-                parts[kind] = (digits > 0).then_some(value);
-                (kind, value, digits) = (kind + 1, 0, 0);
-            }
-            b if b.is_ascii_whitespace() => break,
-            _ => return None,
+    loop {
+        // One part's digits in a tight loop (more than 18 are refused after it), then what
+        // ends it.
+        let (start, mut value) = (i, 0u64);
+        while let Some(digit) = bytes
+            .get(i)
+            .map(|b| b.wrapping_sub(b'0'))
+            .filter(|&d| d < 10)
+        {
+            value = value.wrapping_mul(10).wrapping_add(u64::from(digit));
+            i += 1;
         }
-        i += 1;
+        if i - start > 18 {
+            return None;
+        }
+        parts[kind] = (i > start).then_some(value);
+        match bytes.get(i) {
+            Some(b'/') if kind < 2 => {
+                kind += 1;
+                i += 1;
+            }
+            Some(b) if !b.is_ascii_whitespace() => return None,
+            _ => break,
+        }
     }
     *at = i;
-    parts[kind] = (digits > 0).then_some(value);
     (parts[0].is_some() && parts.iter().flatten().all(|&i| i > 0)).then_some(parts)
 }
 
-/// The lines of `text` as [`str::lines`] gives them (split after each `\n`, a `\r` before it
-/// dropped), found by a plain byte loop: OBJ lines are short, and the general searcher's
-/// set-up per line cost more than the search.
-fn lines(text: &str) -> impl Iterator<Item = &str> {
-    let mut rest = text;
-    std::iter::from_fn(move || {
-        if rest.is_empty() {
-            return None;
+/// The line of `text` that begins at byte `at`, as [`str::lines`] gives it (up to the next
+/// `\n`, a `\r` before it dropped), and where the next one begins.
+fn line_at(text: &str, at: usize) -> (&str, usize) {
+    let rest = &text[at..];
+    match rest.bytes().position(|b| b == b'\n') {
+        Some(end) => {
+            let line = &rest[..end];
+            (line.strip_suffix('\r').unwrap_or(line), at + end + 1)
         }
-        let line = match rest.bytes().position(|b| b == b'\n') {
-            Some(end) => {
-                let line = &rest[..end];
-                rest = &rest[end + 1..];
-                line.strip_suffix('\r').unwrap_or(line)
-            }
-            None => std::mem::take(&mut rest),
-        };
-        Some(line)
-    })
+        None => (rest, text.len()),
+    }
+}
+
+/// Whether `b` separates the words of a line: ASCII whitespace but the line break.
+fn is_space(b: u8) -> bool {
+    b.is_ascii_whitespace() && b != b'\n'
+}
+
+/// Moves `*at` past the spaces ([`is_space`]) of `text` there.
+fn skip_spaces(text: &[u8], at: &mut usize) {
+    while text.get(*at).is_some_and(|&b| is_space(b)) {
+        *at += 1;
+    }
+}
+
+/// Whether `*at` is where the line ends (its `\n`, or the end of the text).
+fn line_end(text: &[u8], at: usize) -> bool {
+    text.get(at).is_none_or(|&b| b == b'\n')
 }
 
 /// Up to `N` words into an array; returns how many there were in all.
@@ -460,19 +484,23 @@ impl Reader<'_, '_> {
 
     /// Reads line `n` at once if it is one of the plain lines nearly every file consists of: `v`
     /// with three (or, coloured, six) [`plain_f32`] numbers, `vt` with two or three, `vn` with
-    /// three, or `f` with three to [`MAX_FACE_CORNERS`] [`plain_corner`]s. Returns whether it did;
-    /// if not, nothing changed, and [`line`](Self::line) reads it the long way, which finds the
+    /// three, or `f` with three to [`MAX_FACE_CORNERS`] [`plain_corner`]s (or an empty line). The
+    /// line begins at byte `start` of `text`. Returns where the next line begins if it did; if
+    /// not, nothing changed, and [`line`](Self::line) reads it the long way, which finds the
     /// same and says what is wrong with the rest.
-    fn plain_line(&mut self, line: &[u8], n: usize) -> bool {
-        let mut at = 0;
-        let Some(keyword) = next_word(line, &mut at) else {
-            return false;
-        };
-        let rest = &line[at..];
-        match keyword {
+    fn plain_line(&mut self, text: &[u8], start: usize, n: usize) -> Option<usize> {
+        let mut at = start;
+        skip_spaces(text, &mut at);
+        let word = at;
+        while text.get(at).is_some_and(|b| !b.is_ascii_whitespace()) {
+            at += 1;
+        }
+        match &text[word..at] {
+            // Only spaces: the line ends here.
+            b"" => {}
             b"v" => {
                 let mut x = [0f32; 6];
-                match plain_numbers(rest, &mut x) {
+                match plain_numbers(text, &mut at, &mut x) {
                     3 if self.first_coloured.is_none() => {
                         self.first_plain.get_or_insert(n);
                     }
@@ -481,20 +509,20 @@ impl Reader<'_, '_> {
                         self.colours.push([x[3], x[4], x[5]]);
                         self.first_coloured.get_or_insert(n);
                     }
-                    _ => return false,
+                    _ => return None,
                 }
                 self.positions.push([x[0], x[1], x[2]]);
             }
             b"vt" => {
                 let mut x = [0f32; 3];
-                if !(2..=3).contains(&plain_numbers(rest, &mut x)) {
-                    return false;
+                if !(2..=3).contains(&plain_numbers(text, &mut at, &mut x)) {
+                    return None;
                 }
                 self.texcoords.push([x[0], x[1]]);
             }
             b"vn" => {
-                if plain_numbers(rest, &mut [0f32; 3]) != 3 {
-                    return false;
+                if plain_numbers(text, &mut at, &mut [0f32; 3]) != 3 {
+                    return None;
                 }
                 self.normals += 1;
             }
@@ -508,15 +536,12 @@ impl Reader<'_, '_> {
                 );
                 let (mut first, mut previous) = ((0, 0), (0, 0));
                 let mut count = 0;
-                let mut at = 0;
                 let plain = loop {
-                    while at < rest.len() && rest[at].is_ascii_whitespace() {
-                        at += 1;
-                    }
-                    if at == rest.len() {
+                    skip_spaces(text, &mut at);
+                    if line_end(text, at) {
                         break count >= 3;
                     }
-                    let Some(parts) = plain_corner(rest, &mut at) else {
+                    let Some(parts) = plain_corner(text, &mut at) else {
                         break false;
                     };
                     if count == MAX_FACE_CORNERS {
@@ -537,13 +562,14 @@ impl Reader<'_, '_> {
                 if !plain {
                     self.corners.truncate(saved.0);
                     (self.max_ref, self.found.corners_without_uv) = (saved.1, saved.2);
-                    return false;
+                    return None;
                 }
                 self.faces += 1;
             }
-            _ => return false,
+            _ => return None,
         }
-        true
+        // At the line's end: the next begins past its `\n`.
+        Some(at + 1)
     }
 
     /// `f c1 c2 c3 ...`: fanned into triangles from the first corner.
@@ -784,34 +810,17 @@ impl Reader<'_, '_> {
     }
 }
 
-/// The next word of `line` (split at ASCII whitespace, as [`str::split_ascii_whitespace`]
-/// splits) from byte `*at` on; `*at` moves past it.
-fn next_word<'a>(line: &'a [u8], at: &mut usize) -> Option<&'a [u8]> {
-    let mut i = *at;
-    while i < line.len() && line[i].is_ascii_whitespace() {
-        i += 1;
-    }
-    let start = i;
-    while i < line.len() && !line[i].is_ascii_whitespace() {
-        i += 1;
-    }
-    *at = i;
-    (i > start).then(|| &line[start..i])
-}
-
-/// Reads the words of `rest` as [`plain_f32`]s into `out`: how many there are, or 0 when
-/// there are more than `out` holds or one is not plain.
-fn plain_numbers(rest: &[u8], out: &mut [f32]) -> usize {
+/// Reads the words of the line at `*at` in `text` as [`plain_f32`]s into `out`, up to the
+/// line's end (where `*at` is left): how many there are, or 0 when there are more than `out`
+/// holds or one is not plain.
+fn plain_numbers(text: &[u8], at: &mut usize, out: &mut [f32]) -> usize {
     let mut count = 0;
-    let mut at = 0;
     loop {
-        while at < rest.len() && rest[at].is_ascii_whitespace() {
-            at += 1;
-        }
-        if at == rest.len() {
+        skip_spaces(text, at);
+        if line_end(text, *at) {
             return count;
         }
-        match (out.get_mut(count), plain_f32(rest, &mut at)) {
+        match (out.get_mut(count), plain_f32(text, at)) {
             (Some(x), Some(value)) => *x = value,
             _ => return 0,
         }
@@ -824,7 +833,7 @@ const POW10: [f32; 11] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10
 
 /// The word of `bytes` at `*at` (up to ASCII whitespace or the end; `*at` moves past it) if it
 /// is a plain decimal — an optional sign, digits with at most one point among them — whose
-/// digits make an integer `m` ≤ 2^24 with at most ten after the point, as `str::parse::<f32>`
+/// digits (at most 19) make an integer `m` ≤ 2^24 with at most ten after the point, as `str::parse::<f32>`
 /// reads it; `None` for anything else. Both `m` and 10^k are exact `f32`s, so the one correctly
 /// rounded division gives the correctly rounded value of the decimal, which is what the
 /// standard parser returns (its own fast path is this one): the same bits, without its set-up.
@@ -834,27 +843,34 @@ fn plain_f32(bytes: &[u8], at: &mut usize) -> Option<f32> {
     if negative || bytes.get(i) == Some(&b'+') {
         i += 1;
     }
-    let (mut m, mut after_point, mut point, mut any) = (0u32, 0usize, false, false);
-    while let Some(&b) = bytes.get(i) {
-        let digit = b.wrapping_sub(b'0');
-        if digit < 10 {
-            m = m * 10 + u32::from(digit);
-            if m > 1 << 24 {
-                return None;
-            }
-            after_point += usize::from(point);
-            any = true;
-        } else if b == b'.' && !point {
-            point = true;
-        } else if b.is_ascii_whitespace() {
-            break;
-        } else {
-            return None;
+    // The digits before the point, then those after it, each in a tight loop; more than 2^24
+    // (or digits enough to wrap) is refused after them.
+    let mut m = 0u64;
+    let mut digits = |i: &mut usize| {
+        let start = *i;
+        while let Some(digit) = bytes
+            .get(*i)
+            .map(|b| b.wrapping_sub(b'0'))
+            .filter(|&d| d < 10)
+        {
+            m = m.wrapping_mul(10).wrapping_add(u64::from(digit));
+            *i += 1;
         }
+        *i - start
+    };
+    let before = digits(&mut i);
+    let after_point = if bytes.get(i) == Some(&b'.') {
         i += 1;
+        digits(&mut i)
+    } else {
+        0
+    };
+    let ends = bytes.get(i).is_none_or(u8::is_ascii_whitespace);
+    if !ends || before + after_point == 0 || before + after_point > 19 || m > 1 << 24 {
+        return None;
     }
     *at = i;
-    let x = m as f32 / *POW10.get(after_point).filter(|_| any)?;
+    let x = m as f32 / *POW10.get(after_point)?;
     Some(if negative { -x } else { x })
 }
 
@@ -910,7 +926,13 @@ mod tests {
             "a\rb\n\n",
             "é\nü\r\n",
         ] {
-            let ours: Vec<&str> = lines(text).collect();
+            let mut ours = Vec::new();
+            let mut at = 0;
+            while at < text.len() {
+                let (line, next) = line_at(text, at);
+                ours.push(line);
+                at = next;
+            }
             assert_eq!(ours, text.lines().collect::<Vec<_>>(), "{text:?}");
         }
     }
@@ -1049,5 +1071,113 @@ mod tests {
         ] {
             assert_eq!(plain_corner(other.as_bytes(), &mut 0), None, "{other:?}");
         }
+    }
+
+    /// What [`read`] makes of `text`: the mesh and findings, or the error, as text.
+    fn read_as_text(text: &str) -> String {
+        let mut warnings = Vec::new();
+        match read(text, Path::new("m.obj"), "m", &mut warnings, &mut |_| {
+            Vec::new()
+        }) {
+            Ok((mesh, found)) => format!("{mesh:?} {found:?} {warnings:?}"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn plain_lines_are_read_as_the_long_way_reads_them() {
+        // A text with a non-ASCII line (a comment, read as nothing) goes the long way line by
+        // line; the same text without it reads its plain lines at once.
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = |n: usize| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % n as u64) as usize
+        };
+        let spaces = [" ", " ", " ", "  ", "\t", " \t", "\x0c"];
+        let numbers = [
+            "1",
+            "-0.5",
+            "+.25",
+            "5.",
+            "0.125",
+            "1e-3",
+            "-",
+            ".",
+            "0000000000000000000001.5",
+            "16777217",
+            "1.2.3",
+            "nan",
+            "0.00000000001",
+            "3x",
+        ];
+        let corners = [
+            "1",
+            "2",
+            "3",
+            "1/1",
+            "2/2",
+            "3/1",
+            "1//1",
+            "2/1/1",
+            "3/",
+            "-1",
+            "0",
+            "1/0",
+            "9",
+            "+1",
+            "1/2/3/4",
+            "/1",
+            "1234567890123456789",
+        ];
+        let mut meshes = 0;
+        for _ in 0..3000 {
+            let mut text = String::new();
+            for _ in 0..next(8) {
+                let mut words: Vec<&str> = match next(9) {
+                    0..=2 => vec!["v"],
+                    3 => vec!["vt"],
+                    4 => vec!["vn"],
+                    5..=7 => vec!["f"],
+                    _ => vec![["#", "g", "", "s", "usemtl"][next(5)]],
+                };
+                let plain = next(4) > 0;
+                let count = [3, 3, 3, 2, 4, 6, 1, 0][next(8)];
+                for _ in 0..count {
+                    words.push(match (words[0], plain) {
+                        ("f", true) => corners[next(4)],
+                        ("f", false) => corners[next(corners.len())],
+                        (_, true) => numbers[next(5)],
+                        _ => numbers[next(numbers.len())],
+                    });
+                }
+                if next(6) == 0 {
+                    text.push_str(spaces[next(spaces.len())]);
+                }
+                for (k, w) in words.iter().enumerate() {
+                    if k > 0 {
+                        text.push_str(spaces[next(spaces.len())]);
+                    }
+                    text.push_str(w);
+                }
+                if next(6) == 0 {
+                    text.push_str(spaces[next(spaces.len())]);
+                }
+                text.push_str(["\n", "\n", "\r\n", "\n\n"][next(4)]);
+            }
+            if next(4) == 0 {
+                text.pop();
+            }
+            // (After a last line without its line break, the comment gets one of its own.)
+            let long = match text.ends_with('\n') {
+                true => format!("{text}# \u{e9}\n"),
+                false => format!("{text}\n# \u{e9}"),
+            };
+            let read = read_as_text(&text);
+            meshes += usize::from(!read.starts_with("m.obj"));
+            assert_eq!(read, read_as_text(&long), "{text:?}");
+        }
+        assert!(meshes > 300, "{meshes}");
     }
 }
