@@ -1133,7 +1133,7 @@ mod tests {
         ];
         let mut meshes = 0;
         for _ in 0..3000 {
-            let mut text = String::new();
+            let mut text = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 1\n");
             for _ in 0..next(8) {
                 let mut words: Vec<&str> = match next(9) {
                     0..=2 => vec!["v"],
@@ -1142,8 +1142,14 @@ mod tests {
                     5..=7 => vec!["f"],
                     _ => vec![["#", "g", "", "s", "usemtl"][next(5)]],
                 };
-                let plain = next(4) > 0;
-                let count = [3, 3, 3, 2, 4, 6, 1, 0][next(8)];
+                // Most lines are well formed, so that many texts make a mesh.
+                let plain = next(8) > 0;
+                let count = match (words[0], plain) {
+                    ("v" | "vn", true) => 3,
+                    ("vt", true) => 2 + next(2),
+                    ("f", true) => 3 + next(2),
+                    _ => [3, 3, 3, 2, 4, 6, 1, 0][next(8)],
+                };
                 for _ in 0..count {
                     words.push(match (words[0], plain) {
                         ("f", true) => corners[next(4)],
