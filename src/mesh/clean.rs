@@ -191,7 +191,6 @@ fn weld(mut mesh: Mesh) -> Mesh {
         // All vertices at one point (or none): they are one vertex.
         reps.extend((n > 0).then_some(0));
     }
-    let positions = reps.iter().map(|&i| mesh.positions[i as usize]).collect();
     if let Some(colours) = &mesh.vertex_colour {
         let mut sum = vec![[0f32; 4]; reps.len()];
         for (i, c) in colours.iter().enumerate() {
@@ -207,15 +206,21 @@ fn weld(mut mesh: Mesh) -> Mesh {
                 .collect(),
         );
     }
-    mesh.positions = positions;
-    for t in &mut mesh.triangles {
-        *t = t.map(|v| map[v as usize]);
+    // Nothing welded (the usual case): every vertex is its own representative, in order.
+    if reps.len() < n {
+        mesh.positions = reps.iter().map(|&i| mesh.positions[i as usize]).collect();
+        for t in &mut mesh.triangles {
+            *t = t.map(|v| map[v as usize]);
+        }
     }
     mesh
 }
 
 /// Keeps the faces for which `keep` is true, with their attributes.
 fn retain_faces(mesh: &mut Mesh, keep: &[bool]) {
+    if !keep.contains(&false) {
+        return;
+    }
     fn filter<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
         let mut i = 0;
         v.retain(|_| {
@@ -348,7 +353,7 @@ fn sort_by_first_corner(keys: &mut Vec<u128>, vertices: usize) {
         *slot += 1;
     }
     for v in 0..vertices {
-        out[start[v] as usize..start[v + 1] as usize].sort_unstable();
+        super::edge_sort::sort_few(&mut out[start[v] as usize..start[v + 1] as usize]);
     }
     *keys = out;
 }
@@ -740,6 +745,10 @@ fn drop_unused(mesh: &mut Mesh) {
             *m = next;
             next += 1;
         }
+    }
+    // Every vertex used (the usual case): the map is the identity.
+    if next as usize == mesh.positions.len() {
+        return;
     }
     let keep = |i: &usize| map[*i] != u32::MAX;
     mesh.positions = (0..mesh.positions.len())

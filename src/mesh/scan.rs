@@ -730,6 +730,8 @@ impl Reader<'_, '_> {
         };
         let triangles = self.corners.len() / 3;
         mesh.triangles.reserve(triangles);
+        // Each file vertex once, as a file of one part uses them (more parts may add copies).
+        mesh.positions.reserve(self.positions.len());
         mesh.face_group.reserve(triangles);
         let mut colours = Vec::new();
         let mut uvs = Vec::with_capacity(if any_uv { triangles } else { 0 });

@@ -173,7 +173,8 @@ fn debug_text(v: f32, shortest: &mut zmij::Buffer) -> Option<&str> {
     let e = ((bits >> 23) & 0xff) as i32 - 150;
     let text = shortest.format_finite(v);
     // A whole number is written `N.0`: no decimal digits, and never halfway.
-    let d = match text.find('.') {
+    // (A byte loop: the text is a few characters, too short for the general searcher.)
+    let d = match text.bytes().position(|b| b == b'.') {
         Some(dot) if !text.ends_with(".0") => (text.len() - dot - 1) as i32,
         _ => 0,
     };
