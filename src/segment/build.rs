@@ -29,9 +29,9 @@ pub(crate) fn pieces(mesh: &Refined) -> (Vec<Piece>, Vec<usize>) {
     let degenerate = tris
         .iter()
         .any(|t| t[0] == t[1] || t[1] == t[2] || t[2] == t[0]);
-    let (across, up) = if degenerate {
+    let (across, up, mate) = if degenerate {
         // A side from a vertex to itself: the general map's answers, whatever they are.
-        (EdgeMap::new(tris).across(tris), Vec::new())
+        (EdgeMap::new(tris).across(tris), Vec::new(), Vec::new())
     } else {
         sides_across(tris)
     };
@@ -65,9 +65,10 @@ pub(crate) fn pieces(mesh: &Refined) -> (Vec<Piece>, Vec<usize>) {
         sides[t] = bits;
     }
     let (face_of, wedge_of) = if degenerate {
-        links_by_union_find(tris, &across, &sides)
+        let (face_of, wedge_of) = links_by_union_find(tris, &across, &sides);
+        (face_of, Some(wedge_of))
     } else {
-        links(tris, &across, &sides)
+        (links(&across, &sides), None)
     };
     // Pieces in order of their first triangle.
     let mut piece_of_root = vec![usize::MAX; nt];
@@ -84,29 +85,30 @@ pub(crate) fn pieces(mesh: &Refined) -> (Vec<Piece>, Vec<usize>) {
         members[p].push(t as u32);
     }
     let mut out = Vec::with_capacity(members.len());
-    let mut local_of_wedge = vec![u32::MAX; 3 * nt];
+    let mut local = vec![NONE; 3 * nt];
     let sides = Sides {
         mesh,
         across: &across,
+        mate: &mate,
         joined: &sides,
         piece_of: &piece_of,
-        wedge_of: &wedge_of,
+        wedge_of: wedge_of.as_deref(),
     };
+    let mut stack = Vec::new();
     for (pi, mem) in members.into_iter().enumerate() {
-        out.push(build_piece(&sides, &mut local_of_wedge, pi, mem));
+        out.push(build_piece(&sides, &mut local, &mut stack, pi, mem));
     }
     (out, piece_of)
 }
 
-/// What joined sides link: for every triangle, a triangle standing for its piece, and for
-/// every corner (3 t + i), a corner standing for its wedge (the corners that are one vertex
-/// of one patch). A joined side links its two triangles, and their corners at its ends, when
-/// it is looked at from a triangle in which it runs up (`a <= b`): always on a consistently
-/// oriented mesh, never when both triangles run down it the same way. For triangles with
-/// three distinct corners, whose `sides` say which sides link (bit 3 + i), by flood fills.
-fn links(tris: &[[u32; 3]], across: &[[u32; 3]], sides: &[u8]) -> (Vec<u32>, Vec<u32>) {
-    let nt = tris.len();
-    const NONE: u32 = u32::MAX;
+/// What joined sides link: for every triangle, a triangle standing for its piece. A joined
+/// side links its two triangles, and their corners at its ends, when it is looked at from a
+/// triangle in which it runs up (`a <= b`): always on a consistently oriented mesh, never
+/// when both triangles run down it the same way. For triangles with three distinct corners,
+/// whose `sides` say which sides link (bit 3 + i), by a flood fill; their corners are grouped
+/// into wedges (the corners that are one vertex of one patch) by [`flood_wedge`].
+fn links(across: &[[u32; 3]], sides: &[u8]) -> Vec<u32> {
+    let nt = across.len();
     let mut face_of = vec![NONE; nt];
     let mut stack: Vec<u32> = Vec::new();
     for seed in 0..nt as u32 {
@@ -125,47 +127,56 @@ fn links(tris: &[[u32; 3]], across: &[[u32; 3]], sides: &[u8]) -> (Vec<u32>, Vec
             }
         }
     }
-    // Round each vertex across linked sides: the sides at corner j are j and j + 2.
-    let mut wedge_of = vec![NONE; 3 * nt];
-    // The corner of triangle `o` at vertex `v`.
-    let corner_at = |o: u32, v: u32| {
-        let other = tris[o as usize];
-        3 * o
-            + if other[0] == v {
-                0
-            } else if other[1] == v {
-                1
-            } else {
-                2
-            }
-    };
-    for seed in 0..3 * nt as u32 {
-        if wedge_of[seed as usize] != NONE {
-            continue;
-        }
-        wedge_of[seed as usize] = seed;
-        let mut c = seed;
-        loop {
-            let (t, j) = ((c / 3) as usize, (c % 3) as usize);
-            let v = tris[t][j];
-            let bits = sides[t];
-            let before = if j == 0 { 2 } else { j - 1 };
-            for side in [j, before] {
-                if bits & (8 << side) != 0 {
-                    let oc = corner_at(across[t][side], v);
-                    if wedge_of[oc as usize] == NONE {
-                        wedge_of[oc as usize] = seed;
-                        stack.push(oc);
-                    }
+    face_of
+}
+
+/// No piece, wedge or vertex yet.
+const NONE: u32 = u32::MAX;
+
+/// Marks with `mark` in `label` (per corner, 3 t + i) every corner of the wedge of corner
+/// `seed` that is not marked yet: round its vertex across linked sides (`sides`, bit 3 + i),
+/// `mate` saying which side of the triangle across each is (see [`sides_across`]); `stack`
+/// is scratch. For triangles with three distinct corners.
+fn flood_wedge(
+    (across, mate, sides): (&[[u32; 3]], &[u16], &[u8]),
+    seed: u32,
+    mark: u32,
+    label: &mut [u32],
+    stack: &mut Vec<u32>,
+) {
+    label[seed as usize] = mark;
+    let mut c = seed;
+    loop {
+        // The sides at corner j are j (starting there) and j + 2 (ending there).
+        let (t, j) = ((c / 3) as usize, (c % 3) as usize);
+        let bits = sides[t];
+        let before = if j == 0 { 2 } else { j - 1 };
+        for (side, starts) in [(j, true), (before, false)] {
+            if bits & (8 << side) != 0 {
+                // The corner across at the same vertex: side k across starts there when it
+                // runs the same way and the corner is where this side starts, or the other
+                // way and it is where this side ends; else it ends there.
+                let m = u32::from(mate[t] >> (3 * side));
+                let (k, same) = (m & 3, m & 4 != 0);
+                let at = if starts == same {
+                    k
+                } else if k == 2 {
+                    0
+                } else {
+                    k + 1
+                };
+                let oc = 3 * across[t][side] + at;
+                if label[oc as usize] == NONE {
+                    label[oc as usize] = mark;
+                    stack.push(oc);
                 }
             }
-            match stack.pop() {
-                Some(next) => c = next,
-                None => break,
-            }
+        }
+        match stack.pop() {
+            Some(next) => c = next,
+            None => break,
         }
     }
-    (face_of, wedge_of)
 }
 
 /// [`links`] for any triangles, a corner repeated or not: union-find over the joined sides
@@ -206,10 +217,11 @@ fn links_by_union_find(
 
 /// For triangles with three distinct corners: for every side `i` (from corner `i` to corner
 /// `i + 1`), the triangle across it, or [`BOUNDARY`] or [`NON_MANIFOLD`] (the same answers
-/// as [`EdgeMap::across`]); and per triangle, bit i: the edge of side i has two triangles and
-/// runs up (`a < b`) in one of them. Found among the few sides at each edge's smaller vertex,
-/// in linear time.
-fn sides_across(tris: &[[u32; 3]]) -> (Vec<[u32; 3]>, Vec<u8>) {
+/// as [`EdgeMap::across`]); per triangle, bit i: the edge of side i has two triangles and
+/// runs up (`a < b`) in one of them; and per triangle, for such a side i, bits 3i and 3i + 1:
+/// the side of the triangle across that is the same edge, bit 3i + 2: whether that runs the
+/// same way. Found among the few sides at each edge's smaller vertex, in linear time.
+fn sides_across(tris: &[[u32; 3]]) -> (Vec<[u32; 3]>, Vec<u8>, Vec<u16>) {
     // Per side at its smaller vertex: (the larger vertex, 8 × triangle + 4 × runs up + side).
     let (start, entries) = crate::mesh::edge_sort::by_smaller_vertex(tris, |a, b, t, i| {
         (a.max(b), 8 * t + 4 * u32::from(a < b) + u32::from(i))
@@ -217,6 +229,7 @@ fn sides_across(tris: &[[u32; 3]]) -> (Vec<[u32; 3]>, Vec<u8>) {
     let nv = start.len() - 1;
     let mut across = vec![[BOUNDARY; 3]; tris.len()];
     let mut up = vec![0u8; tris.len()];
+    let mut mate = vec![0u16; tris.len()];
     // Per larger vertex, while the sides at one smaller vertex are looked at: that smaller
     // vertex (marking the entry as current), the first two sides seen and how many.
     let mut seen = vec![(u32::MAX, 0u32, 0u32, 0u32); nv];
@@ -243,30 +256,45 @@ fn sides_across(tris: &[[u32; 3]]) -> (Vec<[u32; 3]>, Vec<u8>) {
                     if (code | other) & 4 != 0 {
                         up[t] |= 1 << i;
                     }
+                    let same = (code ^ other) & 4 == 0;
+                    mate[t] |= ((other % 4) as u16 | u16::from(same) << 2) << (3 * i);
                     other / 8
                 }
                 _ => NON_MANIFOLD,
             };
         }
     }
-    (across, up)
+    (across, up, mate)
 }
 
 /// What every piece needs to know about the cut mesh's triangle sides.
 struct Sides<'a> {
     mesh: &'a Refined,
     across: &'a [[u32; 3]],
-    /// Per triangle, bit i: side i is joined.
+    /// See [`sides_across`] (empty when some triangle repeats a corner).
+    mate: &'a [u16],
+    /// Per triangle, bit i: side i is joined; bit 3 + i: it links (see [`links`]).
     joined: &'a [u8],
     piece_of: &'a [usize],
-    /// Per corner, the corner standing for its wedge (see [`links`]).
-    wedge_of: &'a [u32],
+    /// When some triangle repeats a corner: per corner, the corner standing for its wedge
+    /// ([`links_by_union_find`]); else the wedges are flooded when first met.
+    wedge_of: Option<&'a [u32]>,
 }
 
-fn build_piece(sides: &Sides, local_of_wedge: &mut [u32], pi: usize, members: Vec<u32>) -> Piece {
+/// The piece `pi` of triangles `members`. `local`: per corner (3 t + i) or, when
+/// `sides.wedge_of` is given, per wedge, its vertex in its piece once met ([`NONE`] before);
+/// `stack`: scratch.
+fn build_piece(
+    sides: &Sides,
+    local: &mut [u32],
+    stack: &mut Vec<u32>,
+    pi: usize,
+    members: Vec<u32>,
+) -> Piece {
     let Sides {
         mesh,
         across,
+        mate,
         joined,
         piece_of,
         wedge_of,
@@ -278,23 +306,27 @@ fn build_piece(sides: &Sides, local_of_wedge: &mut [u32], pi: usize, members: Ve
     let mut area = 0.0;
     for &t in &members {
         let tri = tris[t as usize];
-        let wedges = &wedge_of[3 * t as usize..3 * t as usize + 3];
-        let mut local = [0u32; 3];
+        let mut corners = [0u32; 3];
         for i in 0..3 {
-            let w = wedges[i] as usize;
-            if local_of_wedge[w] == u32::MAX {
-                local_of_wedge[w] = positions.len() as u32;
+            // A wedge's vertex is numbered when the first of its corners is met.
+            let c = 3 * t + i as u32;
+            let slot = wedge_of.map_or(c, |w| w[c as usize]) as usize;
+            if local[slot] == NONE {
+                let v = positions.len() as u32;
                 positions.push(mesh.positions[tri[i] as usize]);
+                match wedge_of {
+                    Some(_) => local[slot] = v,
+                    None => flood_wedge((across, mate, joined), c, v, local, stack),
+                }
             }
-            local[i] = local_of_wedge[w];
+            corners[i] = local[slot];
         }
         let [a, b, c] = tri.map(|v| mesh.positions[v as usize]);
         area += 0.5 * (b - a).cross(c - a).length();
-        triangles.push(local);
+        triangles.push(corners);
     }
     // Boundary half-edges: per local start, (local end, the piece across), at most one per
     // start (a later one replaces an earlier, as at a pinch).
-    const NONE: u32 = u32::MAX;
     let mut next: Vec<(u32, Option<usize>)> = vec![(NONE, None); positions.len()];
     let mut starts: Vec<u32> = Vec::new();
     let mut interior_edges = 0usize;
@@ -551,7 +583,7 @@ mod tests {
     fn the_flat_answers_are_those_of_the_edge_map_and_union_find() {
         for seed in 0..400 {
             let tris = soup(seed, 4 + (seed % 9) as u32, 1 + (seed % 23) as usize);
-            let (across, up) = sides_across(&tris);
+            let (across, up, mate) = sides_across(&tris);
             assert_eq!(across, EdgeMap::new(&tris).across(&tris), "{tris:?}");
             let sides: Vec<u8> = (0..tris.len())
                 .map(|t| {
@@ -566,8 +598,21 @@ mod tests {
                     })
                 })
                 .collect();
+            // Every corner's wedge flooded in turn, marked with its first corner.
+            let mut wedge_of = vec![NONE; 3 * tris.len()];
+            for c in 0..3 * tris.len() as u32 {
+                if wedge_of[c as usize] == NONE {
+                    flood_wedge(
+                        (&across, &mate, &sides),
+                        c,
+                        c,
+                        &mut wedge_of,
+                        &mut Vec::new(),
+                    );
+                }
+            }
             assert_eq!(
-                links(&tris, &across, &sides),
+                (links(&across, &sides), wedge_of),
                 links_by_union_find(&tris, &across, &sides),
                 "{tris:?}"
             );

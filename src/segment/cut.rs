@@ -484,6 +484,10 @@ impl CutMesh {
         let mut out = Vec::with_capacity(self.nodes.len());
         let mut stack: Vec<u32> = Vec::new();
         for &top in &self.tops {
+            if self.nodes[top as usize].alive {
+                out.push(top);
+                continue;
+            }
             stack.push(top);
             while let Some(t) = stack.pop() {
                 let node = &self.nodes[t as usize];
@@ -897,8 +901,7 @@ impl CutMesh {
                     let near =
                         self.near(normal, origin, width, start, reach + size + 4.0 * self.tiny);
                     let zs = self.zero_set(normal, origin, selection, &near);
-                    let found =
-                        shortest_path(&zs.segments, from, to, &|n| zs.node_pos(&self.positions, n));
+                    let found = shortest_path(&zs, &self.local, &self.positions, from, to);
                     if let Some((path, length)) = found
                         && length + 4.0 * self.tiny < reach
                     {
@@ -926,8 +929,7 @@ impl CutMesh {
                 chosen
             }
             Selection::Path { from, to } => {
-                let path =
-                    shortest_path(&zs.segments, from, to, &|n| zs.node_pos(&self.positions, n));
+                let path = shortest_path(&zs, &self.local, &self.positions, from, to);
                 outcome.reached = path.is_some();
                 path.map(|p| p.0).unwrap_or_default()
             }
@@ -1352,18 +1354,41 @@ fn choose_within(
         .collect();
     (chosen, pieces)
 }
-/// Dijkstra along the zero-set graph; the segments of the path from `from` to `to`, and its
-/// length.
+/// Dijkstra along the graph of `zs`'s segments (nodes numbered through `local`, see
+/// [`ZeroSet::compact`]); the segments of the path from vertex `from` to vertex `to`, and its
+/// length. Each node's neighbours are taken in the order of the segments, and of two nodes
+/// as far the lower-numbered first.
 fn shortest_path(
-    segments: &[Segment],
+    zs: &ZeroSet,
+    local: &[u32],
+    positions: &[DVec3],
     from: u32,
     to: u32,
-    node_pos: &dyn Fn(u32) -> DVec3,
 ) -> Option<(Vec<usize>, f64)> {
-    let mut adj: FastMap<u32, Vec<(u32, usize)>> = FastMap::default();
-    for (i, s) in segments.iter().enumerate() {
-        adj.entry(s.nodes[0]).or_default().push((s.nodes[1], i));
-        adj.entry(s.nodes[1]).or_default().push((s.nodes[0], i));
+    // A vertex on no triangle looked at is on no segment: nothing reaches it, nor leaves it.
+    if [from, to].iter().any(|&v| local[v as usize] == NONE) {
+        return None;
+    }
+    let nodes = zs.verts.len() + zs.crossing_edge.len();
+    let index = |n: u32| zs.compact(local, n) as usize;
+    // The neighbours (node, segment) of node `k` are `adj[start[k]..start[k + 1]]`.
+    let mut start = vec![0u32; nodes + 1];
+    for s in &zs.segments {
+        for &n in &s.nodes {
+            start[index(n) + 1] += 1;
+        }
+    }
+    for k in 0..nodes {
+        start[k + 1] += start[k];
+    }
+    let mut fill = start.clone();
+    let mut adj = vec![(0u32, 0usize); 2 * zs.segments.len()];
+    for (i, s) in zs.segments.iter().enumerate() {
+        for (n, m) in [(s.nodes[0], s.nodes[1]), (s.nodes[1], s.nodes[0])] {
+            let slot = &mut fill[index(n)];
+            adj[*slot as usize] = (m, i);
+            *slot += 1;
+        }
     }
     #[derive(PartialEq)]
     struct Item(f64, u32);
@@ -1378,40 +1403,43 @@ fn shortest_path(
             o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
         }
     }
-    let mut dist: FastMap<u32, f64> = FastMap::default();
-    let mut prev: FastMap<u32, (u32, usize)> = FastMap::default();
+    // Per node, its distance (NaN: not reached) and the node and segment it was reached by.
+    let mut dist = vec![f64::NAN; nodes];
+    let mut prev: Vec<Option<(u32, usize)>> = vec![None; nodes];
     let mut heap = BinaryHeap::new();
-    dist.insert(from, 0.0);
+    dist[index(from)] = 0.0;
     heap.push(Item(0.0, from));
     while let Some(Item(dn, n)) = heap.pop() {
         if n == to {
             break;
         }
-        if dn > dist[&n] {
+        let k = index(n);
+        if dn > dist[k] {
             continue;
         }
-        let pn = node_pos(n);
-        for &(m, seg) in adj.get(&n).map_or(&[][..], |v| v.as_slice()) {
-            let dm = dn + pn.distance(node_pos(m));
-            if dist.get(&m).is_none_or(|&old| dm < old) {
-                dist.insert(m, dm);
-                prev.insert(m, (n, seg));
+        let pn = zs.node_pos(positions, n);
+        for &(m, seg) in &adj[start[k] as usize..start[k + 1] as usize] {
+            let dm = dn + pn.distance(zs.node_pos(positions, m));
+            let km = index(m);
+            if dist[km].is_nan() || dm < dist[km] {
+                dist[km] = dm;
+                prev[km] = Some((n, seg));
                 heap.push(Item(dm, m));
             }
         }
     }
-    if from == to || !prev.contains_key(&to) {
+    if from == to || prev[index(to)].is_none() {
         return None;
     }
     let mut path = Vec::new();
     let mut n = to;
     while n != from {
-        let (p, seg) = prev[&n];
+        let (p, seg) = prev[index(n)]?;
         path.push(seg);
         n = p;
     }
     path.reverse();
-    Some((path, dist[&to]))
+    Some((path, dist[index(to)]))
 }
 
 /// Union-find with path halving.
@@ -1535,6 +1563,95 @@ mod tests {
             want.sort_unstable();
             assert_eq!(got, want, "query {k}");
         }
+    }
+
+    /// Dijkstra as it was, with hash maps by node number: what [`shortest_path`] must equal.
+    fn shortest_path_by_maps(
+        segments: &[Segment],
+        from: u32,
+        to: u32,
+        node_pos: &dyn Fn(u32) -> DVec3,
+    ) -> Option<(Vec<usize>, f64)> {
+        let mut adj: FastMap<u32, Vec<(u32, usize)>> = FastMap::default();
+        for (i, s) in segments.iter().enumerate() {
+            adj.entry(s.nodes[0]).or_default().push((s.nodes[1], i));
+            adj.entry(s.nodes[1]).or_default().push((s.nodes[0], i));
+        }
+        // Nearest first, then the lower node.
+        let mut heap: BinaryHeap<(std::cmp::Reverse<u64>, std::cmp::Reverse<u32>)> =
+            BinaryHeap::new();
+        let mut dist: FastMap<u32, f64> = FastMap::default();
+        let mut prev: FastMap<u32, (u32, usize)> = FastMap::default();
+        dist.insert(from, 0.0);
+        let order = |d: f64| std::cmp::Reverse(d.to_bits());
+        heap.push((order(0.0), std::cmp::Reverse(from)));
+        while let Some((d, std::cmp::Reverse(n))) = heap.pop() {
+            let dn = f64::from_bits(d.0);
+            if n == to {
+                break;
+            }
+            if dn > dist[&n] {
+                continue;
+            }
+            let pn = node_pos(n);
+            for &(m, seg) in adj.get(&n).map_or(&[][..], |v| v.as_slice()) {
+                let dm = dn + pn.distance(node_pos(m));
+                if dist.get(&m).is_none_or(|&old| dm < old) {
+                    dist.insert(m, dm);
+                    prev.insert(m, (n, seg));
+                    heap.push((order(dm), std::cmp::Reverse(m)));
+                }
+            }
+        }
+        if from == to || !prev.contains_key(&to) {
+            return None;
+        }
+        let mut path = Vec::new();
+        let mut n = to;
+        while n != from {
+            let (p, seg) = prev[&n];
+            path.push(seg);
+            n = p;
+        }
+        path.reverse();
+        Some((path, dist[&to]))
+    }
+
+    #[test]
+    fn the_shortest_path_is_the_one_found_by_hash_maps() {
+        let (mut cm, _) = cut_torus();
+        let mut next = random(5);
+        let mut found = 0;
+        for k in 0..200 {
+            let mut point = || DVec3::new(next(), next(), next()) * 3.0 - 1.5;
+            let (normal, origin) = (point().normalize(), point());
+            let near = cm.near(normal, origin, 0.2, origin, 4.0);
+            let zs = cm.zero_set(
+                normal,
+                origin,
+                &Selection::Within {
+                    centre: origin,
+                    radius: 4.0,
+                },
+                &near,
+            );
+            let ends: Vec<u32> = zs
+                .segments
+                .iter()
+                .flat_map(|s| s.nodes)
+                .filter(|&n| (n as usize) < zs.nv)
+                .collect();
+            if let (Some(&from), Some(&to)) = (ends.first(), ends.get(k % ends.len().max(1))) {
+                let got = shortest_path(&zs, &cm.local, &cm.positions, from, to);
+                let want = shortest_path_by_maps(&zs.segments, from, to, &|n| {
+                    zs.node_pos(&cm.positions, n)
+                });
+                assert_eq!(got, want, "plane {k}");
+                found += usize::from(got.is_some());
+            }
+            cm.forget(&zs);
+        }
+        assert!(found > 0);
     }
 
     #[test]
