@@ -790,13 +790,16 @@ fn level_loops(
     f: &[f64],
     level: f64,
 ) -> Vec<Vec<DVec3>> {
-    use std::collections::HashMap;
+    use super::cut::{FastMap, FastSet};
     let key = |a: u32, b: u32| (a.min(b), a.max(b));
-    // Every crossed edge's point, and the (at most two) crossed edges it is joined to.
-    let mut point: HashMap<(u32, u32), DVec3> = HashMap::new();
-    let mut links: HashMap<(u32, u32), Vec<(u32, u32)>> = HashMap::new();
+    // Every crossed edge's point, and the (at most two) crossed edges it is joined to. The
+    // maps are only looked up (their keys are sorted before walking), so a fast hash will do.
+    let mut point: FastMap<(u32, u32), DVec3> = FastMap::default();
+    let mut links: FastMap<(u32, u32), Vec<(u32, u32)>> = FastMap::default();
     for t in triangles {
-        let mut ends = Vec::with_capacity(2);
+        // A triangle's crossed sides, in order (no allocation per triangle).
+        let mut ends = [(0u32, 0u32); 3];
+        let mut count = 0;
         for i in 0..3 {
             let (lo, hi) = key(t[i], t[(i + 1) % 3]);
             let (flo, fhi) = (f[lo as usize], f[hi as usize]);
@@ -805,17 +808,18 @@ fn level_loops(
                 point
                     .entry((lo, hi))
                     .or_insert_with(|| positions[lo as usize].lerp(positions[hi as usize], s));
-                ends.push((lo, hi));
+                ends[count] = (lo, hi);
+                count += 1;
             }
         }
-        if let [a, b] = ends[..] {
+        if let [a, b] = ends[..count] {
             links.entry(a).or_default().push(b);
             links.entry(b).or_default().push(a);
         }
     }
     let mut keys: Vec<(u32, u32)> = links.keys().copied().collect();
     keys.sort_unstable();
-    let mut seen: std::collections::HashSet<(u32, u32)> = std::collections::HashSet::new();
+    let mut seen: FastSet<(u32, u32)> = FastSet::default();
     let mut loops = Vec::new();
     for start in keys {
         if seen.contains(&start) {
