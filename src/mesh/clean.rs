@@ -353,7 +353,7 @@ fn sort_by_first_corner(keys: &mut Vec<u128>, vertices: usize) {
         *slot += 1;
     }
     for v in 0..vertices {
-        super::edge_sort::sort_few(&mut out[start[v] as usize..start[v + 1] as usize]);
+        out[start[v] as usize..start[v + 1] as usize].sort_unstable();
     }
     *keys = out;
 }

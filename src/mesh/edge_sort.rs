@@ -11,29 +11,9 @@ pub(crate) fn by_edge<T: Ord + Copy + Default>(
 ) -> Vec<T> {
     let (start, mut entries) = by_smaller_vertex(triangles, entry);
     for run in start.windows(2) {
-        sort_few(&mut entries[run[0] as usize..run[1] as usize]);
+        entries[run[0] as usize..run[1] as usize].sort_unstable();
     }
     entries
-}
-
-/// Sorts `run`, which is nearly always a few entries (those of one vertex): by insertion
-/// below a handful, without the general sort's set-up on every call, and by the general sort
-/// above (a vertex with hundreds of edges, a cone's apex). Equal entries are equal values, so
-/// the order is the one the general sort gives.
-pub(crate) fn sort_few<T: Ord + Copy>(run: &mut [T]) {
-    if run.len() > 16 {
-        run.sort_unstable();
-        return;
-    }
-    for i in 1..run.len() {
-        let x = run[i];
-        let mut j = i;
-        while j > 0 && run[j - 1] > x {
-            run[j] = run[j - 1];
-            j -= 1;
-        }
-        run[j] = x;
-    }
 }
 
 /// The entries of [`by_edge`] grouped by their edge's smaller vertex only (a counting sort;
@@ -96,27 +76,6 @@ mod tests {
     fn the_order_is_that_of_a_full_sort() {
         let tris = [[0, 1, 2], [2, 1, 3], [3, 4, 2], [4, 0, 2], [5, 3, 1]];
         assert_eq!(by_edge(&tris, entry), full_sort(&tris));
-    }
-
-    #[test]
-    fn few_are_sorted_as_the_general_sort_sorts_them() {
-        let mut seed = 7u64;
-        for len in 0..40 {
-            for _ in 0..50 {
-                let mut run: Vec<(u32, u8)> = (0..len)
-                    .map(|_| {
-                        seed = seed
-                            .wrapping_mul(6364136223846793005)
-                            .wrapping_add(1442695040888963407);
-                        (((seed >> 33) % 6) as u32, ((seed >> 20) % 3) as u8)
-                    })
-                    .collect();
-                let mut want = run.clone();
-                want.sort_unstable();
-                super::sort_few(&mut run);
-                assert_eq!(run, want);
-            }
-        }
     }
 
     #[test]
