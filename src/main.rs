@@ -266,16 +266,23 @@ fn main() -> ExitCode {
 /// memory at the heap's top is handed back past 128 KiB: `generate` makes and drops buffers of
 /// that size patch after patch, and every one came back as fresh pages, each faulted in and
 /// cleared by the kernel again (a fifth of Spot's page faults). A run is short, so holding on
-/// to what it freed costs nothing after it exits. Elsewhere (musl, macOS) there is no such knob.
+/// to what it freed costs nothing after it exits. One arena for every thread: the patches'
+/// worker thread would otherwise start an arena of its own, every page of it faulted in fresh,
+/// where the main thread's heap already has the room its first patches freed (Spot: 1007 → 858
+/// page faults, 0.98 × the CPU time; the Bunny 0.98 ×, the 58k Spot 0.99 ×, the threads
+/// allocate too rarely to wait on each other's lock). Elsewhere (musl, macOS) there is no such
+/// knob.
 fn keep_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     {
-        // Blocks up to 32 MiB come from the heap; up to 64 MiB of free top stays mapped.
+        // Blocks up to 32 MiB come from the heap; up to 64 MiB of free top stays mapped; one
+        // arena.
         // SAFETY: mallopt only sets the allocator's parameters, before anything is allocated
         // on another thread.
         unsafe {
             libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
             libc::mallopt(libc::M_TRIM_THRESHOLD, 64 << 20);
+            libc::mallopt(libc::M_ARENA_MAX, 1);
         }
     }
 }

@@ -485,9 +485,9 @@ fn work_patches(
         .min(count);
     let mut results: Vec<Option<Worked>> = (0..count).map(|_| None).collect();
     progress(Stage::Patches { done: 0, count });
-    // This thread works too (alone on one core; one more thread, and one more malloc arena,
-    // than it must have would cost more page faults than it saves), taking what the others
-    // finished between its own patches.
+    // This thread works too (alone on one core; one more thread than it must have would cost
+    // more page faults than it saves), taking what the others finished between its own
+    // patches. The threads share one malloc arena (`main.rs`, `keep_freed_memory`).
     let next = std::sync::atomic::AtomicUsize::new(0);
     let take = || {
         let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
