@@ -48,6 +48,9 @@ struct Segment {
     ab: DVec3,
     /// `ab.length_squared()`.
     l2: f64,
+    /// Whether `a + ab` is exactly the next vertex (so the distance where the nearest point is
+    /// the far end is that vertex's own).
+    exact_end: bool,
 }
 
 impl Segment {
@@ -57,6 +60,7 @@ impl Segment {
             a,
             ab,
             l2: ab.length_squared(),
+            exact_end: a + ab == b,
         }
     }
 
@@ -78,6 +82,28 @@ impl Segment {
             }
         } else {
             0.0
+        };
+        (self.a + self.ab * t).distance_squared(q)
+    }
+
+    /// [`Self::distance2`] where that may be below every vertex's squared distance from `q`,
+    /// else infinity: where the segment's point nearest `q` is an end that is a vertex, the
+    /// distance is bit for bit that vertex's own (`a + ab * 0` is `a`, `a + ab * 1` the next
+    /// vertex where `exact_end`), which no minimum taken with the nearest vertex's can lower.
+    /// (The same operations as [`Self::distance2`] where it goes on.)
+    #[inline(always)]
+    fn inner2(&self, q: DVec3) -> f64 {
+        let along = (q - self.a).dot(self.ab);
+        // (A segment of no length has its nearest point at `a`.)
+        let t = if along <= 0.0 || self.l2 <= 0.0 || self.l2.is_nan() {
+            return f64::INFINITY;
+        } else if along >= self.l2 {
+            if self.exact_end {
+                return f64::INFINITY;
+            }
+            1.0
+        } else {
+            (along / self.l2).clamp(0.0, 1.0)
         };
         (self.a + self.ab * t).distance_squared(q)
     }
@@ -307,8 +333,9 @@ impl<'a> PolylineDistance<'a> {
             // nearest vertex just past the nearest segment's end still finds it.
             let at = j as usize;
             let mut a = if at >= 2 { at - 2 } else { at + n - 2 };
+            // (`d2` is the nearest vertex's: a segment nearest `q` at an end is passed over.)
             for _ in 0..4 {
-                d2 = d2.min(self.segments[a].distance2(q));
+                d2 = d2.min(self.segments[a].inner2(q));
                 a = if a + 1 == n { 0 } else { a + 1 };
             }
         }
@@ -681,6 +708,48 @@ mod tests {
                 assert_eq!(found.index, one_by_one.index, "query {k}");
             }
         }
+    }
+
+    /// A segment's distance where it may be below its ends' is [`Segment::distance2`] bit for
+    /// bit, and where it is passed over that is one of its ends' own (the distance the search
+    /// measures for a vertex): so a minimum with the nearest vertex's is unchanged.
+    #[test]
+    fn inner_distance_is_the_segments_or_an_ends() {
+        let ends = [
+            (DVec3::new(1.0, 2.0, 3.0), DVec3::new(4.0, -1.0, 0.5)),
+            (DVec3::new(-0.3, 0.1, 1e-9), DVec3::new(0.2, -2e-9, -0.7)),
+            (DVec3::new(3.0, 3.0, 3.0), DVec3::new(3.0, 3.0, 3.0)),
+            (DVec3::new(-5.0, 0.1, 7.0), DVec3::new(120.0, 80.0, -40.0)),
+            (DVec3::new(0.0, 0.0, 0.0), DVec3::new(1e-170, 0.0, 0.0)),
+            (DVec3::new(0.1, -0.2, 0.3), DVec3::new(-0.1, 0.7, -0.3)),
+        ];
+        let mut passed = 0;
+        for (a, b) in ends {
+            let s = Segment::new(a, b);
+            for k in 0..400 {
+                let t = k as f64 / 100.0 - 1.5;
+                let off = DVec3::new((k as f64).sin(), (k as f64 * 1.7).cos(), 0.3);
+                for q in [
+                    a + (b - a) * t + off * (k % 5) as f64 * 0.1,
+                    a,
+                    b,
+                    a + (b - a) * t,
+                ] {
+                    let (inner, full) = (s.inner2(q), s.distance2(q));
+                    if inner == f64::INFINITY {
+                        passed += 1;
+                        assert!(
+                            full.to_bits() == a.distance_squared(q).to_bits()
+                                || full.to_bits() == b.distance_squared(q).to_bits(),
+                            "{a} {b} {q}"
+                        );
+                    } else {
+                        assert_eq!(inner.to_bits(), full.to_bits(), "{a} {b} {q}");
+                    }
+                }
+            }
+        }
+        assert!(passed > 1000, "{passed}");
     }
 
     /// A segment's distance is the projection's bit for bit: at either end, between, before
