@@ -156,12 +156,11 @@ pub(crate) fn trace(
         }
         let v = surface.triangles[t as usize];
         let ins = [mask & 1 != 0, mask & 2 != 0, mask & 4 != 0];
-        // The odd vertex out: the one inside if only one is, else the one outside.
-        let i = if count == 1 {
-            ins.iter().position(|&x| x).unwrap_or(0)
-        } else {
-            ins.iter().position(|&x| !x).unwrap_or(0)
-        };
+        // The odd vertex out: the one inside if only one is, else the one outside (the lowest
+        // bit of a mask with it alone, chosen without a branch: which it is is as good as
+        // random).
+        let odd = if count == 1 { mask } else { !mask & 7 };
+        let i = odd.trailing_zeros() as usize;
         let next = point_on(v[i], ins[i], v[(i + 1) % 3], points, links);
         let prev = point_on(v[(i + 2) % 3], ins[(i + 2) % 3], v[i], points, links);
         if next == prev {
@@ -176,11 +175,12 @@ pub(crate) fn trace(
         };
         segments.push((p, q));
         for (x, y) in [(p, q), (q, p)] {
+            // The first free link, found without a branch on which it is (a third segment at a
+            // point, only where the mesh is not manifold, is dropped).
             let l = &mut links[x as usize];
-            if l[0] == u32::MAX {
-                l[0] = y;
-            } else if l[1] == u32::MAX {
-                l[1] = y;
+            let k = (l[0] != u32::MAX) as usize;
+            if l[k] == u32::MAX {
+                l[k] = y;
             }
         }
     }
