@@ -109,6 +109,13 @@ fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
     let centroid = |c: &[DVec3]| c.iter().copied().sum::<DVec3>() / c.len() as f64;
     let (ca, cb) = (centroid(a), centroid(b));
     let b_sorted = Sorted::new(b);
+    // `a` in order along its widest axis, once: a motion maps that axis onto one of its own,
+    // each coordinate moved by a sign, a shift and rounding (all monotone), so the moved
+    // points in this order (or reversed, for a flipped axis) are in order along that one.
+    // (Where every number stays far from overflowing, so no moved coordinate is infinite or
+    // NaN and out of that order.)
+    let a_sorted = Sorted::new(a);
+    let exact = a.iter().chain(b).all(|p| p.abs().max_element() < 1e300);
     let mut best: Option<(f64, f64, Motion)> = None;
     for perm in [
         [0, 1, 2],
@@ -129,7 +136,7 @@ fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
                 from: ca,
                 to: cb,
             };
-            let moved: Vec<DVec3> = a.iter().map(|&p| motion.axes * (p - ca) + cb).collect();
+            let moved = |p: &DVec3| motion.axes * (*p - ca) + cb;
             // A thin piece (an ear) fits turned over nearly as well as mirrored, with its
             // inside out: the simplest motion (fewest flips, axes kept) wins unless another
             // fits clearly better.
@@ -142,10 +149,23 @@ fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
                 best.as_ref()
                     .is_some_and(|(bs, _, _)| 0.5 * (m1 + m2) * weight >= *bs)
             };
-            let Some(m1) = mean_nearest(&moved, &b_sorted, |m| beaten(m, 0.0)) else {
+            let Some(m1) = mean_nearest(a.iter().map(moved), &b_sorted, |m| beaten(m, 0.0)) else {
                 continue;
             };
-            let Some(m2) = mean_nearest(b, &Sorted::new(&moved), |m| beaten(m1, m)) else {
+            let moved_sorted = if exact {
+                let axis = a_sorted.axis;
+                let mut points: Vec<DVec3> = a_sorted.points.iter().map(moved).collect();
+                if signs & (1 << axis) != 0 {
+                    points.reverse();
+                }
+                Sorted {
+                    points,
+                    axis: perm[axis],
+                }
+            } else {
+                Sorted::new(&a.iter().map(moved).collect::<Vec<_>>())
+            };
+            let Some(m2) = mean_nearest(b.iter().copied(), &moved_sorted, |m| beaten(m1, m)) else {
                 continue;
             };
             let d = 0.5 * (m1 + m2);
@@ -158,7 +178,8 @@ fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
     best.filter(|(_, d, _)| *d < w).map(|(_, _, m)| m)
 }
 
-/// Points in order along the axis they spread most along, for [`Sorted::nearest_squared`].
+/// Points in order along an axis (the one they spread most along, unless made from another
+/// sorted cloud), for [`Sorted::nearest_squared`].
 struct Sorted {
     points: Vec<DVec3>,
     /// The axis (0, 1, 2: x, y, z).
@@ -188,7 +209,8 @@ impl Sorted {
     /// The least squared distance from `p` to the points: the same number as the least over
     /// all of them, found walking out from `p` along the axis both ways and stopping where the
     /// distance along it alone is already farther (a rounded sum of squares is never less
-    /// than one of its terms).
+    /// than one of its terms). Any order of the points that does not fall along the axis
+    /// gives the same number.
     fn nearest_squared(&self, p: DVec3) -> f64 {
         let (axis, at) = (self.axis, p[self.axis]);
         let from = self.points.partition_point(|q| q[axis] < at);
@@ -219,13 +241,18 @@ impl Sorted {
 
 /// The mean distance from each point of `a` to its nearest in `b`, or `None` as soon as
 /// `give_up` says so of the mean so far (a lower bound of the whole mean: every distance not
-/// yet added is at least 0), checked every 4 points.
-fn mean_nearest(a: &[DVec3], b: &Sorted, give_up: impl Fn(f64) -> bool) -> Option<f64> {
+/// yet added is at least 0; a mean that would have been given up later is beaten all the
+/// same, so asking after every point changes nothing but how soon).
+fn mean_nearest(
+    a: impl ExactSizeIterator<Item = DVec3>,
+    b: &Sorted,
+    give_up: impl Fn(f64) -> bool,
+) -> Option<f64> {
     let n = a.len().max(1) as f64;
     let mut sum = 0.0;
-    for (i, p) in a.iter().enumerate() {
-        sum += b.nearest_squared(*p).sqrt();
-        if i % 4 == 3 && give_up(sum / n) {
+    for p in a {
+        sum += b.nearest_squared(p).sqrt();
+        if give_up(sum / n) {
             return None;
         }
     }
@@ -294,6 +321,42 @@ mod tests {
             assert_eq!(sorted.nearest_squared(*p).to_bits(), all.to_bits());
         }
         assert_eq!(Sorted::new(&[]).nearest_squared(DVec3::ZERO), f64::INFINITY);
+    }
+
+    #[test]
+    fn a_moved_sorted_cloud_is_in_order_along_the_moved_axis() {
+        let mut seed = 3u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 7.0
+        };
+        let a: Vec<DVec3> = (0..120)
+            .map(|_| DVec3::new(next(), 0.5 * next(), 2.0 * next()))
+            .collect();
+        let (ca, cb) = (DVec3::new(1.0, -2.0, 0.25), DVec3::new(-30.0, 4.0, 9.5));
+        let sorted = Sorted::new(&a);
+        for perm in [[0, 1, 2], [1, 2, 0], [2, 1, 0]] {
+            for signs in 0..8u32 {
+                let col = |k: usize| {
+                    let mut v = DVec3::ZERO;
+                    v[perm[k]] = if signs & (1 << k) != 0 { -1.0 } else { 1.0 };
+                    v
+                };
+                let axes = DMat3::from_cols(col(0), col(1), col(2));
+                let mut points: Vec<DVec3> = sorted
+                    .points
+                    .iter()
+                    .map(|&p| axes * (p - ca) + cb)
+                    .collect();
+                if signs & (1 << sorted.axis) != 0 {
+                    points.reverse();
+                }
+                let axis = perm[sorted.axis];
+                assert!(points.windows(2).all(|w| w[0][axis] <= w[1][axis]));
+            }
+        }
     }
 
     #[test]

@@ -11,7 +11,7 @@
 use glam::DVec3;
 
 use super::StitchKind;
-use super::place;
+use super::{exact, place};
 
 /// A monotone map from the `m` points of a round to fractional indices of the `n` points of
 /// the round below: `t[0] = 0`, `t[m] = n`, non-decreasing. `raw[j]` is the fractional index
@@ -26,7 +26,7 @@ pub(crate) fn correspondence(raw: &[f64], n: usize) -> Vec<f64> {
         let prev = *t.last().unwrap_or(&0.0);
         let r = if r.is_finite() { r } else { prev };
         // Unwrap the cyclic index next to the previous one.
-        let k = ((prev - r) / nf).round();
+        let k = exact::round((prev - r) / nf);
         t.push(r + k * nf);
     }
     t.push(nf);
@@ -64,7 +64,7 @@ pub(crate) fn nearest_indices(round: &[DVec3], points: &[DVec3], mids: &[DVec3])
     for &p in round {
         let mut found = None;
         if let Some((t, d2)) = prev {
-            let centre = (2.0 * (t + n as f64 / m as f64)).round() as isize;
+            let centre = exact::round(2.0 * (t + n as f64 / m as f64)) as isize;
             let mut best = (f64::INFINITY, 0isize);
             // k runs over the window, at its half-sample index `at` (k modulo 2n).
             let mut at = (centre - reach).rem_euclid(h) as usize;
@@ -111,7 +111,7 @@ fn refine_on_segments(halves: &[DVec3], n: usize, k: usize, p: DVec3) -> (f64, f
         let s = crate::geom::segment_param(p, pa, pb);
         let d = p.distance_squared(pa + (pb - pa) * s);
         if d < result.0 {
-            result = (d, ((a as f64 + s) / 2.0).rem_euclid(n as f64));
+            result = (d, exact::rem_euclid((a as f64 + s) / 2.0, n as f64));
         }
     }
     (result.1, result.0)
@@ -263,7 +263,7 @@ pub(crate) fn link(t: &[f64], n: usize, marks: &[Mark], regular: bool) -> Vec<Ce
     // How far a shaping slot is from the marked stitches of the round below.
     let away_of = |slot: usize| -> (f64, f64) {
         let b = if m >= n { slot as f64 } else { t[slot] + 0.5 };
-        let k = (b.round() as usize) % n.max(1);
+        let k = (exact::round(b) as usize) % n.max(1);
         (away[k], away2[k])
     };
     let even = regular && place::is_even(&x, m);
@@ -562,23 +562,23 @@ fn refine(
 /// made by a shaping stitch is (`f64::INFINITY` when there is none).
 fn distance_to_shaped(shaped: &[bool], n: usize) -> Vec<f64> {
     let mut away = vec![f64::INFINITY; n];
-    if !shaped.iter().take(n).any(|&s| s) {
+    let is = |i: usize| shaped.get(i).copied().unwrap_or(false);
+    let Some(first) = (0..n).find(|&i| is(i)) else {
         return away;
+    };
+    // One lap round the loop each way from a shaped stitch: each stitch's distance to the
+    // nearest shaped one behind it, then ahead of it (whole numbers, so exact).
+    let mut last = 0.0;
+    let mut i = first;
+    for _ in 0..n {
+        last = if is(i) { 0.0 } else { last + 1.0 };
+        away[i] = last;
+        i = if i + 1 == n { 0 } else { i + 1 };
     }
-    // Two sweeps round the loop each way.
-    for backward in [false, true] {
-        let mut last = f64::INFINITY;
-        for j in 0..2 * n {
-            let i = if backward { 2 * n - 1 - j } else { j };
-            // Round the loop (below 2n), without a division.
-            let i = if i >= n { i - n } else { i };
-            last = if shaped.get(i).copied().unwrap_or(false) {
-                0.0
-            } else {
-                last + 1.0
-            };
-            away[i] = away[i].min(last);
-        }
+    for _ in 0..n {
+        last = if is(i) { 0.0 } else { last + 1.0 };
+        away[i] = away[i].min(last);
+        i = if i == 0 { n - 1 } else { i - 1 };
     }
     away
 }
@@ -658,6 +658,47 @@ mod tests {
                 .unwrap();
             let d = (t - brute).abs().min(40.0 - (t - brute).abs());
             assert!(d < 0.2, "{t} vs {brute}");
+        }
+    }
+
+    #[test]
+    fn distances_to_shaped_are_those_of_two_sweeps_of_two_laps() {
+        // The earlier form: two laps round the loop each way from the start.
+        let two_laps = |shaped: &[bool], n: usize| -> Vec<f64> {
+            let mut away = vec![f64::INFINITY; n];
+            if !shaped.iter().take(n).any(|&s| s) {
+                return away;
+            }
+            for backward in [false, true] {
+                let mut last = f64::INFINITY;
+                for j in 0..2 * n {
+                    let i = if backward { 2 * n - 1 - j } else { j } % n;
+                    last = if shaped.get(i).copied().unwrap_or(false) {
+                        0.0
+                    } else {
+                        last + 1.0
+                    };
+                    away[i] = away[i].min(last);
+                }
+            }
+            away
+        };
+        let mut z = 99u64;
+        for n in 0..60usize {
+            for len in [n.saturating_sub(3), n, n + 2] {
+                for _ in 0..20 {
+                    let shaped: Vec<bool> = (0..len)
+                        .map(|_| {
+                            z = z
+                                .wrapping_mul(6364136223846793005)
+                                .wrapping_add(1442695040888963407);
+                            (z >> 33).is_multiple_of(7)
+                        })
+                        .collect();
+                    let (new, old) = (distance_to_shaped(&shaped, n), two_laps(&shaped, n));
+                    assert_eq!(new, old, "{shaped:?} {n}");
+                }
+            }
         }
     }
 

@@ -23,6 +23,7 @@
 //!    bend worked over two rounds, never an inc and a dec in one round.
 
 mod counts;
+mod exact;
 mod kind;
 mod link;
 mod place;

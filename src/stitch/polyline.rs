@@ -2,6 +2,7 @@
 
 use glam::DVec3;
 
+use super::exact;
 use crate::geom::segment_param;
 
 /// Segments of a closed polyline under one bounding box of [`Closed::project`]'s search.
@@ -105,7 +106,7 @@ impl Closed {
 
     /// The point at arc length `s` (taken modulo the length).
     pub fn at(&self, s: f64) -> DVec3 {
-        let s = s.rem_euclid(self.length());
+        let s = exact::rem_euclid(s, self.length());
         let i = self.segment_at(s);
         self.point_on(i, s)
     }
@@ -164,8 +165,19 @@ impl Closed {
             gap.max(DVec3::ZERO).length_squared() * (1.0 - 1e-12)
         };
         // Each box's bound is worked out once, for choosing the first box and for passing over
-        // the others.
-        let bounds: Vec<f64> = self.boxes.iter().map(|&b| bound(b)).collect();
+        // the others (on the stack for a loop of up to 64 boxes: no allocation per query).
+        let mut stack = [0.0; 64];
+        let mut heap = Vec::new();
+        let bounds: &mut [f64] = if self.boxes.len() <= stack.len() {
+            &mut stack[..self.boxes.len()]
+        } else {
+            heap.resize(self.boxes.len(), 0.0);
+            &mut heap
+        };
+        for (slot, &b) in bounds.iter_mut().zip(&self.boxes) {
+            *slot = bound(b);
+        }
+        let bounds = &*bounds;
         let nearest_box = bounds
             .iter()
             .enumerate()
@@ -216,23 +228,25 @@ impl Closed {
     pub fn resample(&self, s0: f64, count: usize) -> (Vec<DVec3>, Vec<DVec3>) {
         let step = self.length() / count as f64;
         let len = self.length();
-        let along = |offset: f64| -> Vec<DVec3> {
-            let mut i = 0;
-            (0..count)
-                .map(|j| {
-                    let s = (s0 + (j as f64 + offset) * step).rem_euclid(len);
-                    // The first point's segment is searched for (not walked to from the
-                    // start): the same segment, fewer steps.
-                    i = if j == 0 {
-                        self.segment_at(s)
-                    } else {
-                        self.segment_from(i, s)
-                    };
-                    self.point_on(i, s)
-                })
-                .collect()
-        };
-        (along(0.0), along(0.5))
+        let mut points = Vec::with_capacity(count);
+        let mut mids = Vec::with_capacity(count);
+        // Points and mids in one walk along the loop, each mid after its point (the segment
+        // at an arc length is the same whichever segment the walk sets out from).
+        let mut i = 0;
+        for j in 0..count {
+            for (offset, out) in [(0.0, &mut points), (0.5, &mut mids)] {
+                let s = exact::rem_euclid(s0 + (j as f64 + offset) * step, len);
+                // The first point's segment is searched for (not walked to from the start):
+                // the same segment, fewer steps.
+                i = if j == 0 && offset == 0.0 {
+                    self.segment_at(s)
+                } else {
+                    self.segment_from(i, s)
+                };
+                out.push(self.point_on(i, s));
+            }
+        }
+        (points, mids)
     }
 
     /// The centroid of the vertices.
@@ -270,7 +284,7 @@ pub(crate) fn same_direction(a: &Closed, b: &Closed) -> bool {
     for k in 1..=samples {
         let s = b.project(a.at(a.length() * k as f64 / samples as f64));
         let mut d = s - prev;
-        d -= lb * (d / lb).round();
+        d -= lb * exact::round(d / lb);
         total += d;
         prev = s;
     }
