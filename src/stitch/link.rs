@@ -66,17 +66,20 @@ pub(crate) fn nearest_indices(round: &[DVec3], points: &[DVec3], mids: &[DVec3])
         if let Some((t, d2)) = prev {
             let centre = exact::round(2.0 * (t + n as f64 / m as f64)) as isize;
             let mut best = (f64::INFINITY, 0isize);
-            // k runs over the window, at its half-sample index `at` (k modulo 2n).
+            // k runs over the window, at its half-sample index `at` (k modulo 2n), a stretch
+            // of `halves` at a time (up to its end, then on from its start).
             let mut at = (centre - reach).rem_euclid(h) as usize;
-            for k in centre - reach..=centre + reach {
-                let d = halves[at].distance_squared(p);
-                if d < best.0 {
-                    best = (d, k);
+            let mut k = centre - reach;
+            while k <= centre + reach {
+                let take = (halves.len() - at).min((centre + reach - k + 1) as usize);
+                for q in &halves[at..at + take] {
+                    let d = q.distance_squared(p);
+                    if d < best.0 {
+                        best = (d, k);
+                    }
+                    k += 1;
                 }
-                at += 1;
-                if at == halves.len() {
-                    at = 0;
-                }
+                at = 0;
             }
             let interior = best.1 > centre - reach && best.1 < centre + reach;
             if interior && best.0 <= 4.0 * d2.max(1e-12) + 1e-9 {

@@ -61,29 +61,39 @@ pub(crate) fn place(
     } else {
         amounts(excess, d, apart)
     };
-    let mut best: Option<(f64, Vec<bool>)> = None;
+    let cut = thresholds(&a, d);
+    // A slot's share of a plan's score, worked out the first time a plan holds it.
+    let mut share: Vec<Option<f64>> = vec![None; len];
+    let mut plan = Vec::with_capacity(d);
+    let mut best: Option<(f64, Vec<usize>)> = None;
     for c in 0..PHASES {
         // From the middle phase outward, so ties keep the stitches centred on their slots.
         let phase = (0.5 + c as f64 / PHASES as f64).fract();
-        let plan = quantiles(&a, d, phase);
+        quantiles(&a, &cut, d, phase, &mut plan);
         let score: f64 = plan
             .iter()
-            .enumerate()
-            .filter(|(_, on)| **on)
-            .map(|(slot, _)| {
-                // Up to 0.4 of a spacing from the last shaping round, and (counting half)
-                // a quarter from the one before, so the phases turn round rather than
-                // alternate into columns two rounds apart.
-                let spacing = 1.0 / a[slot].max(1e-9);
-                let (last, before) = away(slot);
-                last.min(0.4 * spacing) + 0.5 * before.min(0.25 * spacing)
+            .map(|&slot| {
+                *share[slot].get_or_insert_with(|| {
+                    // Up to 0.4 of a spacing from the last shaping round, and (counting half)
+                    // a quarter from the one before, so the phases turn round rather than
+                    // alternate into columns two rounds apart.
+                    let spacing = 1.0 / a[slot].max(1e-9);
+                    let (last, before) = away(slot);
+                    last.min(0.4 * spacing) + 0.5 * before.min(0.25 * spacing)
+                })
             })
             .sum();
         if best.as_ref().is_none_or(|(s, _)| score > *s + 1e-9) {
-            best = Some((score, plan));
+            let (s, slots) = best.get_or_insert_with(|| (score, Vec::with_capacity(d)));
+            *s = score;
+            slots.clone_from(&plan);
         }
     }
-    best.map(|(_, p)| p).unwrap_or_default()
+    let mut chosen = vec![false; len];
+    for slot in best.map(|(_, p)| p).unwrap_or_default() {
+        chosen[slot] = true;
+    }
+    chosen
 }
 
 /// How much of a shaping stitch each slot should get: the excess smoothed over about half a
@@ -117,46 +127,77 @@ pub(crate) fn amounts(excess: &[f64], d: usize, apart: bool) -> Vec<f64> {
     let min_w = w.iter().copied().fold(f64::INFINITY, f64::min);
     let total = |c: f64| w.iter().map(|x| (c * x).min(cap)).sum::<f64>();
     let (mut lo, mut hi) = (0.0, d as f64 / min_w);
+    // Whether `total` was measured at `lo` (below `d`) and at `hi` (not below).
+    let (mut lo_known, mut hi_known) = (false, false);
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
+        // A midpoint that is an end already measured would be measured the same again and
+        // leave both ends where they are, every halving after: the search has ended.
+        if (mid == lo && lo_known) || (mid == hi && hi_known) {
+            break;
+        }
         if total(mid) < d as f64 {
             lo = mid;
+            lo_known = true;
         } else {
             hi = mid;
+            hi_known = true;
         }
     }
     w.iter().map(|x| (hi * x).min(cap)).collect()
 }
 
-/// The slots holding the quantiles `k + phase` (k = 0..d) of the amounts `a`: exactly `d`
-/// slots, evenly by the amounts.
-fn quantiles(a: &[f64], d: usize, phase: f64) -> Vec<bool> {
-    let len = a.len();
+/// What every phase's [`quantiles`] compare with, the same for all of them: for each slot, the
+/// amounts up to and including it, scaled to add up to `d`, less a margin of 1e-9.
+fn thresholds(a: &[f64], d: usize) -> Vec<f64> {
     let sum: f64 = a.iter().sum::<f64>().max(1e-300);
     let scale = d as f64 / sum;
-    let mut chosen = vec![false; len];
     let mut acc = 0.0;
-    let mut k = 0usize;
-    for i in 0..len {
-        let next = acc + a[i] * scale;
-        if k < d && (k as f64 + phase) < next - 1e-9 {
-            chosen[i] = true;
-            k += 1;
+    a.iter()
+        .map(|&x| {
+            let next = acc + x * scale;
+            acc = next;
+            next - 1e-9
+        })
+        .collect()
+}
+
+/// The slots (in order, into `slots`) holding the quantiles `k + phase` (k = 0..d) of the
+/// amounts `a`: exactly `d` slots, evenly by the amounts. Slot by slot, the next quantile
+/// goes into the first slot after the last one taken whose threshold (`cut`, from
+/// [`thresholds`]) passes it; the thresholds rise with the slots (the amounts are never
+/// negative), so that slot is found by halving, with a walk where they do not.
+fn quantiles(a: &[f64], cut: &[f64], d: usize, phase: f64, slots: &mut Vec<usize>) {
+    let len = a.len();
+    let rising = cut.windows(2).all(|w| w[0] <= w[1]);
+    slots.clear();
+    let mut from = 0;
+    for k in 0..d {
+        let q = k as f64 + phase;
+        let i = if rising {
+            from + cut[from..].partition_point(|&c| c <= q)
+        } else {
+            (from..len).find(|&i| q < cut[i]).unwrap_or(len)
+        };
+        if i == len {
+            break;
         }
-        acc = next;
+        slots.push(i);
+        from = i + 1;
     }
     // Rounding can leave one out: put it where the amount is largest.
-    while k < d {
-        let Some(i) = (0..len)
-            .filter(|&i| !chosen[i])
-            .max_by(|&x, &y| a[x].total_cmp(&a[y]))
-        else {
-            break;
-        };
-        chosen[i] = true;
-        k += 1;
+    if slots.len() < d {
+        while slots.len() < d {
+            let Some(i) = (0..len)
+                .filter(|i| !slots.contains(i))
+                .max_by(|&x, &y| a[x].total_cmp(&a[y]))
+            else {
+                break;
+            };
+            slots.push(i);
+        }
+        slots.sort_unstable();
     }
-    chosen
 }
 
 #[cfg(test)]
@@ -227,6 +268,147 @@ mod tests {
         );
         for w in a.windows(2) {
             assert!(w[1] - w[0] >= 2, "{a:?}");
+        }
+    }
+
+    /// The earlier placing: every phase's quantiles found slot by slot into a fresh list of
+    /// flags, every chosen slot's share worked out anew, the amounts halved 60 times.
+    fn place_before(
+        excess: &[f64],
+        d: usize,
+        even: bool,
+        apart: bool,
+        away: &dyn Fn(usize) -> (f64, f64),
+    ) -> Vec<bool> {
+        let len = excess.len();
+        if d == 0 || len == 0 {
+            return vec![false; len];
+        }
+        if d >= len {
+            return vec![true; len];
+        }
+        let a = if even {
+            vec![d as f64 / len as f64; len]
+        } else {
+            // The halving run all 60 times.
+            let cap = if apart && 2 * d <= len { 0.5 } else { 1.0 };
+            let w: Vec<f64> = {
+                let half_width = (len / (2 * d)).clamp(1, 6).min(len / 2);
+                let e: Vec<f64> = excess.iter().map(|x| x.max(0.0)).collect();
+                let mean_e = e.iter().sum::<f64>() / len as f64;
+                let floor = if mean_e > 0.0 { 0.5 * mean_e } else { 1.0 };
+                (0..len)
+                    .map(|i| {
+                        let mut s = 0.0;
+                        for k in 0..=2 * half_width {
+                            s += e[(i + len - half_width + k) % len];
+                        }
+                        s / (2 * half_width + 1) as f64 + floor
+                    })
+                    .collect()
+            };
+            let min_w = w.iter().copied().fold(f64::INFINITY, f64::min);
+            let total = |c: f64| w.iter().map(|x| (c * x).min(cap)).sum::<f64>();
+            let (mut lo, mut hi) = (0.0, d as f64 / min_w);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if total(mid) < d as f64 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let full: Vec<f64> = w.iter().map(|x| (hi * x).min(cap)).collect();
+            assert_eq!(amounts(excess, d, apart), full);
+            full
+        };
+        let quantiles = |phase: f64| -> Vec<bool> {
+            let sum: f64 = a.iter().sum::<f64>().max(1e-300);
+            let scale = d as f64 / sum;
+            let mut chosen = vec![false; len];
+            let (mut acc, mut k) = (0.0, 0usize);
+            for i in 0..len {
+                let next = acc + a[i] * scale;
+                if k < d && (k as f64 + phase) < next - 1e-9 {
+                    chosen[i] = true;
+                    k += 1;
+                }
+                acc = next;
+            }
+            while k < d {
+                let Some(i) = (0..len)
+                    .filter(|&i| !chosen[i])
+                    .max_by(|&x, &y| a[x].total_cmp(&a[y]))
+                else {
+                    break;
+                };
+                chosen[i] = true;
+                k += 1;
+            }
+            chosen
+        };
+        let mut best: Option<(f64, Vec<bool>)> = None;
+        for c in 0..PHASES {
+            let phase = (0.5 + c as f64 / PHASES as f64).fract();
+            let plan = quantiles(phase);
+            let score: f64 = plan
+                .iter()
+                .enumerate()
+                .filter(|(_, on)| **on)
+                .map(|(slot, _)| {
+                    let spacing = 1.0 / a[slot].max(1e-9);
+                    let (last, before) = away(slot);
+                    last.min(0.4 * spacing) + 0.5 * before.min(0.25 * spacing)
+                })
+                .sum();
+            if best.as_ref().is_none_or(|(s, _)| score > *s + 1e-9) {
+                best = Some((score, plan));
+            }
+        }
+        best.map(|(_, p)| p).unwrap_or_default()
+    }
+
+    #[test]
+    fn placing_is_the_earlier_placing() {
+        let mut z = 5u64;
+        let mut next = move || {
+            z = z
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (z >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..3000u32 {
+            let len = 1 + (next() * 120.0) as usize;
+            let d = (next() * (len as f64 * 0.6)) as usize;
+            let spiky = case.is_multiple_of(3);
+            let excess: Vec<f64> = (0..len)
+                .map(|_| {
+                    let x = next() * 2.0 - 0.7;
+                    if spiky && next() < 0.8 { -0.2 } else { x }
+                })
+                .collect();
+            let marked: Vec<bool> = (0..len).map(|_| next() < 0.1).collect();
+            let away = |slot: usize| {
+                let dist = |i: usize| -> f64 {
+                    (0..len)
+                        .filter(|&j| marked[j])
+                        .map(|j| {
+                            let x = i.abs_diff(j);
+                            x.min(len - x) as f64
+                        })
+                        .fold(f64::INFINITY, f64::min)
+                };
+                (dist(slot), dist((slot + 3) % len))
+            };
+            for even in [false, true] {
+                for apart in [false, true] {
+                    assert_eq!(
+                        place(&excess, d, even, apart, &away),
+                        place_before(&excess, d, even, apart, &away),
+                        "case {case}"
+                    );
+                }
+            }
         }
     }
 

@@ -280,9 +280,17 @@ pub(crate) fn same_direction(a: &Closed, b: &Closed) -> bool {
     let samples = 12;
     let lb = b.length();
     let mut total = 0.0;
-    let mut prev = b.project(a.at(0.0));
+    let first = b.project(a.at(0.0));
+    let mut prev = first;
     for k in 1..=samples {
-        let s = b.project(a.at(a.length() * k as f64 / samples as f64));
+        let along = a.length() * k as f64 / samples as f64;
+        // The last sample is the first again when its arc length comes back to 0 exactly
+        // (`at` takes it modulo the length): the same point, so the same projection.
+        let s = if k == samples && exact::rem_euclid(along, a.length()).to_bits() == 0 {
+            first
+        } else {
+            b.project(a.at(along))
+        };
         let mut d = s - prev;
         d -= lb * exact::round(d / lb);
         total += d;
