@@ -158,10 +158,7 @@ fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
                 if signs & (1 << axis) != 0 {
                     points.reverse();
                 }
-                Sorted {
-                    points,
-                    axis: perm[axis],
-                }
+                Sorted::ordered(points, perm[axis])
             } else {
                 Sorted::new(&a.iter().map(moved).collect::<Vec<_>>())
             };
@@ -182,6 +179,9 @@ fn matching_motion(a: &[DVec3], b: &[DVec3], w: f64) -> Option<Motion> {
 /// sorted cloud), for [`Sorted::nearest_squared`].
 struct Sorted {
     points: Vec<DVec3>,
+    /// Each point's coordinate along the axis (read in a row by the walk, without choosing
+    /// the coordinate point by point).
+    keys: Vec<f64>,
     /// The axis (0, 1, 2: x, y, z).
     axis: usize,
 }
@@ -203,7 +203,13 @@ impl Sorted {
         };
         let mut points = points.to_vec();
         points.sort_unstable_by(|p, q| p[axis].total_cmp(&q[axis]));
-        Sorted { points, axis }
+        Sorted::ordered(points, axis)
+    }
+
+    /// Points already in order along `axis`.
+    fn ordered(points: Vec<DVec3>, axis: usize) -> Sorted {
+        let keys = points.iter().map(|p| p[axis]).collect();
+        Sorted { points, keys, axis }
     }
 
     /// The least squared distance from `p` to the points: the same number as the least over
@@ -212,11 +218,11 @@ impl Sorted {
     /// than one of its terms). Any order of the points that does not fall along the axis
     /// gives the same number.
     fn nearest_squared(&self, p: DVec3) -> f64 {
-        let (axis, at) = (self.axis, p[self.axis]);
-        let from = self.points.partition_point(|q| q[axis] < at);
+        let at = p[self.axis];
+        let from = self.keys.partition_point(|&k| k < at);
         let mut best = f64::INFINITY;
-        for q in &self.points[from..] {
-            let dx = q[axis] - at;
+        for (&k, q) in self.keys[from..].iter().zip(&self.points[from..]) {
+            let dx = k - at;
             if dx * dx > best {
                 break;
             }
@@ -225,8 +231,8 @@ impl Sorted {
                 best = d;
             }
         }
-        for q in self.points[..from].iter().rev() {
-            let dx = at - q[axis];
+        for (&k, q) in self.keys[..from].iter().zip(&self.points[..from]).rev() {
+            let dx = at - k;
             if dx * dx > best {
                 break;
             }

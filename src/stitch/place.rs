@@ -62,6 +62,7 @@ pub(crate) fn place(
         amounts(excess, d, apart)
     };
     let cut = thresholds(&a, d);
+    let rising = cut.windows(2).all(|w| w[0] <= w[1]);
     // A slot's share of a plan's score, worked out the first time a plan holds it.
     let mut share: Vec<Option<f64>> = vec![None; len];
     let mut plan = Vec::with_capacity(d);
@@ -69,7 +70,7 @@ pub(crate) fn place(
     for c in 0..PHASES {
         // From the middle phase outward, so ties keep the stitches centred on their slots.
         let phase = (0.5 + c as f64 / PHASES as f64).fract();
-        quantiles(&a, &cut, d, phase, &mut plan);
+        quantiles(&a, (&cut, rising), d, phase, &mut plan);
         let score: f64 = plan
             .iter()
             .map(|&slot| {
@@ -166,10 +167,16 @@ fn thresholds(a: &[f64], d: usize) -> Vec<f64> {
 /// amounts `a`: exactly `d` slots, evenly by the amounts. Slot by slot, the next quantile
 /// goes into the first slot after the last one taken whose threshold (`cut`, from
 /// [`thresholds`]) passes it; the thresholds rise with the slots (the amounts are never
-/// negative), so that slot is found by halving, with a walk where they do not.
-fn quantiles(a: &[f64], cut: &[f64], d: usize, phase: f64, slots: &mut Vec<usize>) {
+/// negative), so that slot is found by halving, with a walk where they do not (`rising`
+/// says which, the same for every phase).
+fn quantiles(
+    a: &[f64],
+    (cut, rising): (&[f64], bool),
+    d: usize,
+    phase: f64,
+    slots: &mut Vec<usize>,
+) {
     let len = a.len();
-    let rising = cut.windows(2).all(|w| w[0] <= w[1]);
     slots.clear();
     let mut from = 0;
     for k in 0..d {
