@@ -119,9 +119,11 @@ pub struct NamedPatch {
 pub fn parse(text: &str, path: &Path) -> Result<SeamFile> {
     let options =
         ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-    let file: SeamFile = options
-        .from_str(text)
-        .map_err(|e| Error::ron(path, &e, |code| code.to_string()))?;
+    let file: SeamFile = options.from_str(text).map_err(|e| {
+        Error::ron(path, &e, |code| {
+            format!("not a seam file knit3d can read: {code}")
+        })
+    })?;
     let lines = EntryLines::find(text);
     let at = |line: Option<usize>, message: String| Error::Input {
         path: path.to_path_buf(),

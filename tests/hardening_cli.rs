@@ -97,6 +97,24 @@ fn devices_fifos_and_directories_are_refused_at_once_naming_the_file() {
 }
 
 #[test]
+fn a_model_passed_as_the_seam_file_is_named_as_no_seam_file() {
+    let dir = workdir("model-as-seams");
+    let out = run(
+        &dir,
+        &[
+            "generate",
+            "ball.obj",
+            "--seams",
+            "ball.obj",
+            "-o",
+            "o.knit.ron",
+        ],
+    );
+    fails(&out, 2, &["ball.obj:", "not a seam file"]);
+    assert!(!dir.join("o.knit.ron").exists());
+}
+
+#[test]
 fn an_output_never_replaces_an_input() {
     let dir = workdir("inputs");
     let before: Vec<Vec<u8>> = ["ball.obj", "ball.seams.ron", "ball.knit.ron"]
