@@ -480,14 +480,18 @@ fn work_patches(
     let count = patches.len();
     let mut order: Vec<usize> = (0..count).collect();
     order.sort_by_key(|&i| std::cmp::Reverse(patches[i].triangles.len()));
-    let threads = std::thread::available_parallelism()
-        .map_or(1, std::num::NonZero::get)
-        .min(count);
+    let threads = if worth_more_threads(patches, settings) {
+        std::thread::available_parallelism()
+            .map_or(1, std::num::NonZero::get)
+            .min(count)
+    } else {
+        1
+    };
     let mut results: Vec<Option<Worked>> = (0..count).map(|_| None).collect();
     progress(Stage::Patches { done: 0, count });
     // This thread works too (alone on one core; one more thread than it must have would cost
     // more page faults than it saves), taking what the others finished between its own
-    // patches. The threads share one malloc arena (`main.rs`, `keep_freed_memory`).
+    // patches (with one thread, all of them, nothing spawned). The threads share one malloc arena (`main.rs`, `keep_freed_memory`).
     let next = std::sync::atomic::AtomicUsize::new(0);
     let take = || {
         let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
@@ -524,6 +528,24 @@ fn work_patches(
         }
     });
     results
+}
+
+/// Whether the patches hold enough work for more threads than this one to pay. A second
+/// thread costs a fixed price: its start, and the malloc lock it shares with this one (waits
+/// on it are a context switch each, dozens a run). Paired runs on 2 cores (one thread against two,
+/// 16–60 pairs): Spot (1.7k stitches, 7k triangles) took 0.93 × the CPU time on one
+/// thread and 1.02 × the wall time, Spot at 200 mm (3.1k stitches) 0.91 × and 1.01 ×, the teddy
+/// 0.96 × and 1.00 ×, Suzanne and the Teapot 0.97–0.98 × and 0.99–1.02 ×: no time saved, only
+/// CPU spent. From Spot at 250 mm (4.8k stitches) on, and on the Bunny (2.1k stitches but 72k
+/// triangles), the second thread saved 13–34 % of the wall time.
+fn worth_more_threads(patches: &[segment::Patch], settings: &Settings) -> bool {
+    /// Stitches (the patches' area over a stitch's) and triangles from which more threads pay.
+    const STITCHES: f64 = 4000.0;
+    const TRIANGLES: usize = 30_000;
+    let area: f64 = patches.iter().map(|p| p.area).sum();
+    let triangles: usize = patches.iter().map(|p| p.triangles.len()).sum();
+    // (A NaN area compares false: one thread.)
+    area / (settings.stitch_width_mm * settings.row_height_mm) > STITCHES || triangles > TRIANGLES
 }
 
 fn piece_names(name: &str, pieces: &[wrap::WrappedPiece]) -> Vec<String> {
