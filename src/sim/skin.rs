@@ -1,7 +1,7 @@
 //! The knitted toy as a mesh: a vertex per stitch, links with the pattern's rest lengths, and
 //! triangles between neighbouring rounds (for normals).
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 
 use glam::DVec3;
 
@@ -310,96 +310,146 @@ fn sew(skin: &mut Skin, seen: &mut Seen, project: &Project, firsts: &[usize], h:
     }
 }
 
-/// A uniform hash grid over some of the skin's vertices, for nearest-vertex queries in time
+/// A uniform grid over some of the skin's vertices, for nearest-vertex queries in time
 /// independent of how many there are (sewing every stitch of a last round onto the nearest
-/// stitch of the other patch was quadratic).
+/// stitch of the other patch was quadratic). Dense, in CSR form, over the box of the vertices'
+/// cells (cells grown until there are at most a few per vertex): a cell is an index, not a hash
+/// lookup, so the empty cells a search passes cost next to nothing (the hashed grid took 9.1 M
+/// instructions and 107 k mispredicted branches of simulating Spot).
 pub(super) struct PointGrid {
     cell: f64,
-    cells: HashMap<CellKey, Vec<u32>, foldhash::fast::FixedState>,
-    /// The range of cell coordinates in use, to know when a search has seen every cell.
+    /// The cell coordinates (`floor(p / cell)`) of the grid's first cell.
     lo: [i64; 3],
-    hi: [i64; 3],
-}
-
-/// A grid cell's coordinates, hashed as three words: the derived hash of `[i64; 3]` hands the
-/// hasher a 24-byte slice, which foldhash takes through its long-input path (a tenth of the
-/// stuffing's time went there).
-#[derive(Clone, Copy, PartialEq, Eq)]
-struct CellKey([i64; 3]);
-
-impl std::hash::Hash for CellKey {
-    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
-        for c in self.0 {
-            state.write_u64(c as u64);
-        }
-    }
+    dims: [usize; 3],
+    /// The vertices of cell `c` (numbered x fastest) are `items[starts[c]..starts[c + 1]]`.
+    starts: Vec<u32>,
+    items: Vec<u32>,
 }
 
 impl PointGrid {
+    /// A grid of cells `cell` wide, or wider where that would make many more cells than
+    /// vertices (the cell size changes only how fast a search is, not what it finds).
     pub(super) fn new(
         positions: &[DVec3],
         vertices: impl IntoIterator<Item = usize>,
         cell: f64,
     ) -> PointGrid {
-        let cell = cell.max(1e-9);
-        let mut grid = PointGrid {
-            cell,
-            cells: HashMap::default(),
-            lo: [i64::MAX; 3],
-            hi: [i64::MIN; 3],
-        };
-        for v in vertices {
-            let key = grid.key(positions[v]);
-            for (k, &c) in key.iter().enumerate() {
-                grid.lo[k] = grid.lo[k].min(c);
-                grid.hi[k] = grid.hi[k].max(c);
-            }
-            grid.cells.entry(CellKey(key)).or_default().push(v as u32);
+        let vertices: Vec<u32> = vertices.into_iter().map(|v| v as u32).collect();
+        let (lo, hi) = vertices.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), &v| (lo.min(positions[v as usize]), hi.max(positions[v as usize])),
+        );
+        let mut cell = cell.max(1e-9);
+        let budget = 4.0 * vertices.len() as f64 + 64.0;
+        let span = |cell: f64| ((hi / cell).floor() - (lo / cell).floor() + 1.0).max(DVec3::ONE);
+        while !vertices.is_empty() && span(cell).element_product() > budget {
+            cell *= 1.25;
         }
-        grid
-    }
-
-    fn key(&self, p: DVec3) -> [i64; 3] {
-        (p / self.cell).floor().as_i64vec3().to_array()
+        let key = |p: DVec3| (p / cell).floor().as_i64vec3().to_array();
+        let lo = if vertices.is_empty() { [0; 3] } else { key(lo) };
+        let dims = if vertices.is_empty() {
+            [0; 3]
+        } else {
+            span(cell).as_uvec3().to_array().map(|d| d as usize)
+        };
+        let index = |p: DVec3| {
+            let k = key(p);
+            let at = |a: usize| (k[a] - lo[a]) as usize;
+            at(0) + dims[0] * (at(1) + dims[1] * at(2))
+        };
+        let cells: Vec<usize> = vertices
+            .iter()
+            .map(|&v| index(positions[v as usize]))
+            .collect();
+        let mut starts = vec![0u32; dims.iter().product::<usize>() + 1];
+        for &c in &cells {
+            starts[c + 1] += 1;
+        }
+        for c in 1..starts.len() {
+            starts[c] += starts[c - 1];
+        }
+        let mut next = starts.clone();
+        let mut items = vec![0u32; vertices.len()];
+        for (&v, &c) in vertices.iter().zip(&cells) {
+            items[next[c] as usize] = v;
+            next[c] += 1;
+        }
+        PointGrid {
+            cell,
+            lo,
+            dims,
+            starts,
+            items,
+        }
     }
 
     /// The nearest vertex to `p`, the lowest-numbered of equally near ones (as a scan in
     /// order finds).
     pub(super) fn nearest(&self, positions: &[DVec3], p: DVec3) -> Option<u32> {
-        let c = self.key(p);
-        let mut best: Option<(f64, u32)> = None;
-        // Shells of cells at Chebyshev distance r from p's cell: a vertex in shell r + 1 or
-        // beyond is at least r cells away.
-        for r in 0i64.. {
-            for dx in -r..=r {
-                for dy in -r..=r {
-                    let on_face = dx.abs() == r || dy.abs() == r;
-                    let dzs: &mut dyn Iterator<Item = i64> = if on_face {
-                        &mut (-r..=r)
-                    } else {
-                        &mut [-r, r].into_iter()
-                    };
-                    for dz in dzs {
-                        let Some(vs) = self.cells.get(&CellKey([c[0] + dx, c[1] + dy, c[2] + dz]))
-                        else {
-                            continue;
-                        };
+        if self.items.is_empty() {
+            return None;
+        }
+        let dims = self.dims.map(|d| d as i64);
+        // p's cell, relative to the grid; one beyond it at most (a far point searches from the
+        // grid's edge).
+        let c: [i64; 3] = std::array::from_fn(|a| {
+            let k = (p[a] / self.cell).floor() - self.lo[a] as f64;
+            k.clamp(-1.0, dims[a] as f64) as i64
+        });
+        let (mut best, mut best_v) = (f64::INFINITY, u32::MAX);
+        // Shells of cells at Chebyshev distance r from p's cell, from the first that holds a
+        // cell of the grid.
+        let first = (0..3).map(|a| (-c[a]).max(c[a] - dims[a] + 1)).max();
+        for r in first.unwrap_or(0).max(0).. {
+            let lo = c.map(|k| (k - r).max(0));
+            let hi: [i64; 3] = std::array::from_fn(|a| (c[a] + r).min(dims[a] - 1));
+            for z in lo[2]..=hi[2] {
+                for y in lo[1]..=hi[1] {
+                    let row = (y + dims[1] * z) * dims[0];
+                    let mut visit = |x: i64| {
+                        let at = (row + x) as usize;
+                        let vs =
+                            &self.items[self.starts[at] as usize..self.starts[at + 1] as usize];
                         for &v in vs {
                             let d = p.distance_squared(positions[v as usize]);
-                            if best.is_none_or(|(bd, bv)| d < bd || (d == bd && v < bv)) {
-                                best = Some((d, v));
+                            if d < best || (d == best && v < best_v) {
+                                (best, best_v) = (d, v);
+                            }
+                        }
+                    };
+                    if (z - c[2]).abs() == r || (y - c[1]).abs() == r {
+                        (lo[0]..=hi[0]).for_each(&mut visit);
+                    } else {
+                        // Inside the shell's block: only its two ends along x are new.
+                        for x in [c[0] - r, c[0] + r] {
+                            if (lo[0]..=hi[0]).contains(&x) {
+                                visit(x);
                             }
                         }
                     }
                 }
             }
-            let reach = r as f64 * self.cell;
-            let seen_all = (0..3).all(|k| c[k] - r <= self.lo[k] && c[k] + r >= self.hi[k]);
-            if seen_all || best.is_some_and(|(d, _)| d < reach * reach) {
+            // Every vertex not yet seen lies in a cell outside the block searched, so beyond
+            // one of its faces that has cells of the grid outside it: stop when the best is
+            // nearer than the nearest such face (less a slack far above rounding).
+            let mut margin = f64::INFINITY;
+            for a in 0..3 {
+                let face = |k: i64| (self.lo[a] + k) as f64 * self.cell;
+                let slack = |f: f64| 1e-9 * (self.cell + p[a].abs() + f.abs());
+                if lo[a] > 0 {
+                    let f = face(lo[a]);
+                    margin = margin.min(p[a] - f - slack(f));
+                }
+                if hi[a] < dims[a] - 1 {
+                    let f = face(hi[a] + 1);
+                    margin = margin.min(f - p[a] - slack(f));
+                }
+            }
+            if margin == f64::INFINITY || (margin > 0.0 && best < margin * margin) {
                 break;
             }
         }
-        best.map(|(_, v)| v)
+        (best_v != u32::MAX).then_some(best_v)
     }
 }
 
@@ -445,5 +495,55 @@ mod tests {
             PointGrid::new(&pts, 0..0, 3.0).nearest(&pts, DVec3::ZERO),
             None
         );
+    }
+
+    #[test]
+    fn the_grid_finds_what_a_scan_finds_on_random_clouds() {
+        // A small generator of its own (xorshift), so the cases are the same every run.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..60 {
+            let n = 1 + (next() * 400.0) as usize;
+            let spread = [0.01, 1.0, 30.0, 500.0][case % 4];
+            // Points on a coarse lattice (many ties and repeats), some on a plane (a grid one
+            // cell thick), some spread out.
+            let pts: Vec<DVec3> = (0..n)
+                .map(|_| {
+                    let v = DVec3::new(next(), next(), next()) * spread - spread * 0.5;
+                    match case % 3 {
+                        0 => (v / spread * 8.0).round() * spread / 8.0,
+                        1 => DVec3::new(v.x, v.y, 2.0),
+                        _ => v,
+                    }
+                })
+                .collect();
+            let skip = n / 5;
+            let range = skip..n;
+            let cell = [1e-6, 0.3, 3.0, 1e4][(case / 4) % 4];
+            let grid = PointGrid::new(&pts, range.clone(), cell);
+            for k in 0..200 {
+                let q = match k % 4 {
+                    // Near the points, on them, or far away.
+                    0 => pts[(next() * n as f64) as usize],
+                    1 => (DVec3::new(next(), next(), next()) - 0.5) * spread * 1.5,
+                    2 => (DVec3::new(next(), next(), next()) - 0.5) * spread * 1e6,
+                    _ => ((DVec3::new(next(), next(), next()) - 0.5) * 16.0).round() * spread / 8.0,
+                };
+                let scan = range.clone().min_by(|&i, &j| {
+                    q.distance_squared(pts[i])
+                        .total_cmp(&q.distance_squared(pts[j]))
+                });
+                assert_eq!(
+                    grid.nearest(&pts, q),
+                    scan.map(|v| v as u32),
+                    "case {case}, {q}"
+                );
+            }
+        }
     }
 }
