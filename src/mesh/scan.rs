@@ -199,21 +199,13 @@ fn plain_corner(bytes: &[u8], at: &mut usize) -> Option<[Option<u64>; 3]> {
     let mut kind = 0;
     let mut i = *at;
     loop {
-        // One part's digits in a tight loop (more than 18 are refused after it), then what
-        // ends it.
-        let (start, mut value) = (i, 0u64);
-        while let Some(digit) = bytes
-            .get(i)
-            .map(|b| b.wrapping_sub(b'0'))
-            .filter(|&d| d < 10)
-        {
-            value = value.wrapping_mul(10).wrapping_add(u64::from(digit));
-            i += 1;
-        }
-        if i - start > 18 {
+        // One part's digits (more than 18 are refused after them), then what ends it.
+        let mut value = 0;
+        let count = digit_run(bytes, &mut i, &mut value);
+        if count > 18 {
             return None;
         }
-        parts[kind] = (i > start).then_some(value);
+        parts[kind] = (count > 0).then_some(value);
         match bytes.get(i) {
             Some(b'/') if kind < 2 => {
                 kind += 1;
@@ -225,6 +217,71 @@ fn plain_corner(bytes: &[u8], at: &mut usize) -> Option<[Option<u64>; 3]> {
     }
     *at = i;
     (parts[0].is_some() && parts.iter().flatten().all(|&i| i > 0)).then_some(parts)
+}
+
+/// Moves `*i` past the ASCII digits of `bytes` there, appending them to `*value`
+/// (`value × 10 + digit` each, wrapping: callers refuse runs too long for a `u64`), and
+/// returns how many there were.
+fn digit_run(bytes: &[u8], i: &mut usize, value: &mut u64) -> usize {
+    let start = *i;
+    while let Some(digit) = bytes
+        .get(*i)
+        .map(|b| b.wrapping_sub(b'0'))
+        .filter(|&d| d < 10)
+    {
+        *value = value.wrapping_mul(10).wrapping_add(u64::from(digit));
+        *i += 1;
+    }
+    *i - start
+}
+
+/// `10^n` for the digits of a run of `n` ≤ 8.
+const POW10_U64: [u64; 9] = [
+    1,
+    10,
+    100,
+    1_000,
+    10_000,
+    100_000,
+    1_000_000,
+    10_000_000,
+    100_000_000,
+];
+
+/// [`digit_run`] eight bytes at a time while eight are left: which are digits by whole-word
+/// arithmetic, and their value by three multiplies (Lemire's), rather than a loop per digit
+/// whose exit, at a length that varies from number to number, the branch predictor misses.
+/// For the digits after a point (five to eight in a typical OBJ: on Spot 15 k mispredictions
+/// fewer and 0.4 M instructions); a run of one to four digits (before a point, a corner's
+/// index) is cheaper digit by digit.
+fn digit_run_wide(bytes: &[u8], i: &mut usize, value: &mut u64) -> usize {
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    let start = *i;
+    while let Some(chunk) = bytes.get(*i..*i + 8) {
+        let word = u64::from_le_bytes(chunk.try_into().unwrap_or_default());
+        // Digits become 0..=9 and nothing else is below 10; a byte is below 10 when adding
+        // 0x76 leaves its top bit clear (a byte of 0x8a or more sets it itself, and the carry it
+        // may pass on reaches only later bytes, past the first that is not a digit).
+        let d = word ^ (0x30 * ONES);
+        let not_digit = (d.wrapping_add(0x76 * ONES) | d) & (0x80 * ONES);
+        let n = (not_digit.trailing_zeros() / 8) as usize;
+        // The run's n bytes moved to the top (the rest shifted out), so that the first is the
+        // most significant of eight digits, zeros before it.
+        let x = if n == 0 { 0 } else { d << (64 - 8 * n) };
+        // Pairs, then fours, then all eight.
+        let x = x.wrapping_mul(10).wrapping_add(x >> 8);
+        let x = (x & 0x0000_00ff_0000_00ff)
+            .wrapping_mul(100 + (1_000_000 << 32))
+            .wrapping_add(((x >> 16) & 0x0000_00ff_0000_00ff).wrapping_mul(1 + (10_000 << 32)))
+            >> 32;
+        *value = value.wrapping_mul(POW10_U64[n]).wrapping_add(x);
+        *i += n;
+        if n < 8 {
+            return *i - start;
+        }
+    }
+    digit_run(bytes, i, value);
+    *i - start
 }
 
 /// The line of `text` that begins at byte `at`, as [`str::lines`] gives it (up to the next
@@ -482,6 +539,26 @@ impl Reader<'_, '_> {
         (resolved[0], resolved[1])
     }
 
+    /// The face corner at `*at` (after spaces) of line `n`, counted: `Some(None)` at the
+    /// line's end, `None` at a corner that is not plain ([`plain_corner`]).
+    #[inline(always)]
+    fn plain_face_corner(
+        &mut self,
+        text: &[u8],
+        at: &mut usize,
+        n: usize,
+    ) -> Option<Option<(u32, u32)>> {
+        skip_spaces(text, at);
+        if line_end(text, *at) {
+            return Some(None);
+        }
+        let corner = self.plain_indices(plain_corner(text, at)?, n);
+        if corner.1 == NO_UV && !self.texcoords.is_empty() {
+            self.found.corners_without_uv += 1;
+        }
+        Some(Some(corner))
+    }
+
     /// Reads line `n` at once if it is one of the plain lines nearly every file consists of: `v`
     /// with three (or, coloured, six) [`plain_f32`] numbers, `vt` with two or three, `vn` with
     /// three, or `f` with three to [`MAX_FACE_CORNERS`] [`plain_corner`]s (or an empty line). The
@@ -534,30 +611,32 @@ impl Reader<'_, '_> {
                     self.max_ref,
                     self.found.corners_without_uv,
                 );
-                let (mut first, mut previous) = ((0, 0), (0, 0));
-                let mut count = 0;
-                let plain = loop {
-                    skip_spaces(text, &mut at);
-                    if line_end(text, at) {
-                        break count >= 3;
+                // The first two corners, then the rest, each making a triangle with them (a
+                // loop choosing by the corner's number missed 12.9 k predictions on Spot).
+                let plain = 'line: {
+                    let mut two = [(0, 0); 2];
+                    for corner in &mut two {
+                        match self.plain_face_corner(text, &mut at, n) {
+                            Some(Some(c)) => *corner = c,
+                            _ => break 'line false,
+                        }
                     }
-                    let Some(parts) = plain_corner(text, &mut at) else {
-                        break false;
-                    };
-                    if count == MAX_FACE_CORNERS {
-                        break false;
+                    let [first, mut previous] = two;
+                    let mut count = 2;
+                    loop {
+                        if count == MAX_FACE_CORNERS {
+                            skip_spaces(text, &mut at);
+                            break line_end(text, at);
+                        }
+                        let corner = match self.plain_face_corner(text, &mut at, n) {
+                            Some(Some(c)) => c,
+                            Some(None) => break count >= 3,
+                            None => break false,
+                        };
+                        self.corners.extend([first, previous, corner]);
+                        previous = corner;
+                        count += 1;
                     }
-                    let corner = self.plain_indices(parts, n);
-                    if corner.1 == NO_UV && !self.texcoords.is_empty() {
-                        self.found.corners_without_uv += 1;
-                    }
-                    match count {
-                        0 => first = corner,
-                        1 => {}
-                        _ => self.corners.extend([first, previous, corner]),
-                    }
-                    previous = corner;
-                    count += 1;
                 };
                 if !plain {
                     self.corners.truncate(saved.0);
@@ -842,28 +921,14 @@ const POW10: [f32; 11] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10
 fn plain_f32(bytes: &[u8], at: &mut usize) -> Option<f32> {
     let mut i = *at;
     let negative = bytes.get(i) == Some(&b'-');
-    if negative || bytes.get(i) == Some(&b'+') {
-        i += 1;
-    }
-    // The digits before the point, then those after it, each in a tight loop; more than 2^24
-    // (or digits enough to wrap) is refused after them.
+    i += usize::from(negative || bytes.get(i) == Some(&b'+'));
+    // The digits before the point, then those after it; more than 2^24 (or digits enough to
+    // wrap) is refused after them.
     let mut m = 0u64;
-    let mut digits = |i: &mut usize| {
-        let start = *i;
-        while let Some(digit) = bytes
-            .get(*i)
-            .map(|b| b.wrapping_sub(b'0'))
-            .filter(|&d| d < 10)
-        {
-            m = m.wrapping_mul(10).wrapping_add(u64::from(digit));
-            *i += 1;
-        }
-        *i - start
-    };
-    let before = digits(&mut i);
+    let before = digit_run(bytes, &mut i, &mut m);
     let after_point = if bytes.get(i) == Some(&b'.') {
         i += 1;
-        digits(&mut i)
+        digit_run_wide(bytes, &mut i, &mut m)
     } else {
         0
     };
@@ -872,8 +937,10 @@ fn plain_f32(bytes: &[u8], at: &mut usize) -> Option<f32> {
         return None;
     }
     *at = i;
+    // `x` is +0 or more: setting its sign bit is negating it, without a branch on the sign
+    // (2.8 k mispredictions on Spot).
     let x = m as f32 / *POW10.get(after_point)?;
-    Some(if negative { -x } else { x })
+    Some(f32::from_bits(x.to_bits() | u32::from(negative) << 31))
 }
 
 /// Parses a number as `tobj` does (as `f32`) and insists it is finite there.
@@ -942,9 +1009,18 @@ mod tests {
     #[test]
     fn plain_numbers_are_read_as_the_standard_parser_reads_them() {
         let check = |word: &str| {
-            if let Some(x) = plain_f32(word.as_bytes(), &mut 0) {
+            let mut at = 0;
+            let plain = plain_f32(word.as_bytes(), &mut at);
+            if let Some(x) = plain {
                 let std: f32 = word.parse().unwrap();
                 assert_eq!(x.to_bits(), std.to_bits(), "{word}");
+            }
+            // With more text after it, the word is read eight bytes at a time.
+            for after in [" 12345678", "\n0.5 -0.25", "\t\t\t\t\t\t\t\t"] {
+                let mut at_long = 0;
+                let long = plain_f32(format!("{word}{after}").as_bytes(), &mut at_long);
+                assert_eq!(long.map(f32::to_bits), plain.map(f32::to_bits), "{word}");
+                assert_eq!(at_long, at, "{word}");
             }
         };
         // Every digit count and point position near the limits, and pseudo-random mantissas.
@@ -1011,6 +1087,16 @@ mod tests {
             "0x10",
             "1_0",
             "３",
+            "12345678",
+            "123456789",
+            "1234567.8",
+            "0.12345678",
+            "-0.000000012345678",
+            "000000000000000001",
+            "0000000000000000001",
+            "00000000000000000001",
+            "99999999999999999999.9",
+            "1.0000000\u{e9}",
         ] {
             check(word);
         }
@@ -1045,6 +1131,24 @@ mod tests {
 
     #[test]
     fn plain_corners_are_read_as_in_full() {
+        // Read a byte at a time (at the text's end) or eight (with more after it), the same.
+        let plain_corner = |word: &[u8], at: &mut usize| {
+            let found = super::plain_corner(word, at);
+            for after in [&b" 12345678/9"[..], b"\n", b"\r\n        "] {
+                let (long, mut at_long) = ([word, after].concat(), 0);
+                assert_eq!(super::plain_corner(&long, &mut at_long), found, "{word:?}");
+                assert_eq!(at_long, *at, "{word:?}");
+            }
+            found
+        };
+        assert_eq!(
+            plain_corner(b"12345678/123456789/1234567", &mut 0),
+            Some([Some(12345678), Some(123456789), Some(1234567)])
+        );
+        assert_eq!(
+            plain_corner(b"123456789012345678", &mut 0),
+            Some([Some(123456789012345678), None, None])
+        );
         assert_eq!(plain_corner(b"12", &mut 0), Some([Some(12), None, None]));
         assert_eq!(plain_corner(b"3/4", &mut 0), Some([Some(3), Some(4), None]));
         assert_eq!(
