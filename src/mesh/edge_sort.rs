@@ -1,19 +1,59 @@
 //! Every (edge, face) of a triangle list in the order of its undirected edge, built in linear
-//! time: a counting sort on the edge's smaller vertex, then a sort of each vertex's few entries.
-//! Mesh cleaning and segmentation both need it (written once here).
+//! time by counting sorts on the edge's vertices. Mesh cleaning and segmentation both need it
+//! (written once here).
 
-/// One entry per side of every triangle, made by `entry(a, b, face, side)` (side `k` runs from
-/// corner `k` to corner `k + 1`), sorted — the same order as sorting the whole list, provided
-/// an entry orders first by its edge's smaller vertex.
-pub(crate) fn by_edge<T: Ord + Copy + Default>(
-    triangles: &[[u32; 3]],
-    entry: impl Fn(u32, u32, u32, u8) -> T,
-) -> Vec<T> {
-    let (start, mut entries) = by_smaller_vertex(triangles, entry);
-    for run in start.windows(2) {
-        entries[run[0] as usize..run[1] as usize].sort_unstable();
+/// One entry per side of every triangle, made by `entry(lo, hi, face, side)` (side `k` runs
+/// from corner `k` to corner `k + 1`; `lo` is the smaller of its vertices, `hi` the larger), in
+/// the order of the sides' edges: by smaller vertex, then larger, then face and side. That is
+/// the order of sorting the whole list, provided an entry orders as those four do.
+///
+/// Two stable counting sorts of the sides (by the larger vertex, then by the smaller): no
+/// comparisons. Sorting each smaller vertex's few entries instead cost Spot 1.0 M instructions
+/// and 18.6 k mispredictions (an insertion sort's every step is a guess).
+pub(crate) fn by_edge<T>(triangles: &[[u32; 3]], entry: impl Fn(u32, u32, u32, u8) -> T) -> Vec<T> {
+    let vertices = triangles
+        .iter()
+        .flatten()
+        .max()
+        .map_or(0, |&v| v as usize + 1);
+    let edges = |t: &[u32; 3]| {
+        [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])].map(|(a, b)| (a.min(b), a.max(b)))
+    };
+    // Per vertex, where its sides (by larger vertex, and by smaller) begin: counted one
+    // place on, then summed.
+    let mut larger = vec![0u32; vertices + 1];
+    let mut smaller = vec![0u32; vertices + 1];
+    for t in triangles {
+        for (lo, hi) in edges(t) {
+            larger[hi as usize + 1] += 1;
+            smaller[lo as usize + 1] += 1;
+        }
     }
-    entries
+    for v in 1..=vertices {
+        larger[v] += larger[v - 1];
+        smaller[v] += smaller[v - 1];
+    }
+    // Sides as (lo, hi, 4 × face + side): a mesh has fewer than 2^30 triangles (their corners
+    // alone would fill 12 GB).
+    let sides = 3 * triangles.len();
+    let mut by_larger = vec![[0u32; 3]; sides];
+    for (f, t) in (0u32..).zip(triangles) {
+        for (k, (lo, hi)) in (0..).zip(edges(t)) {
+            let slot = &mut larger[hi as usize];
+            by_larger[*slot as usize] = [lo, hi, 4 * f + k];
+            *slot += 1;
+        }
+    }
+    let mut order = vec![[0u32; 3]; sides];
+    for &side in &by_larger {
+        let slot = &mut smaller[side[0] as usize];
+        order[*slot as usize] = side;
+        *slot += 1;
+    }
+    order
+        .iter()
+        .map(|&[lo, hi, s]| entry(lo, hi, s >> 2, (s & 3) as u8))
+        .collect()
 }
 
 /// The entries of [`by_edge`] grouped by their edge's smaller vertex only (a counting sort;
