@@ -6,8 +6,11 @@
 //! text, and `ron` reads the rest; a list in any other form (comments, other field orders,
 //! hexadecimal numbers, `NaN`) leaves the whole text to `ron`, so what is read never differs.
 //!
+//! The points of the seams' curves and of the stuffed shape (`knit3d simulate`'s, a point per
+//! stitch) are lists of the same kind, read and written here alike.
+//!
 //! Writing is the same split the other way: `ron` writes the project with every round's list
-//! empty, and every seam's curve (most of the rest: a few hundred points), and the lists are
+//! empty, and every seam's curve and the stuffed shape's points, and the lists are
 //! written into those places here, in `ron`'s own form (its pretty configuration's
 //! indentation, its `{:?}` floats), so the file is byte for byte what `ron` alone would write
 //! (a test compares them).
@@ -17,7 +20,7 @@ use std::fmt::Write as _;
 use serde::Deserialize;
 use serde::de::IntoDeserializer;
 
-use super::{Project, Seam};
+use super::{Project, Seam, Stuffed};
 use crate::pattern::{PatchPattern, Round, Stitch, StitchKind};
 
 /// How a round's stitch list stands in the text `ron` writes when it is empty: on a line of its
@@ -28,6 +31,10 @@ const EMPTY: &str = "\n     stitches: [],\n";
 /// How a seam's curve stands in the text `ron` writes when it is empty (at a seam's depth:
 /// three levels).
 const EMPTY_CURVE: &str = "\n   curve: [],\n";
+
+/// How the stuffed shape's points stand in the text `ron` writes when they are none (two
+/// levels deep).
+const EMPTY_POSITIONS: &str = "\n  positions: [],\n";
 
 /// The project's text with its stitch lists written here and the rest by `ron`; `None` (for
 /// `ron` to write it all) should the empty lists not be found one for each round.
@@ -59,14 +66,20 @@ pub(super) fn write(project: &Project) -> Option<String> {
         palette: project.palette.clone(),
         warnings: project.warnings.clone(),
         timings: project.timings.clone(),
-        stuffed: project.stuffed.clone(),
+        stuffed: project.stuffed.as_ref().map(|s| Stuffed {
+            positions: Vec::new(),
+            steps: s.steps,
+            fidelity: s.fidelity.clone(),
+        }),
         notes: project.notes.clone(),
         face: project.face.clone(),
     };
     let text = super::ron_text(&skeleton);
     let rounds = project.patches.iter().flat_map(|p| &p.rounds);
     let stitches: usize = rounds.clone().map(|r| r.stitches.len()).sum();
-    let points: usize = project.seams.iter().map(|s| s.curve.len()).sum();
+    let stuffed = project.stuffed.as_ref().map(|s| &s.positions[..]);
+    let points =
+        project.seams.iter().map(|s| s.curve.len()).sum::<usize>() + stuffed.map_or(0, <[_]>::len);
     // Each stitch's line is under a hundred bytes, each point's under fifty.
     let mut out = String::with_capacity(text.len() + stitches * 100 + points * 50);
     let mut shortest = zmij::Buffer::new();
@@ -82,6 +95,12 @@ pub(super) fn write(project: &Project) -> Option<String> {
         rest = fill_list(&mut out, rest, list, write_floats, &mut shortest)?;
     }
     (!rest.contains(EMPTY_CURVE)).then_some(())?;
+    // The stuffed shape comes after the seams.
+    if let Some(positions) = stuffed {
+        let list = (EMPTY_POSITIONS, "\n   ", positions);
+        rest = fill_list(&mut out, rest, list, write_floats, &mut shortest)?;
+    }
+    (!rest.contains(EMPTY_POSITIONS)).then_some(())?;
     out.push_str(rest);
     Some(out)
 }
@@ -181,49 +200,80 @@ fn debug_text(v: f32, shortest: &mut zmij::Buffer) -> Option<&str> {
     (m.trailing_zeros() as i32 + e + 1 + d != 0).then_some(text)
 }
 
-/// How every round's list begins in the written text.
-const KEY: &str = "stitches: [";
+/// Where every list read here begins in the written text: after its field's name, `: [`.
+const OPEN: &str = ": [";
 
-/// The project in `text`, when every round's stitches are in the written form and the rest
-/// reads; `None` leaves the text to `ron` (which then says what is wrong, and where).
+/// The lists read here: every round's stitches, every seam's curve, the stuffed shape's points.
+#[derive(Default)]
+struct Lists {
+    rounds: Vec<Vec<Stitch>>,
+    curves: Vec<Vec<[f32; 3]>>,
+    positions: Vec<Vec<[f32; 3]>>,
+}
+
+/// The project in `text`, when every list of stitches or points is in the written form and the
+/// rest reads; `None` leaves the text to `ron` (which then says what is wrong, and where).
 pub(super) fn read(text: &str) -> Option<Project> {
-    let mut rest = text;
+    let mut lists = Lists::default();
     let mut emptied = String::with_capacity(text.len() / 16);
-    let mut lists: Vec<Vec<Stitch>> = Vec::new();
-    while let Some(at) = rest.find(KEY) {
-        let body = at + KEY.len();
-        emptied.push_str(&rest[..body]);
-        let mut cursor = Cursor {
-            s: &rest.as_bytes()[body..],
-            at: 0,
-        };
-        lists.push(cursor.list()?);
+    let mut done = 0;
+    while let Some(at) = text[done..].find(OPEN) {
+        let (name, body) = (&text[done..done + at], done + at + OPEN.len());
+        emptied.push_str(&text[done..body]);
+        done = body;
+        let mut cursor = Cursor { text, at: body };
+        if name.ends_with("stitches") {
+            lists.rounds.push(cursor.list(Cursor::stitch)?);
+        } else if name.ends_with("curve") {
+            lists.curves.push(cursor.list(Cursor::point)?);
+        } else if name.ends_with("positions") {
+            lists.positions.push(cursor.list(Cursor::point)?);
+        } else {
+            // Another list (of rounds, patches, ...): `ron`'s.
+            continue;
+        }
         emptied.push(']');
-        rest = &rest[body + cursor.at..];
+        done = cursor.at;
     }
-    emptied.push_str(rest);
+    emptied.push_str(&text[done..]);
     let mut project: Project = ron::from_str(&emptied).ok()?;
+    // A list that is not one of ours (in a string, say) leaves one too many: not ours to read.
     let rounds = || project.patches.iter().flat_map(|p| &p.rounds);
-    // A list that is not a round's (in a string, say) leaves one too many: not ours to read.
-    if rounds().count() != lists.len() || rounds().any(|r| !r.stitches.is_empty()) {
+    if rounds().count() != lists.rounds.len() || rounds().any(|r| !r.stitches.is_empty()) {
+        return None;
+    }
+    if project.seams.len() != lists.curves.len()
+        || project.seams.iter().any(|s| !s.curve.is_empty())
+    {
+        return None;
+    }
+    let stuffed = project.stuffed.iter().map(|s| &s.positions);
+    if stuffed.clone().count() != lists.positions.len() || stuffed.clone().any(|p| !p.is_empty()) {
         return None;
     }
     let rounds = project.patches.iter_mut().flat_map(|p| &mut p.rounds);
-    for (round, list) in rounds.zip(lists) {
+    for (round, list) in rounds.zip(lists.rounds) {
         round.stitches = list;
+    }
+    for (seam, curve) in project.seams.iter_mut().zip(lists.curves) {
+        seam.curve = curve;
+    }
+    for (stuffed, positions) in project.stuffed.iter_mut().zip(lists.positions) {
+        stuffed.positions = positions;
     }
     Some(project)
 }
 
 /// A place in the text after a list's `[`.
 struct Cursor<'a> {
-    s: &'a [u8],
+    text: &'a str,
     at: usize,
 }
 
-impl Cursor<'_> {
+impl<'a> Cursor<'a> {
     fn space(&mut self) {
-        while self.s.get(self.at).is_some_and(|c| b" \t\r\n".contains(c)) {
+        let s = self.text.as_bytes();
+        while s.get(self.at).is_some_and(|c| b" \t\r\n".contains(c)) {
             self.at += 1;
         }
     }
@@ -231,19 +281,21 @@ impl Cursor<'_> {
     /// Skips white space, then `token`.
     fn expect(&mut self, token: &[u8]) -> Option<()> {
         self.space();
-        self.s[self.at..]
+        self.text.as_bytes()[self.at..]
             .starts_with(token)
             .then(|| self.at += token.len())
     }
 
-    /// White space, then the longest run of bytes that `part` accepts (at least one).
-    fn word(&mut self, part: impl Fn(u8) -> bool) -> Option<&str> {
+    /// White space, then the longest run of (ASCII) bytes that `part` accepts (at least one).
+    fn word(&mut self, part: impl Fn(u8) -> bool) -> Option<&'a str> {
         self.space();
         let from = self.at;
-        while self.s.get(self.at).is_some_and(|&c| part(c)) {
+        let s = self.text.as_bytes();
+        while s.get(self.at).is_some_and(|&c| part(c)) {
             self.at += 1;
         }
-        let word = std::str::from_utf8(&self.s[from..self.at]).ok()?;
+        // ASCII bytes alone: the run begins and ends on a character boundary.
+        let word = self.text.get(from..self.at)?;
         (!word.is_empty()).then_some(word)
     }
 
@@ -264,20 +316,35 @@ impl Cursor<'_> {
         self.expect(b":")
     }
 
-    /// The stitches up to and past the list's `]`, each followed by a comma but perhaps the
+    /// The items up to and past the list's `]`, each followed by a comma but perhaps the
     /// last.
-    fn list(&mut self) -> Option<Vec<Stitch>> {
-        let mut stitches = Vec::new();
+    fn list<T>(&mut self, item: fn(&mut Self) -> Option<T>) -> Option<Vec<T>> {
+        let mut items = Vec::new();
         loop {
             if self.expect(b"]").is_some() {
-                return Some(stitches);
+                return Some(items);
             }
-            stitches.push(self.stitch()?);
+            items.push(item(self)?);
             if self.expect(b",").is_none() {
                 self.expect(b"]")?;
-                return Some(stitches);
+                return Some(items);
             }
         }
+    }
+
+    /// Three floats, `(x, y, z)` (a comma after the last allowed, as `ron` allows).
+    fn point(&mut self) -> Option<[f32; 3]> {
+        self.expect(b"(")?;
+        let mut pos = [0.0f32; 3];
+        for (k, p) in pos.iter_mut().enumerate() {
+            if k > 0 {
+                self.expect(b",")?;
+            }
+            *p = self.float()?;
+        }
+        let _ = self.expect(b",");
+        self.expect(b")")?;
+        Some(pos)
     }
 
     fn stitch(&mut self) -> Option<Stitch> {
@@ -299,16 +366,7 @@ impl Cursor<'_> {
         let colour = self.number()?;
         self.expect(b",")?;
         self.field(b"pos")?;
-        self.expect(b"(")?;
-        let mut pos = [0.0f32; 3];
-        for (k, p) in pos.iter_mut().enumerate() {
-            if k > 0 {
-                self.expect(b",")?;
-            }
-            *p = self.float()?;
-        }
-        let _ = self.expect(b",");
-        self.expect(b")")?;
+        let pos = self.point()?;
         let _ = self.expect(b",");
         self.expect(b")")?;
         Some(Stitch {
@@ -330,9 +388,47 @@ mod tests {
         ron::from_str(text).expect("ron reads it")
     }
 
+    /// `project` sewn to itself along a curve and stuffed (`stuffed` points, a fidelity).
+    fn sewn_and_stuffed(mut project: Project, stuffed: Vec<[f32; 3]>) -> Project {
+        let name = project.patches[0].name.clone();
+        project.seams.push(Seam {
+            patches: [name.clone(), name],
+            curve: vec![[0.5, -1.25, 3.0], [1e-3, 2.0, -7.75]],
+            applique: false,
+        });
+        let deviation = crate::project::Deviation {
+            mean_mm: 1.5,
+            p95_mm: 2.25,
+            mean_percent: 0.1,
+            p95_percent: 0.2,
+        };
+        project.stuffed = Some(Stuffed {
+            positions: stuffed,
+            steps: 12,
+            fidelity: Some(crate::project::Fidelity {
+                overall: deviation,
+                patches: vec![("ball".into(), deviation)],
+            }),
+        });
+        project
+    }
+
     #[test]
     fn reads_what_ron_reads() {
-        for project in [samples::ball(), samples::large_project(500)] {
+        let stuffed = |p: Project| {
+            let points = p.patches[0].rounds[0]
+                .stitches
+                .iter()
+                .map(|s| s.pos)
+                .collect();
+            sewn_and_stuffed(p, points)
+        };
+        for project in [
+            samples::ball(),
+            samples::large_project(500),
+            stuffed(samples::ball()),
+            sewn_and_stuffed(samples::ball(), Vec::new()),
+        ] {
             let text = project.to_ron();
             let fast = read(&text).expect("the written form is read");
             assert_eq!(fast, by_ron(&text));
@@ -372,7 +468,23 @@ mod tests {
             ),
             seam("d", vec![[0.1, 0.2, 0.3]; 3], true),
         ];
-        for project in [samples::ball(), samples::large_project(500), odd] {
+        // The stuffed shape: odd floats, and none.
+        let odd_stuffed = sewn_and_stuffed(
+            odd.clone(),
+            vec![
+                [1e-7, -3.4e38, f32::NAN],
+                [-f32::NAN, f32::INFINITY, -0.0],
+                [f32::from_bits(0x468003a0), 1.0, 2.5],
+            ],
+        );
+        let unstuffed = sewn_and_stuffed(samples::ball(), Vec::new());
+        for project in [
+            samples::ball(),
+            samples::large_project(500),
+            odd,
+            odd_stuffed,
+            unstuffed,
+        ] {
             let fast = write(&project).expect("the lists are found");
             assert_eq!(fast, super::super::ron_text(&project));
         }
@@ -419,10 +531,31 @@ mod tests {
             let changed = format!("{}{to}{}", &text[..at], &text[at + from.len()..]);
             assert!(read(&changed).is_none(), "{to}");
         }
-        // One stitch list too many (in a note's text): not read here.
-        let mut noted = samples::ball();
-        noted.warnings.push(crate::Warning::new("stitches: []"));
-        assert!(read(&noted.to_ron()).is_none());
+        // The same for the points of a seam and of the stuffed shape.
+        let sewn = sewn_and_stuffed(samples::ball(), vec![[1.0, 2.0, 3.0]; 2]).to_ron();
+        for (from, to) in [
+            ("curve: [\n    (0.5", "curve: [\n    (NaN"),
+            ("positions: [\n   (1.0, 2.0", "positions: [\n   (1.0 2.0"),
+            (
+                "positions: [\n   (1.0, 2.0",
+                "positions: [\n   (1.0, 2.0, 3.0, 4.0",
+            ),
+        ] {
+            assert!(sewn.contains(from), "{from}");
+            assert!(read(&sewn.replacen(from, to, 1)).is_none(), "{to}");
+        }
+        // One list too many (in a warning's text): not read here.
+        for list in ["stitches: []", "curve: []", "positions: []"] {
+            let mut noted = sewn_and_stuffed(samples::ball(), Vec::new());
+            noted.warnings.push(crate::Warning::new(list));
+            assert!(read(&noted.to_ron()).is_none(), "{list}");
+        }
+        // A stuffed shape's points where there is none.
+        let mut unstuffed = sewn_and_stuffed(samples::ball(), Vec::new());
+        unstuffed.stuffed = None;
+        let text = unstuffed.to_ron();
+        let extra = text.replacen("warnings: [", "positions: [],\n warnings: [", 1);
+        assert!(read(&extra).is_none());
         // A stitch list written on one line, with spaces elsewhere, is read alike.
         let squeezed = text.replace(",\n", ",").replace("(\n", "(");
         assert_eq!(read(&squeezed), Some(by_ron(&squeezed)));
