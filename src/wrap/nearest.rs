@@ -27,7 +27,8 @@ const KD_LEAF: usize = 8;
 pub(crate) struct PolylineDistance<'a> {
     points: &'a [DVec3],
     /// The segment from each vertex to the next, its direction and squared length worked out
-    /// once (the same values the distance to it would compute each time).
+    /// once (the same values the distance to it would compute each time), then the first
+    /// three again.
     segments: Vec<Segment>,
     /// A complete binary tree in an array: node `k`'s children are `2k + 1` and `2k + 2`, and
     /// the leaves, from `first_leaf` on, hold `LEAF` consecutive vertices each (those past
@@ -48,30 +49,55 @@ struct Segment {
     ab: DVec3,
     /// `ab.length_squared()`.
     l2: f64,
-    /// Whether `a + ab` is exactly the next vertex (so the distance where the nearest point is
-    /// the far end is that vertex's own).
+    /// Whether `l2` is finite and above zero (nearly always): then the clamped quotient alone
+    /// places the nearest point, with no branch on where it falls.
+    regular: bool,
+    /// Whether `a + ab` is exactly the next vertex.
     exact_end: bool,
 }
 
 impl Segment {
     fn new(a: DVec3, b: DVec3) -> Segment {
         let ab = b - a;
+        let l2 = ab.length_squared();
         Segment {
             a,
             ab,
-            l2: ab.length_squared(),
+            l2,
+            regular: l2 > 0.0 && l2 < f64::INFINITY,
             exact_end: a + ab == b,
         }
+    }
+
+    /// The squared distance from `q` of the point at `t` along the segment.
+    #[inline(always)]
+    fn at2(&self, q: DVec3, t: f64) -> f64 {
+        (self.a + self.ab * t).distance_squared(q)
+    }
+
+    /// The squared distance from `q` of a regular segment, placed by the clamped quotient
+    /// whatever it is, with no branch on whether the nearest point is an end (which end it is
+    /// was as good as random: the tests of it mispredicted 41 k times a run on Spot). This is
+    /// what testing the ends first gave, bit for bit: a quotient rounds to at least 1 where the
+    /// dividend is at least the divisor and to at most zero where the dividend is (an infinite
+    /// dividend too, the divisor being finite), and a zero of either sign gives the same
+    /// distance.
+    #[inline(always)]
+    fn regular2(&self, q: DVec3) -> f64 {
+        let along = (q - self.a).dot(self.ab);
+        self.at2(q, (along / self.l2).clamp(0.0, 1.0))
     }
 
     /// The squared distance from `q`: [`segment_distance_squared`] to the same ends, bit for
     /// bit (the same operations on the same values, `b - a` and its squared length kept).
     #[inline(always)]
     fn distance2(&self, q: DVec3) -> f64 {
+        if self.regular {
+            return self.regular2(q);
+        }
+        // A segment of no length (or NaN) has its nearest point at `a`; of infinite length,
+        // an infinite dividend is an end, not the quotient's NaN.
         let t = if self.l2 > 0.0 {
-            // The clamped quotient without dividing where it is an end (a quotient rounds to
-            // at least 1 when the dividend is at least the divisor; a zero of either sign
-            // gives the same distance).
             let along = (q - self.a).dot(self.ab);
             if along <= 0.0 {
                 0.0
@@ -83,18 +109,22 @@ impl Segment {
         } else {
             0.0
         };
-        (self.a + self.ab * t).distance_squared(q)
+        self.at2(q, t)
     }
 
-    /// [`Self::distance2`] where that may be below every vertex's squared distance from `q`,
-    /// else infinity: where the segment's point nearest `q` is an end that is a vertex, the
-    /// distance is bit for bit that vertex's own (`a + ab * 0` is `a`, `a + ab * 1` the next
-    /// vertex where `exact_end`), which no minimum taken with the nearest vertex's can lower.
-    /// (The same operations as [`Self::distance2`] where it goes on.)
+    /// What a minimum of [`Self::distance2`] with the nearest vertex's squared distance needs:
+    /// where the segment's point nearest `q` is an end that is a vertex, that distance is bit
+    /// for bit the vertex's own (`a + ab * 0` is `a`, `a + ab * 1` the next vertex where
+    /// `exact_end`), which no such minimum can lower. A regular segment gives its distance
+    /// whatever the nearest point is (no branch); any other gives infinity for such an end,
+    /// as every segment did (where the nearest vertex's distance is NaN, as only where `q`
+    /// has a NaN coordinate, a regular segment's is NaN too, so the minimum is the same).
     #[inline(always)]
     fn inner2(&self, q: DVec3) -> f64 {
+        if self.regular {
+            return self.regular2(q);
+        }
         let along = (q - self.a).dot(self.ab);
-        // (A segment of no length has its nearest point at `a`.)
         let t = if along <= 0.0 || self.l2 <= 0.0 || self.l2.is_nan() {
             return f64::INFINITY;
         } else if along >= self.l2 {
@@ -105,7 +135,7 @@ impl Segment {
         } else {
             (along / self.l2).clamp(0.0, 1.0)
         };
-        (self.a + self.ab * t).distance_squared(q)
+        self.at2(q, t)
     }
 }
 
@@ -214,9 +244,15 @@ impl<'a> PolylineDistance<'a> {
             boxes[k] = boxes[2 * k + 1].union(boxes[2 * k + 2]);
         }
         let n = points.len();
-        let segments = (0..n)
-            .map(|i| Segment::new(points[i], points[if i + 1 == n { 0 } else { i + 1 }]))
-            .collect();
+        // Three more past the end, the first ones again, so the four round any vertex are side
+        // by side in the list.
+        let mut segments = Vec::with_capacity(n + 3);
+        segments.extend(
+            (0..n).map(|i| Segment::new(points[i], points[if i + 1 == n { 0 } else { i + 1 }])),
+        );
+        for k in 0..if n == 0 { 0 } else { 3 } {
+            segments.push(segments[k % n]);
+        }
         PolylineDistance {
             points,
             segments,
@@ -283,7 +319,7 @@ impl<'a> PolylineDistance<'a> {
         if n < 2 {
             return self.distance(q, Some(hint));
         }
-        let (i, best) = walk_down(n, below(hint as usize, n), 64, |i| self.segment2(q, i));
+        let (i, best) = walk_down(&self.segments[..n], q, below(hint as usize, n), 64);
         if best < threshold * threshold {
             return (best.sqrt(), i as u32);
         }
@@ -295,12 +331,6 @@ impl<'a> PolylineDistance<'a> {
             b
         };
         self.distance(q, Some(start as u32))
-    }
-
-    /// The squared distance from `q` to the segment from vertex `i` to the next.
-    #[inline(always)]
-    fn segment2(&self, q: DVec3, i: usize) -> f64 {
-        self.segments[i].distance2(q)
     }
 
     /// The distance from the vertex nearest `q`, the search started from `found`: a tie goes
@@ -330,14 +360,33 @@ impl<'a> PolylineDistance<'a> {
         };
         if n >= 2 {
             // The segments on either side of the nearest vertex, and one more each way, so a
-            // nearest vertex just past the nearest segment's end still finds it.
+            // nearest vertex just past the nearest segment's end still finds it: side by side,
+            // the list running on past its end (four measured with no loop and no branch).
             let at = j as usize;
-            let mut a = if at >= 2 { at - 2 } else { at + n - 2 };
-            // (`d2` is the nearest vertex's: a segment nearest `q` at an end is passed over.)
-            for _ in 0..4 {
-                d2 = d2.min(self.segments[a].inner2(q));
-                a = if a + 1 == n { 0 } else { a + 1 };
-            }
+            let a = if at >= 2 { at - 2 } else { at + n - 2 };
+            let s = &self.segments[a..a + 4];
+            let near = if s[0].regular & s[1].regular & s[2].regular & s[3].regular {
+                let mut near = [0.0; 4];
+                for (d, s) in near.iter_mut().zip(s) {
+                    *d = s.regular2(q);
+                }
+                near
+            } else {
+                [
+                    s[0].inner2(q),
+                    s[1].inner2(q),
+                    s[2].inner2(q),
+                    s[3].inner2(q),
+                ]
+            };
+            // (`d2` is the nearest vertex's: a segment nearest `q` at an end needs no care.)
+            // The least as `f64::min` takes it, a NaN passed over: where `d2` is no NaN
+            // (always but where `q` has one) that is the plain comparison's, one instruction.
+            d2 = if d2.is_nan() {
+                near.iter().fold(d2, |m, &x| m.min(x))
+            } else {
+                near.iter().fold(d2, |m, &x| if x < m { x } else { m })
+            };
         }
         (d2.sqrt(), j)
     }
@@ -543,11 +592,14 @@ fn below(i: usize, n: usize) -> usize {
     if i < n { i } else { i % n }
 }
 
-/// Walks round a closed polyline's `n` indices from `start` to a local minimum of `f`, at
-/// most `steps` moves, measuring each index once (the two either side are kept as the walk
-/// moves); a tie between the sides goes left. Returns the index and its value.
+/// Walks round a closed polyline's segments from `start` to a local minimum of their squared
+/// distances from `q`, at most `steps` moves, measuring each segment once (the two either side
+/// are kept as the walk moves); a tie between the sides goes left. Returns the index and its
+/// squared distance.
 #[inline(always)]
-fn walk_down(n: usize, start: usize, steps: usize, f: impl Fn(usize) -> f64) -> (usize, f64) {
+fn walk_down(segments: &[Segment], q: DVec3, start: usize, steps: usize) -> (usize, f64) {
+    let n = segments.len();
+    let f = |i: usize| segments[i].distance2(q);
     let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
     let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
     let mut i = start;
@@ -710,46 +762,202 @@ mod tests {
         }
     }
 
-    /// A segment's distance where it may be below its ends' is [`Segment::distance2`] bit for
-    /// bit, and where it is passed over that is one of its ends' own (the distance the search
-    /// measures for a vertex): so a minimum with the nearest vertex's is unchanged.
-    #[test]
-    fn inner_distance_is_the_segments_or_an_ends() {
-        let ends = [
-            (DVec3::new(1.0, 2.0, 3.0), DVec3::new(4.0, -1.0, 0.5)),
-            (DVec3::new(-0.3, 0.1, 1e-9), DVec3::new(0.2, -2e-9, -0.7)),
-            (DVec3::new(3.0, 3.0, 3.0), DVec3::new(3.0, 3.0, 3.0)),
-            (DVec3::new(-5.0, 0.1, 7.0), DVec3::new(120.0, 80.0, -40.0)),
-            (DVec3::new(0.0, 0.0, 0.0), DVec3::new(1e-170, 0.0, 0.0)),
-            (DVec3::new(0.1, -0.2, 0.3), DVec3::new(-0.1, 0.7, -0.3)),
-        ];
-        let mut passed = 0;
-        for (a, b) in ends {
-            let s = Segment::new(a, b);
-            for k in 0..400 {
-                let t = k as f64 / 100.0 - 1.5;
-                let off = DVec3::new((k as f64).sin(), (k as f64 * 1.7).cos(), 0.3);
-                for q in [
-                    a + (b - a) * t + off * (k % 5) as f64 * 0.1,
+    /// The segment distances as they were before they went without branches (kept as the
+    /// oracle): the ends tested before dividing, and where the nearest point is an end that
+    /// is a vertex, infinity in place of that vertex's distance.
+    mod branching {
+        use glam::DVec3;
+
+        pub struct Segment {
+            pub a: DVec3,
+            pub ab: DVec3,
+            pub l2: f64,
+            pub exact_end: bool,
+        }
+
+        impl Segment {
+            pub fn new(a: DVec3, b: DVec3) -> Segment {
+                let ab = b - a;
+                Segment {
                     a,
-                    b,
-                    a + (b - a) * t,
-                ] {
-                    let (inner, full) = (s.inner2(q), s.distance2(q));
-                    if inner == f64::INFINITY {
-                        passed += 1;
-                        assert!(
-                            full.to_bits() == a.distance_squared(q).to_bits()
-                                || full.to_bits() == b.distance_squared(q).to_bits(),
-                            "{a} {b} {q}"
-                        );
+                    ab,
+                    l2: ab.length_squared(),
+                    exact_end: a + ab == b,
+                }
+            }
+
+            pub fn distance2(&self, q: DVec3) -> f64 {
+                let t = if self.l2 > 0.0 {
+                    let along = (q - self.a).dot(self.ab);
+                    if along <= 0.0 {
+                        0.0
+                    } else if along >= self.l2 {
+                        1.0
                     } else {
-                        assert_eq!(inner.to_bits(), full.to_bits(), "{a} {b} {q}");
+                        (along / self.l2).clamp(0.0, 1.0)
+                    }
+                } else {
+                    0.0
+                };
+                (self.a + self.ab * t).distance_squared(q)
+            }
+
+            pub fn inner2(&self, q: DVec3) -> f64 {
+                let along = (q - self.a).dot(self.ab);
+                let t = if along <= 0.0 || self.l2 <= 0.0 || self.l2.is_nan() {
+                    return f64::INFINITY;
+                } else if along >= self.l2 {
+                    if self.exact_end {
+                        return f64::INFINITY;
+                    }
+                    1.0
+                } else {
+                    (along / self.l2).clamp(0.0, 1.0)
+                };
+                (self.a + self.ab * t).distance_squared(q)
+            }
+        }
+    }
+
+    /// A random number generator for the tests (xorshift): reproducible, no dependency.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+
+        /// Uniform in `-1..1`.
+        fn unit(&mut self) -> f64 {
+            (self.next() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+
+        fn vec(&mut self, scale: f64) -> DVec3 {
+            DVec3::new(self.unit(), self.unit(), self.unit()) * scale
+        }
+    }
+
+    /// Values a coordinate can take that test the edges: zeros of both signs, the tiny and the
+    /// huge (the first six, finite), infinities and NaN.
+    const ODD: [f64; 10] = [
+        0.0,
+        -0.0,
+        1e-170,
+        -3e-160,
+        1e160,
+        -2e155,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        -f64::NAN,
+    ];
+
+    /// The branch-free segment distance is the branching one's bit for bit, and taken as a
+    /// minimum with anything no farther than both ends (as the nearest vertex's is; NaN only
+    /// where both ends' are) it gives
+    /// what the branching one's inner distance did: on random segments and queries, segments
+    /// of no length, of lengths whose squares underflow or overflow, and odd coordinates.
+    #[test]
+    fn branch_free_segments_are_the_branching_ones() {
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        // The contour's vertices are finite (the loader refuses any other coordinate, and a
+        // crossing lies between two vertices); a query may have any coordinates.
+        let point = |rng: &mut Rng, base: DVec3, odd: &[f64]| -> DVec3 {
+            let mut p = match rng.next() % 6 {
+                0 => base,
+                1 => base + rng.vec(1e-9),
+                2 => rng.vec(1e3),
+                _ => base + rng.vec(3.0),
+            };
+            if rng.next().is_multiple_of(40) {
+                let k = (rng.next() % 3) as usize;
+                p[k] = odd[(rng.next() % odd.len() as u64) as usize];
+            }
+            p
+        };
+        let mut compared = 0;
+        for _ in 0..20_000 {
+            let a = point(&mut rng, DVec3::ZERO, &ODD[..6]);
+            let b = point(&mut rng, a, &ODD[..6]);
+            let (new, old) = (Segment::new(a, b), branching::Segment::new(a, b));
+            for _ in 0..8 {
+                let q = if rng.next().is_multiple_of(3) {
+                    a + (b - a) * (rng.unit() * 1.5 + 0.5)
+                } else {
+                    point(&mut rng, a, &ODD)
+                };
+                let d = new.distance2(q);
+                assert_eq!(d.to_bits(), old.distance2(q).to_bits(), "{a} {b} {q}");
+                let inner = new.inner2(q);
+                let (da, db) = (a.distance_squared(q), b.distance_squared(q));
+                let nearest = da.min(db);
+                // (The nearest vertex's distance is NaN only where every vertex's is.)
+                for d2 in [nearest, nearest * 0.5, 0.0] {
+                    if d2 <= da && d2 <= db || da.is_nan() && db.is_nan() {
+                        assert_eq!(
+                            d2.min(inner).to_bits(),
+                            d2.min(old.inner2(q)).to_bits(),
+                            "{a} {b} {q} {d2}"
+                        );
+                        compared += 1;
                     }
                 }
             }
         }
-        assert!(passed > 1000, "{passed}");
+        assert!(compared > 400_000, "{compared}");
+    }
+
+    /// The distance is what the nearest vertex (the kd-tree's, ties to the hint) and the
+    /// branching segments round it gave, bit for bit: on random contours with repeated points
+    /// and segments of no length, asked from their points, near them and anywhere.
+    #[test]
+    fn distances_are_the_branching_ones() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for round in 0..300 {
+            let n = 2 + (rng.next() % 200) as usize;
+            let mut pts: Vec<DVec3> = Vec::with_capacity(n);
+            let mut p = rng.vec(10.0);
+            while pts.len() < n {
+                if !rng.next().is_multiple_of(5) {
+                    p += rng.vec(0.3);
+                }
+                pts.push(p);
+            }
+            let tree = PolylineDistance::new(&pts);
+            let kd = KdTree::new(&pts);
+            let old: Vec<branching::Segment> = (0..n)
+                .map(|i| branching::Segment::new(pts[i], pts[(i + 1) % n]))
+                .collect();
+            let expected = |q: DVec3, hint: Option<u32>| {
+                let (mut d2, j) = kd.nearest(&pts, q, hint);
+                for s in 0..4 {
+                    d2 = d2.min(old[(j as usize + n + s - 2) % n].inner2(q));
+                }
+                (d2.sqrt().to_bits(), j)
+            };
+            for k in 0..60 {
+                let at = pts[(rng.next() % n as u64) as usize];
+                let q = match k % 4 {
+                    0 => at,
+                    1 => at + rng.vec(0.2),
+                    2 => rng.vec(15.0),
+                    _ => at + rng.vec(2.0),
+                };
+                let (hint, warm) = (
+                    (rng.next() % n as u64) as u32,
+                    (rng.next() % n as u64) as u32,
+                );
+                let (d, j) = tree.distance(q, Some(hint));
+                assert_eq!((d.to_bits(), j), expected(q, Some(hint)), "{round} {k}");
+                let (d, j) = tree.distance(q, None);
+                assert_eq!((d.to_bits(), j), expected(q, None), "{round} {k}");
+                let (d, j) = tree.distance_from(q, hint, warm);
+                assert_eq!((d.to_bits(), j), expected(q, Some(hint)), "{round} {k}");
+            }
+        }
     }
 
     /// A segment's distance is the projection's bit for bit: at either end, between, before
