@@ -20,9 +20,9 @@ pub(crate) struct Piece {
 /// Returns the pieces in order of their first triangle and, for every cut-mesh triangle,
 /// its piece.
 ///
-/// Flat arrays and flood fills with one reused stack throughout: two triangles are in one
-/// piece, and two corners of one vertex are one vertex of the patch (a wedge), when a chain
-/// of joined sides links them.
+/// Flat arrays, a flood fill and walks round vertices: two triangles are in one piece, and
+/// two corners of one vertex are one vertex of the patch (a wedge), when a chain of joined
+/// sides links them.
 pub(crate) fn pieces(mesh: &Refined) -> (Vec<Piece>, Vec<usize>) {
     let tris = &mesh.triangles;
     let nt = tris.len();
@@ -94,9 +94,8 @@ pub(crate) fn pieces(mesh: &Refined) -> (Vec<Piece>, Vec<usize>) {
         piece_of: &piece_of,
         wedge_of: wedge_of.as_deref(),
     };
-    let mut stack = Vec::new();
     for (pi, mem) in members.into_iter().enumerate() {
-        out.push(build_piece(&sides, &mut local, &mut stack, pi, mem));
+        out.push(build_piece(&sides, &mut local, pi, mem));
     }
     (out, piece_of)
 }
@@ -135,46 +134,58 @@ const NONE: u32 = u32::MAX;
 
 /// Marks with `mark` in `label` (per corner, 3 t + i) every corner of the wedge of corner
 /// `seed` that is not marked yet: round its vertex across linked sides (`sides`, bit 3 + i),
-/// `mate` saying which side of the triangle across each is (see [`sides_across`]); `stack`
-/// is scratch. For triangles with three distinct corners.
+/// `mate` saying which side of the triangle across each is (see [`sides_across`]). For
+/// triangles with three distinct corners.
+///
+/// A linked side has one triangle across it, so a corner has at most two linked neighbours
+/// (across its two sides) and a wedge is a path or a ring of corners: it is walked round the
+/// vertex one way from the seed, then the other way, each walk ending where a side is not
+/// linked or the corner across is marked (a ring closed). A flood fill with a stack marked the
+/// same corners, but its every other test of a neighbour found it marked, without a pattern:
+/// on Spot 10.8 k mispredictions and 1.5 M instructions, to the walk's 4.9 k and 1.0 M.
 fn flood_wedge(
     (across, mate, sides): (&[[u32; 3]], &[u16], &[u8]),
     seed: u32,
     mark: u32,
     label: &mut [u32],
-    stack: &mut Vec<u32>,
 ) {
     label[seed as usize] = mark;
-    let mut c = seed;
-    loop {
-        // The sides at corner j are j (starting there) and j + 2 (ending there).
-        let (t, j) = ((c / 3) as usize, (c % 3) as usize);
-        let bits = sides[t];
-        let before = if j == 0 { 2 } else { j - 1 };
-        for (side, starts) in [(j, true), (before, false)] {
-            if bits & (8 << side) != 0 {
-                // The corner across at the same vertex: side k across starts there when it
-                // runs the same way and the corner is where this side starts, or the other
-                // way and it is where this side ends; else it ends there.
-                let m = u32::from(mate[t] >> (3 * side));
-                let (k, same) = (m & 3, m & 4 != 0);
-                let at = if starts == same {
-                    k
-                } else if k == 2 {
-                    0
-                } else {
-                    k + 1
-                };
-                let oc = 3 * across[t][side] + at;
-                if label[oc as usize] == NONE {
-                    label[oc as usize] = mark;
-                    stack.push(oc);
-                }
+    for first in [true, false] {
+        // At corner j of triangle t, going on across the side that starts there (side j) or
+        // the one that ends there (side j - 1).
+        let (mut t, mut j, mut starts) = ((seed / 3) as usize, seed % 3, first);
+        loop {
+            let side = if starts {
+                j
+            } else if j == 0 {
+                2
+            } else {
+                j - 1
+            };
+            if sides[t] & (8 << side) == 0 {
+                break;
             }
-        }
-        match stack.pop() {
-            Some(next) => c = next,
-            None => break,
+            // The corner across at the same vertex: side k across starts there when it runs
+            // the same way and the corner is where this side starts, or the other way and it
+            // is where this side ends; else it ends there.
+            let m = u32::from(mate[t] >> (3 * side));
+            let (k, same) = (m & 3, m & 4 != 0);
+            let at = if starts == same {
+                k
+            } else if k == 2 {
+                0
+            } else {
+                k + 1
+            };
+            let o = across[t][side as usize] as usize;
+            let oc = 3 * o + at as usize;
+            if label[oc] != NONE {
+                break;
+            }
+            label[oc] = mark;
+            // Side k, by which the walk came, starts at the corner or ends there: the walk
+            // goes on across the other.
+            (t, j, starts) = (o, at, k != at);
         }
     }
 }
@@ -231,31 +242,26 @@ fn sides_across(tris: &[[u32; 3]]) -> (Vec<[u32; 3]>, Vec<u8>, Vec<u16>) {
     let mut up = vec![0u8; tris.len()];
     let mut mate = vec![0u16; tris.len()];
     // Per larger vertex, while the sides at one smaller vertex are looked at: that smaller
-    // vertex (marking the entry as current), the first two sides seen and how many.
-    let mut seen = vec![(u32::MAX, 0u32, 0u32, 0u32); nv];
+    // vertex (marking the entry as current), the exclusive or of the sides seen, and how many.
+    // With two sides, either one's code with the or gives the other's. Updated without a
+    // branch: whether an edge is met for the first time follows no pattern (a branch on it,
+    // and one choosing the other of two codes, missed 9.3 k and 12.6 k predictions on Spot).
+    let mut seen = vec![(u32::MAX, 0u32, 0u32); nv];
     for v in 0..nv {
         let run = &entries[start[v] as usize..start[v + 1] as usize];
         for &(hi, code) in run {
             let e = &mut seen[hi as usize];
-            if e.0 != v as u32 {
-                *e = (v as u32, code, 0, 1);
-            } else {
-                if e.3 == 1 {
-                    e.2 = code;
-                }
-                e.3 += 1;
-            }
+            let kept = 0u32.wrapping_sub(u32::from(e.0 == v as u32));
+            *e = (v as u32, (e.1 & kept) ^ code, (e.2 & kept) + 1);
         }
         for &(hi, code) in run {
-            let (_, first, second, n) = seen[hi as usize];
+            let (_, both, n) = seen[hi as usize];
             let (t, i) = ((code / 8) as usize, (code % 4) as usize);
             across[t][i] = match n {
                 1 => BOUNDARY,
                 2 => {
-                    let other = if first == code { second } else { first };
-                    if (code | other) & 4 != 0 {
-                        up[t] |= 1 << i;
-                    }
+                    let other = both ^ code;
+                    up[t] |= u8::from((code | other) & 4 != 0) << i;
                     let same = (code ^ other) & 4 == 0;
                     mate[t] |= ((other % 4) as u16 | u16::from(same) << 2) << (3 * i);
                     other / 8
@@ -282,15 +288,8 @@ struct Sides<'a> {
 }
 
 /// The piece `pi` of triangles `members`. `local`: per corner (3 t + i) or, when
-/// `sides.wedge_of` is given, per wedge, its vertex in its piece once met ([`NONE`] before);
-/// `stack`: scratch.
-fn build_piece(
-    sides: &Sides,
-    local: &mut [u32],
-    stack: &mut Vec<u32>,
-    pi: usize,
-    members: Vec<u32>,
-) -> Piece {
+/// `sides.wedge_of` is given, per wedge, its vertex in its piece once met ([`NONE`] before).
+fn build_piece(sides: &Sides, local: &mut [u32], pi: usize, members: Vec<u32>) -> Piece {
     let Sides {
         mesh,
         across,
@@ -316,7 +315,7 @@ fn build_piece(
                 positions.push(mesh.positions[tri[i] as usize]);
                 match wedge_of {
                     Some(_) => local[slot] = v,
-                    None => flood_wedge((across, mate, joined), c, v, local, stack),
+                    None => flood_wedge((across, mate, joined), c, v, local),
                 }
             }
             corners[i] = local[slot];
@@ -602,13 +601,7 @@ mod tests {
             let mut wedge_of = vec![NONE; 3 * tris.len()];
             for c in 0..3 * tris.len() as u32 {
                 if wedge_of[c as usize] == NONE {
-                    flood_wedge(
-                        (&across, &mate, &sides),
-                        c,
-                        c,
-                        &mut wedge_of,
-                        &mut Vec::new(),
-                    );
+                    flood_wedge((&across, &mate, &sides), c, c, &mut wedge_of);
                 }
             }
             assert_eq!(
