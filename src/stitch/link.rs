@@ -403,13 +403,20 @@ fn refine(
                 .get(i)
                 .is_some_and(|k| k.dec == dec && k.column >= MAX_COLUMN)
     };
+    // Without a branch on the sign (7.3 k mispredictions on Spot): for s ≤ 0 (or NaN) the
+    // max gives a zero and its square +0, as before.
     let slant = |below: f64, top: f64| -> f64 {
-        let s = (below - top).abs() - FREE_SLANT;
-        if s > 0.0 {
-            (s * s).min(MAX_SLANT_COST)
-        } else {
-            0.0
-        }
+        let s = ((below - top).abs() - FREE_SLANT).max(0.0);
+        (s * s).min(MAX_SLANT_COST)
+    };
+    // Keeps the cheaper of a state's cost and a candidate `k` reached by `step`, the earlier on
+    // a tie, by masks (the compiler turns a select back into a branch): which candidate wins
+    // follows no pattern (branches on it missed 14.6 k predictions on Spot).
+    // A step is `4 × op + the state before` (op 0: sc, 1: inc, 2: dec).
+    let keep = |cost: &mut f64, from: &mut u8, k: f64, step: u8| {
+        let mask = u64::from(k < *cost).wrapping_neg();
+        *cost = f64::from_bits(k.to_bits() & mask | cost.to_bits() & !mask);
+        *from = step & mask as u8 | *from & !mask as u8;
     };
     let at = |i: f64| -> f64 {
         let k = (i.floor() as usize).min(n.saturating_sub(1));
@@ -436,10 +443,10 @@ fn refine(
     let idx = |i: usize, j: usize| -> Option<usize> {
         (j >= lo[i] && j <= hi[i]).then(|| offset[i] + j - lo[i])
     };
-    type Back = Vec<[(u8, u8); 2]>;
+    type Back = Vec<[u8; 2]>;
     let fill = |start: usize| -> Option<(Vec<[f64; 2]>, Back)> {
         let mut cost = vec![[f64::INFINITY; 2]; size];
-        let mut from = vec![[(0u8, 0u8); 2]; size];
+        let mut from = vec![[0u8; 2]; size];
         cost[idx(0, 0)?][start] = 0.0;
         // Row by row: what depends on the row alone is found once for it, and a cell's
         // predecessors are found by their offset in the rows below (the cell (i', j') is at
@@ -476,10 +483,7 @@ fn refine(
                     let c = slant(below, (j - 1) as f64);
                     for sb in 0..2 {
                         let k = cost[p][sb] + c;
-                        if k < cost[here][0] {
-                            cost[here][0] = k;
-                            from[here][0] = (0, sb as u8);
-                        }
+                        keep(&mut cost[here][0], &mut from[here][0], k, sb as u8);
                     }
                 }
                 if may_inc && j >= l1 + 2 && j <= h1 + 2 {
@@ -487,10 +491,7 @@ fn refine(
                     let c = slant(below, j as f64 - 1.5) + inc_extra;
                     for sb in 0..2 {
                         let k = cost[p][sb] + c + if sb == 1 { side_cost } else { 0.0 };
-                        if k < cost[here][1] {
-                            cost[here][1] = k;
-                            from[here][1] = (1, sb as u8);
-                        }
+                        keep(&mut cost[here][1], &mut from[here][1], k, 4 + sb as u8);
                     }
                 }
                 if let Some((mid, stacked, column, (o2, l2, h2))) = dec_row
@@ -502,10 +503,7 @@ fn refine(
                     let c = slant(mid, (j - 1) as f64) + extra;
                     for sb in 0..2 {
                         let k = cost[p][sb] + c + if sb == 1 { side_cost } else { 0.0 };
-                        if k < cost[here][1] {
-                            cost[here][1] = k;
-                            from[here][1] = (2, sb as u8);
-                        }
+                        keep(&mut cost[here][1], &mut from[here][1], k, 8 + sb as u8);
                     }
                 }
             }
@@ -518,7 +516,7 @@ fn refine(
         let (mut i, mut j) = (n, m);
         while i > 0 || j > 0 {
             let k = idx(i, j)?;
-            let (op, prev) = from[k][st];
+            let (op, prev) = (from[k][st] / 4, from[k][st] % 4);
             let (kind, di, dj) = match op {
                 0 => (StitchKind::Sc, 1, 1),
                 1 => (StitchKind::Inc, 1, 2),
