@@ -37,6 +37,10 @@ pub struct SurfaceIndex {
     /// The lowest and highest cell (in each coordinate) of the block of cells whose triangles
     /// are listed: every cell, but in an index made [`around`](SurfaceIndex::around) points.
     listed: [[usize; 3]; 2],
+    /// The bounding box (lowest and highest corner) of each listed triangle, as `corners`:
+    /// a search tests a triangle's box before the triangle, tens of times a query (working it
+    /// out from the corners each time was a sixth of the search's instructions).
+    boxes: Vec<[DVec3; 2]>,
     /// CSR layout: triangles of cell `c` are `items[starts[c]..starts[c + 1]]` (indices into
     /// `corners`).
     starts: Vec<u32>,
@@ -142,6 +146,7 @@ impl SurfaceIndex {
             cell,
             dims,
             listed: [[0; 3], dims.map(|d| d - 1)],
+            boxes: Vec::new(),
             starts: Vec::new(),
             items: Vec::new(),
         };
@@ -202,12 +207,16 @@ impl SurfaceIndex {
         let ncells = dims[0] * dims[1] * dims[2];
         let mut counts = vec![0u32; ncells + 1];
         // Each triangle's cells within the listed block (an empty range when none).
-        let ranges: Vec<([usize; 3], [usize; 3])> = self
+        self.boxes = self
             .corners
             .iter()
-            .map(|c| {
-                let lo = self.cell_of(c[0].min(c[1]).min(c[2]));
-                let hi = self.cell_of(c[0].max(c[1]).max(c[2]));
+            .map(|c| [c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2])])
+            .collect();
+        let ranges: Vec<([usize; 3], [usize; 3])> = self
+            .boxes
+            .iter()
+            .map(|&[lo, hi]| {
+                let (lo, hi) = (self.cell_of(lo), self.cell_of(hi));
                 let (lo, hi) = (
                     [0, 1, 2].map(|k| lo[k].max(low[k])),
                     [0, 1, 2].map(|k| hi[k].min(high[k])),
@@ -363,8 +372,7 @@ impl SurfaceIndex {
                             // The same test for the triangle's own box: a cell holds triangles
                             // reaching far beyond it, most of them farther than the best.
                             if let Some(b) = best {
-                                let lo = corners[0].min(corners[1]).min(corners[2]);
-                                let hi = corners[0].max(corners[1]).max(corners[2]);
+                                let [lo, hi] = self.boxes[t as usize];
                                 let gap = (lo - p).max(p - hi).max(DVec3::ZERO);
                                 let bound = b.distance + 1e-6 * self.cell;
                                 if gap.length_squared() > bound * bound {
