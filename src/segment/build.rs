@@ -70,19 +70,24 @@ pub(crate) fn pieces(mesh: &Refined) -> (Vec<Piece>, Vec<usize>) {
     } else {
         (links(&across, &sides), None)
     };
-    // Pieces in order of their first triangle.
+    // Pieces in order of their first triangle; each one's triangles, counted first so that
+    // its list is made at its size.
     let mut piece_of_root = vec![usize::MAX; nt];
     let mut piece_of = vec![0usize; nt];
-    let mut members: Vec<Vec<u32>> = Vec::new();
+    let mut sizes: Vec<usize> = Vec::new();
     for t in 0..nt {
         let r = face_of[t] as usize;
         if piece_of_root[r] == usize::MAX {
-            members.push(Vec::new());
-            piece_of_root[r] = members.len() - 1;
+            piece_of_root[r] = sizes.len();
+            sizes.push(0);
         }
         let p = piece_of_root[r];
         piece_of[t] = p;
-        members[p].push(t as u32);
+        sizes[p] += 1;
+    }
+    let mut members: Vec<Vec<u32>> = sizes.iter().map(|&n| Vec::with_capacity(n)).collect();
+    for t in 0..nt {
+        members[piece_of[t]].push(t as u32);
     }
     let mut out = Vec::with_capacity(members.len());
     let mut local = vec![NONE; 3 * nt];

@@ -311,6 +311,9 @@ pub(crate) struct CutMesh {
     /// Per input triangle, the last search that reached it.
     seen: Vec<u32>,
     search: u32,
+    /// Scratch for [`CutMesh::near_any`]'s walk down from input triangles, kept from search
+    /// to search (grown afresh each time, it was reallocated 400 times on Spot).
+    stack: Vec<u32>,
     /// The number of the next top-level triangle's place (see [`Node::key`]).
     next_rank: u64,
     /// After [`CutMesh::finish`], per triangle, its number in the flat list.
@@ -466,6 +469,7 @@ impl CutMesh {
             tiny: 1e-9 * (scale + longest) + f64::MIN_POSITIVE,
             local: vec![NONE; n],
             search: 0,
+            stack: Vec::new(),
             next_rank: triangles.len() as u64,
             index_of: Vec::new(),
             positions,
@@ -720,7 +724,9 @@ impl CutMesh {
             self.seen.fill(0);
             self.search = 1;
         }
-        let mut stack: Vec<u32> = grid.big.clone();
+        let mut stack = std::mem::take(&mut self.stack);
+        stack.clear();
+        stack.extend_from_slice(&grid.big);
         for &t in &grid.big {
             self.seen[t as usize] = self.search;
         }
@@ -785,16 +791,18 @@ impl CutMesh {
                 }
             }
         }
-        self.walk(stack, grow, normal, origin, width, centre, radius)
+        let out = self.walk(&mut stack, grow, normal, origin, width, centre, radius);
+        self.stack = stack;
+        out
     }
 
     /// The triangles alive that [`CutMesh::near_any`] finds down from the triangles of `stack`
-    /// (input triangles, each once): those whose boxes grown by `grow` meet the slab and the
-    /// ball, below triangles that do.
+    /// (input triangles, each once; it is left empty): those whose boxes grown by `grow` meet
+    /// the slab and the ball, below triangles that do.
     #[allow(clippy::too_many_arguments)]
     fn walk(
         &self,
-        mut stack: Vec<u32>,
+        stack: &mut Vec<u32>,
         grow: f64,
         normal: DVec3,
         origin: DVec3,
@@ -802,7 +810,8 @@ impl CutMesh {
         centre: DVec3,
         radius: f64,
     ) -> Vec<u32> {
-        let mut out = Vec::new();
+        // As many as the walk starts from: most are found.
+        let mut out = Vec::with_capacity(stack.len());
         while let Some(t) = stack.pop() {
             let node = &self.nodes[t as usize];
             // What points split off lies in the triangle as it was before: not below it now.
@@ -954,8 +963,10 @@ impl CutMesh {
         if self.local.len() < nv {
             self.local.resize(nv, NONE);
         }
-        let mut verts: Vec<u32> = Vec::new();
-        let mut d: Vec<f64> = Vec::new();
+        // A patch of triangles has about half as many vertices: room for all of them at once
+        // (grown as they were met, these two were reallocated 200 times on Spot).
+        let mut verts: Vec<u32> = Vec::with_capacity(near.len());
+        let mut d: Vec<f64> = Vec::with_capacity(near.len());
         for &t in near {
             for v in self.nodes[t as usize].corners {
                 if self.local[v as usize] == NONE {
@@ -1557,8 +1568,8 @@ mod tests {
             let radius = 2.0 * next() * next();
             let mut got = cm.near_any(normal, origin, width, centre, radius);
             let grow = 2.0 * cm.moved + cm.tiny;
-            let all = (0..inputs as u32).collect();
-            let mut want = cm.walk(all, grow, normal, origin, width, centre, radius);
+            let mut all = (0..inputs as u32).collect();
+            let mut want = cm.walk(&mut all, grow, normal, origin, width, centre, radius);
             got.sort_unstable();
             want.sort_unstable();
             assert_eq!(got, want, "query {k}");
