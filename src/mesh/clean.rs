@@ -373,11 +373,11 @@ fn edge_runs(triangles: &[[u32; 3]]) -> Vec<EdgeFace> {
 fn runs<T, K: PartialEq>(v: &[T], key: impl Fn(&T) -> K) -> impl Iterator<Item = &[T]> {
     let mut start = 0;
     std::iter::from_fn(move || {
-        if start >= v.len() {
-            return None;
+        let k = key(v.get(start)?);
+        let mut end = start + 1;
+        while end < v.len() && key(&v[end]) == k {
+            end += 1;
         }
-        let k = key(&v[start]);
-        let end = start + v[start..].iter().take_while(|e| key(e) == k).count();
         let run = &v[start..end];
         start = end;
         Some(run)
@@ -435,18 +435,16 @@ fn make_manifold(mesh: &mut Mesh, warnings: &mut Vec<Warning>) -> Option<Vec<Edg
             // The usual edge: the corners of its two faces at either end are joined, found
             // from the sides themselves (side k of a face runs from its corner k to k + 1).
             2 => {
-                let at = |(_, f, k): EdgeFace, v: u32| {
-                    let k = u32::from(k);
-                    3 * f
-                        + if mesh.triangles[f as usize][k as usize] == v {
-                            k
-                        } else {
-                            (k + 1) % 3
-                        }
+                // Per face, its corners at a and at b, the side's start read once.
+                let at = |(_, f, k): EdgeFace| {
+                    let start = mesh.triangles[f as usize][k as usize];
+                    let (here, next) = (3 * f + u32::from(k), 3 * f + [1, 2, 0][k as usize]);
+                    let corner = |v: u32| if start == v { here } else { next };
+                    (corner(a), corner(b))
                 };
-                for v in [a, b] {
-                    sets.union(at(run[0], v), at(run[1], v));
-                }
+                let ((fa, fb), (ga, gb)) = (at(run[0]), at(run[1]));
+                sets.union(fa, ga);
+                sets.union(fb, gb);
                 continue;
             }
             _ => {
