@@ -56,10 +56,11 @@ pub fn skin(project: &Project) -> Skin {
     }
     skin.stitches = skin.positions.len();
     let mut seen = Seen::default();
+    let mut marks = Vec::new();
     for (p, patch) in project.patches.iter().enumerate() {
         let tri_start = skin.triangles.len();
         patch_strips(&mut skin, &mut seen, patch, p, firsts[p], w, h);
-        orient_patch(&mut skin, tri_start);
+        orient_patch(&mut skin, tri_start, &mut marks, p as u32 + 1);
     }
     sew(&mut skin, &mut seen, project, &firsts, h);
     skin
@@ -245,17 +246,24 @@ fn zip(skin: &mut Skin, seen: &mut Seen, lower: &Side, upper: &Side, w: f64, h: 
 
 /// Flips the patch's triangles (from `tri_start` on) if most of them face inward, judged from
 /// the patch's own centre of mass: a crocheted patch is worked with its right side out.
-fn orient_patch(skin: &mut Skin, tri_start: usize) {
+/// `marks` (kept from patch to patch) tells a vertex already counted: it is marked `mark`.
+fn orient_patch(skin: &mut Skin, tri_start: usize, marks: &mut Vec<u32>, mark: u32) {
     let tris = &skin.triangles[tri_start..];
     if tris.is_empty() {
         return;
     }
-    let verts: HashSet<u32> = tris.iter().flatten().copied().collect();
-    let centre = verts
-        .iter()
-        .map(|&v| skin.positions[v as usize])
-        .sum::<DVec3>()
-        / verts.len() as f64;
+    // The centre of the triangles' vertices, each once, in the order they first come (a
+    // `HashSet` of them took 2.2 M instructions of simulating Spot, and summed them in the
+    // order of its random hash seed: only the sign of `outward` below is used).
+    marks.resize(skin.positions.len(), 0);
+    let (mut sum, mut count) = (DVec3::ZERO, 0usize);
+    for &v in tris.iter().flatten() {
+        if std::mem::replace(&mut marks[v as usize], mark) != mark {
+            sum += skin.positions[v as usize];
+            count += 1;
+        }
+    }
+    let centre = sum / count as f64;
     let outward: f64 = tris
         .iter()
         .map(|t| {
@@ -495,6 +503,42 @@ mod tests {
             PointGrid::new(&pts, 0..0, 3.0).nearest(&pts, DVec3::ZERO),
             None
         );
+    }
+
+    #[test]
+    fn every_patch_faces_out_by_its_old_judge() {
+        // The judge as it was (the centre of a `HashSet` of the vertices): after `skin`, every
+        // patch's triangles face out from it, as they did.
+        use crate::fixtures::samples;
+        let mut judged = 0;
+        for project in [samples::ball(), samples::ball_project(), samples::oval()] {
+            let skin = skin(&project);
+            for p in 0..project.patches.len() as u32 {
+                let tris: Vec<[u32; 3]> = skin
+                    .triangles
+                    .iter()
+                    .filter(|t| skin.vertex_patch[t[0] as usize] == p)
+                    .copied()
+                    .collect();
+                let verts: HashSet<u32> = tris.iter().flatten().copied().collect();
+                let centre = verts
+                    .iter()
+                    .map(|&v| skin.positions[v as usize])
+                    .sum::<DVec3>()
+                    / verts.len() as f64;
+                let outward: f64 = tris
+                    .iter()
+                    .map(|t| {
+                        let [a, b, c] = t.map(|i| skin.positions[i as usize]);
+                        ((a + b + c) / 3.0 - centre).dot((b - a).cross(c - a))
+                    })
+                    .sum();
+                // (A sample laid flat has no inside: zero.)
+                assert!(outward >= 0.0, "patch {p}: {outward}");
+                judged += usize::from(outward > 0.0);
+            }
+        }
+        assert!(judged > 0);
     }
 
     #[test]
