@@ -1,6 +1,6 @@
 //! Cleaning a triangle soup into one consistent, manifold surface.
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::HashMap;
 
 use glam::DVec3;
 
@@ -263,9 +263,10 @@ fn drop_degenerate(mesh: &mut Mesh, warnings: &mut Vec<Warning>) {
             *kept = false;
             continue;
         }
-        let mut key = [a, b, c];
-        key.sort_unstable();
-        let [a, b, c] = key.map(u128::from);
+        // The corners in order, by min and max (a sort of three missed 7.2 k predictions on
+        // Spot): the middle one is what the exclusive or of all three leaves of the others.
+        let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
+        let [a, b, c] = [lo, a ^ b ^ c ^ lo ^ hi, hi].map(u128::from);
         sorted.push(a << 96 | b << 64 | c << 32 | t as u128);
     }
     sort_by_first_corner(&mut sorted, mesh.positions.len());
@@ -647,17 +648,19 @@ fn orient(mesh: &mut Mesh, edges: Option<Vec<EdgeFace>>, warnings: &mut Vec<Warn
     let mut component = vec![u32::MAX; nf];
     let mut components: Vec<Vec<u32>> = Vec::new();
     let mut non_orientable = 0;
-    let mut queue = VecDeque::new();
     for seed in 0..nf {
         if component[seed] != u32::MAX {
             continue;
         }
         let id = components.len() as u32;
+        // Breadth first: the component's faces, in the order they are met, are the queue.
         let mut faces = vec![seed as u32];
         component[seed] = id;
-        queue.push_back(seed);
         let mut conflict = false;
-        while let Some(f) = queue.pop_front() {
+        let mut head = 0;
+        while let Some(&f) = faces.get(head) {
+            head += 1;
+            let f = f as usize;
             for &(g, same) in twin[f].iter().flatten() {
                 // Opposite directions along a shared edge are consistent.
                 let want = flip[f] ^ same;
@@ -666,7 +669,6 @@ fn orient(mesh: &mut Mesh, edges: Option<Vec<EdgeFace>>, warnings: &mut Vec<Warn
                     component[g] = id;
                     flip[g] = want;
                     faces.push(g as u32);
-                    queue.push_back(g);
                 } else if flip[g] != want {
                     conflict = true;
                 }
