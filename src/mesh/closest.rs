@@ -328,9 +328,32 @@ impl SurfaceIndex {
         if outside.length() > reach {
             return Ok(None);
         }
+        let mut best: Option<Hit> = None;
+        let offer = |t: usize, best: &mut Option<Hit>| {
+            let (point, bary) = closest_on_triangle(p, &self.corners[t]);
+            let distance = point.distance(p);
+            if best.is_none_or(|b| distance < b.distance) {
+                *best = Some(Hit {
+                    triangle: self.numbers.get(t).copied().unwrap_or(t as u32),
+                    bary,
+                    point,
+                    distance,
+                });
+            }
+        };
+        // A point farther outside the grid's box than the box is wide would search every ring
+        // of cells, each block of them anew (a hand-edited stitch at 1e38 mm kept `simulate`
+        // going for minutes): every triangle is looked at once instead. (Only where every cell
+        // is listed; a tie may go to another triangle, at the same distance.)
+        let whole = self.listed == [[0; 3], self.dims.map(|d| d - 1)];
+        if whole && outside.length() > (grid_hi - self.origin).length() {
+            for t in 0..self.corners.len() {
+                offer(t, &mut best);
+            }
+            return Ok(best.filter(|b| b.distance <= reach));
+        }
         let centre = self.cell_of(p);
         let block = self.block_dims();
-        let mut best: Option<Hit> = None;
         let max_ring = self.dims.iter().copied().max().unwrap_or(1);
         for ring in 0..=max_ring {
             let lo = centre.map(|c| c.saturating_sub(ring));
@@ -368,7 +391,6 @@ impl SurfaceIndex {
                         let c = (x - x0) + bx * ((y - y0) + by * (z - z0));
                         for &t in &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
                         {
-                            let corners = &self.corners[t as usize];
                             // The same test for the triangle's own box: a cell holds triangles
                             // reaching far beyond it, most of them farther than the best.
                             if let Some(b) = best {
@@ -379,16 +401,7 @@ impl SurfaceIndex {
                                     continue;
                                 }
                             }
-                            let (point, bary) = closest_on_triangle(p, corners);
-                            let distance = point.distance(p);
-                            if best.is_none_or(|b| distance < b.distance) {
-                                best = Some(Hit {
-                                    triangle: self.numbers.get(t as usize).copied().unwrap_or(t),
-                                    bary,
-                                    point,
-                                    distance,
-                                });
-                            }
+                            offer(t as usize, &mut best);
                         }
                     }
                 }
@@ -544,11 +557,13 @@ mod tests {
         for i in 0..200 {
             let t = i as f64 * 0.731;
             let dir = DVec3::new(t.sin() * (2.0 * t).cos(), t.cos(), (3.0 * t).sin()).normalize();
-            let r = [0.0, 0.3, 0.97, 1.0, 1.4, 5.0, 40.0][i % 7];
+            // (Far beyond the sphere, each triangle is looked at once: up to f32's limit, as a
+            // hand-edited project's stitch may be.)
+            let r = [0.0, 0.3, 0.97, 1.0, 1.4, 5.0, 40.0, 3e38][i % 8];
             let p = dir * r;
             let hit = index.closest(p).unwrap();
             assert!(
-                (hit.distance - brute(p, &pos, &tris)).abs() < 1e-12,
+                (hit.distance - brute(p, &pos, &tris)).abs() < 1e-12 * (1.0 + r),
                 "query {p}"
             );
             let [a, b, c] = tris[hit.triangle as usize].map(|v| pos[v as usize]);
